@@ -1,0 +1,175 @@
+# libviv — one plain GNU make file.
+#
+#   make               library (shared + static) and build/bin/viv
+#   make check         every test: unit, CLI, install, ABI, sanitizers, valgrind
+#   make demo          the seed study into out/study/
+#   make bench         benchmarks against GSL
+#   make docs          API reference (Doxygen) into build/docs/
+#   make install PREFIX=/usr/local DESTDIR=
+#   make uninstall
+#   make OPENMP=0      build without OpenMP
+
+VERSION_MAJOR := $(shell sed -n 's/^\#define VIV_VERSION_MAJOR //p' include/viv/common.h)
+VERSION_MINOR := $(shell sed -n 's/^\#define VIV_VERSION_MINOR //p' include/viv/common.h)
+VERSION_PATCH := $(shell sed -n 's/^\#define VIV_VERSION_PATCH //p' include/viv/common.h)
+VERSION := $(VERSION_MAJOR).$(VERSION_MINOR).$(VERSION_PATCH)
+
+CC ?= cc
+PREFIX ?= /usr/local
+DESTDIR ?=
+OPENMP ?= 1
+B ?= build
+
+WARN := -Wall -Wextra -Werror -Wshadow -Wstrict-prototypes -Wmissing-prototypes
+OPT ?= -O2 -g
+CFLAGS_ALL := -std=c99 $(OPT) $(WARN) -D_POSIX_C_SOURCE=200809L -Iinclude $(EXTRA_CFLAGS)
+LDLIBS_LIB := -lgsl -lgslcblas -lm
+ifeq ($(OPENMP),1)
+OMPFLAGS := -fopenmp
+endif
+
+LIB_SRC := $(sort $(wildcard lib/*/*.c))
+LIB_OBJ := $(LIB_SRC:%.c=$(B)/obj/%.o)
+HEADERS := include/viv.h $(wildcard include/viv/*.h)
+SONAME := libviv.so.$(VERSION_MAJOR)
+SHLIB := $(B)/lib/libviv.so.$(VERSION)
+STLIB := $(B)/lib/libviv.a
+
+TEST_SRC := $(sort $(wildcard test/test_*.c))
+TEST_BIN := $(TEST_SRC:test/%.c=$(B)/test/%)
+BENCH_SRC := $(sort $(wildcard test/bench/bench_*.c))
+BENCH_BIN := $(BENCH_SRC:test/bench/%.c=$(B)/bench/%)
+EXAMPLES := $(B)/bin/viv
+
+.PHONY: all deps-lib deps-test check check-unit check-fast check-cli check-abi check-install check-cxx \
+        check-sanitize check-valgrind check-clang demo bench docs install uninstall clean deps
+
+all: deps-lib $(SHLIB) $(STLIB) $(EXAMPLES)
+
+# ---------------------------------------------------------------- library
+$(B)/obj/lib/%.o: lib/%.c $(HEADERS) $(wildcard lib/*/*.h)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_ALL) $(OMPFLAGS) -fPIC -fvisibility=hidden -DVIV_BUILDING_LIBRARY -Ilib -c $< -o $@
+
+$(SHLIB): $(LIB_OBJ) lib/libviv.map
+	@mkdir -p $(dir $@)
+	$(CC) -shared -Wl,-soname,$(SONAME) -Wl,--version-script=lib/libviv.map -Wl,--no-undefined \
+	    $(OMPFLAGS) $(LDFLAGS_EXTRA) -o $@ $(LIB_OBJ) $(LDLIBS_LIB)
+	ln -sf libviv.so.$(VERSION) $(B)/lib/$(SONAME)
+	ln -sf $(SONAME) $(B)/lib/libviv.so
+
+$(STLIB): $(LIB_OBJ)
+	@mkdir -p $(dir $@)
+	rm -f $@ && ar rcs $@ $(LIB_OBJ)
+
+# Programs link the shared library with an rpath into build/lib.
+LINK_VIV := -L$(B)/lib -Wl,-rpath,$(abspath $(B)/lib) -lviv $(OMPFLAGS) $(LDLIBS_LIB)
+
+$(B)/bin/viv: $(wildcard examples/viv*.c examples/viv*.h) $(SHLIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_ALL) -o $@ $(filter %.c,$^) $(LINK_VIV)
+
+# ------------------------------------------------------------------ tests
+# Each test/test_<module>.c is one cmocka program.  VIV_TEST_TIER=fast
+# skips the heavy model-in-the-loop cases (used under sanitizers/valgrind).
+$(B)/test/%: test/%.c test/testutil.h $(SHLIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_ALL) -Itest -o $@ $< $(LINK_VIV) -lcmocka
+
+$(B)/bench/%: test/bench/%.c test/bench/benchutil.h $(SHLIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_ALL) -Itest/bench -o $@ $< $(LINK_VIV)
+
+check: all deps-test check-unit check-cli check-abi check-cxx check-install check-clang \
+       check-sanitize check-valgrind
+	@echo "make check: all passed"
+
+check-unit: $(TEST_BIN)
+	@for t in $(TEST_BIN); do echo "== $$t"; $$t || exit 1; done
+
+check-cli: $(B)/bin/viv
+	sh test/cli.sh $(B)/bin/viv
+
+check-abi: $(SHLIB)
+	sh test/abi.sh $(SHLIB) lib/libviv.map abi/libviv.abi
+
+check-cxx:
+	sh test/cxx.sh
+
+check-install: all
+	sh test/install.sh
+
+check-clang:
+	$(MAKE) --no-print-directory B=$(B)/clang CC=clang $(B)/clang/lib/libviv.a
+
+# The fast tier again, built with ASan + UBSan, then under valgrind.
+check-sanitize:
+	$(MAKE) --no-print-directory B=$(B)/asan OPENMP=0 OPT="-O1 -g -fno-omit-frame-pointer" \
+	    EXTRA_CFLAGS="-fsanitize=address,undefined -fno-sanitize-recover=all" \
+	    LDFLAGS_EXTRA="-fsanitize=address,undefined" check-fast
+
+check-valgrind: $(TEST_BIN)
+	@for t in $(TEST_BIN); do echo "== valgrind $$t"; \
+	    VIV_TEST_TIER=fast valgrind -q --error-exitcode=3 --leak-check=full \
+	        --errors-for-leak-kinds=definite,indirect $$t || exit 1; done
+
+check-fast: $(TEST_BIN)
+	@for t in $(TEST_BIN); do echo "== fast $$t"; VIV_TEST_TIER=fast $$t || exit 1; done
+
+# ------------------------------------------------------------- demo, bench
+demo: all
+	$(B)/bin/viv study --out out/study
+
+bench: $(BENCH_BIN)
+	@for b in $(BENCH_BIN); do $$b || exit 1; done
+
+docs:
+	@mkdir -p $(B)/docs
+	doxygen docs/Doxyfile
+
+# ---------------------------------------------------------------- install
+LIBDIR := $(PREFIX)/lib
+INCDIR := $(PREFIX)/include
+BINDIR := $(PREFIX)/bin
+MANDIR := $(PREFIX)/share/man
+
+$(B)/viv.pc: pkgconfig/viv.pc.in include/viv/common.h
+	sed -e 's|@PREFIX@|$(PREFIX)|g' -e 's|@VERSION@|$(VERSION)|g' $< > $@
+
+$(B)/vivConfig.cmake: pkgconfig/vivConfig.cmake.in include/viv/common.h
+	sed -e 's|@PREFIX@|$(PREFIX)|g' -e 's|@VERSION@|$(VERSION)|g' -e 's|@SONAME@|$(SONAME)|g' $< > $@
+
+install: all $(B)/viv.pc $(B)/vivConfig.cmake
+	install -d $(DESTDIR)$(LIBDIR)/pkgconfig $(DESTDIR)$(LIBDIR)/cmake/viv \
+	    $(DESTDIR)$(INCDIR)/viv $(DESTDIR)$(BINDIR) $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man3
+	install -m 755 $(SHLIB) $(DESTDIR)$(LIBDIR)/
+	ln -sf libviv.so.$(VERSION) $(DESTDIR)$(LIBDIR)/$(SONAME)
+	ln -sf $(SONAME) $(DESTDIR)$(LIBDIR)/libviv.so
+	install -m 644 $(STLIB) $(DESTDIR)$(LIBDIR)/
+	install -m 644 include/viv.h $(DESTDIR)$(INCDIR)/
+	install -m 644 include/viv/*.h $(DESTDIR)$(INCDIR)/viv/
+	install -m 644 $(B)/viv.pc $(DESTDIR)$(LIBDIR)/pkgconfig/
+	install -m 644 $(B)/vivConfig.cmake $(DESTDIR)$(LIBDIR)/cmake/viv/
+	$(CC) $(CFLAGS_ALL) -o $(DESTDIR)$(BINDIR)/viv $(wildcard examples/viv*.c) \
+	    -L$(B)/lib -Wl,-rpath,$(LIBDIR) -lviv $(OMPFLAGS) $(LDLIBS_LIB)
+	install -m 644 docs/viv.1 $(DESTDIR)$(MANDIR)/man1/
+	install -m 644 docs/libviv.3 $(DESTDIR)$(MANDIR)/man3/
+
+uninstall:
+	rm -f $(DESTDIR)$(LIBDIR)/libviv.so.$(VERSION) $(DESTDIR)$(LIBDIR)/$(SONAME) \
+	    $(DESTDIR)$(LIBDIR)/libviv.so $(DESTDIR)$(LIBDIR)/libviv.a \
+	    $(DESTDIR)$(LIBDIR)/pkgconfig/viv.pc $(DESTDIR)$(LIBDIR)/cmake/viv/vivConfig.cmake \
+	    $(DESTDIR)$(INCDIR)/viv.h $(DESTDIR)$(BINDIR)/viv \
+	    $(DESTDIR)$(MANDIR)/man1/viv.1 $(DESTDIR)$(MANDIR)/man3/libviv.3
+	rm -f $(addprefix $(DESTDIR)$(INCDIR)/viv/,$(notdir $(wildcard include/viv/*.h)))
+	-rmdir $(DESTDIR)$(INCDIR)/viv $(DESTDIR)$(LIBDIR)/cmake/viv 2>/dev/null
+
+# ------------------------------------------------------------ dependencies
+# Installs what is missing (apt-get as root or via sudo) or names the command.
+deps-lib:
+	@sh mk/deps.sh lib
+deps-test:
+	@sh mk/deps.sh test
+
+clean:
+	rm -rf $(B)

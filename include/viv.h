@@ -1,0 +1,15 @@
+/**
+ * @file viv.h
+ * @brief libviv: vortex-induced vibration of offshore cylinders, with
+ * uncertainty quantification and Bayesian calibration.
+ *
+ * Include this one header for the whole public API.
+ */
+#ifndef VIV_H
+#define VIV_H
+
+#include "viv/common.h"
+#include "viv/model.h"
+#include "viv/integrate.h"
+
+#endif /* VIV_H */

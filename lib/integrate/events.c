@@ -1,0 +1,140 @@
+/* Event location: sign changes of user functions g(t, y), found on the
+ * dense output of each accepted step by the Illinois method. */
+#include <math.h>
+
+#include "integrator_impl.h"
+
+static double g_at(viv_integrator *ig, const viv_event *ev, double theta, double *y)
+{
+    for (int i = 0; i < ig->n; i++)
+        y[i] = viv_dense_component(ig->rcont, ig->n, i, theta);
+    return ev->g(ig->dense_t0 + theta * ig->dense_h, y, ev->user);
+}
+
+/* Root of g in theta on [a, b] with g(a) = ga, g(b) = gb of opposite
+ * signs; returns the end of the final bracket on b's side, so that g
+ * there already has its new sign. */
+static double locate(viv_integrator *ig, const viv_event *ev, double a, double ga, double b,
+                     double gb)
+{
+    double *y = ig->y_stage;
+    double tol = 1e-12 * fmax(1.0, fabs(ig->dense_t0 / ig->dense_h));
+    int side = 0;
+    for (int iter = 0; iter < 200 && fabs(b - a) > tol; iter++) {
+        double c = (a * gb - b * ga) / (gb - ga);
+        if (!(c > fmin(a, b) && c < fmax(a, b)))
+            c = 0.5 * (a + b);
+        double gc = g_at(ig, ev, c, y);
+        if (!viv_finite(gc))
+            break;
+        if ((gc > 0) == (gb > 0) && gc != 0) {
+            b = c;
+            gb = gc;
+            if (side == 1)
+                ga *= 0.5; /* Illinois: halve the stale end */
+            side = 1;
+        } else {
+            a = c;
+            ga = gc;
+            if (side == -1)
+                gb *= 0.5;
+            side = -1;
+            if (gc == 0) {
+                b = c;
+                break;
+            }
+        }
+    }
+    return b;
+}
+
+int viv_events_init(viv_integrator *ig)
+{
+    for (int j = 0; j < ig->nevents; j++) {
+        viv_event *ev = &ig->events[j];
+        ev->g_prev = ev->g(ig->t, ig->y, ev->user);
+        if (!viv_finite(ev->g_prev))
+            return viv_fail(ig->err, VIV_ENONFINITE, "event %d is not finite at t = %.17g", j,
+                            ig->t);
+    }
+    return VIV_OK;
+}
+
+/* The direction of a sign change from gp to gn that event ev watches, or 0. */
+static int crossing(const viv_event *ev, double gp, double gn)
+{
+    if (ev->direction >= 0 && gp < 0 && gn >= 0)
+        return 1;
+    if (ev->direction <= 0 && gp > 0 && gn <= 0)
+        return -1;
+    return 0;
+}
+
+/* Truncate the step just taken at theta (event where the run stops). */
+static int stop_at(viv_integrator *ig, double theta, const double *y_event)
+{
+    for (int i = 0; i < ig->n; i++)
+        ig->y[i] = y_event[i];
+    ig->t = ig->step_t1 = ig->dense_t0 + theta * ig->dense_h;
+    int rc = viv_integrator_call_f(ig, ig->t, ig->y, ig->dydt);
+    if (rc != 0)
+        return rc < 0 ? rc : viv_fail(ig->err, VIV_ECALLBACK,
+                                      "right-hand side refused the event state at t = %.17g",
+                                      ig->t);
+    return VIV_OK;
+}
+
+int viv_events_after_step(viv_integrator *ig)
+{
+    if (ig->nevents == 0)
+        return VIV_OK;
+    /* The earliest crossing along the step decides; the rest of the step
+     * is only used when the handler lets the run go on. */
+    double *y = ig->y_new; /* free scratch after the step is accepted */
+    double done = 0.0;     /* theta up to which events are reported */
+    int stopped = 0;
+    for (;;) {
+        int first = -1, first_dir = 0;
+        double first_theta = 2.0;
+        for (int j = 0; j < ig->nevents; j++) {
+            viv_event *ev = &ig->events[j];
+            double ga = done == 0.0 ? ev->g_prev : g_at(ig, ev, done, y);
+            double gb = ev->g(ig->t, ig->y, ev->user);
+            if (!viv_finite(gb) || !viv_finite(ga))
+                return viv_fail(ig->err, VIV_ENONFINITE, "event %d is not finite near t = %.17g",
+                                j, ig->t);
+            int dir = crossing(ev, ga, gb);
+            if (!dir)
+                continue;
+            double theta = locate(ig, ev, done, ga, 1.0, gb);
+            if (theta < first_theta) {
+                first = j;
+                first_theta = theta;
+                first_dir = dir;
+            }
+        }
+        if (first < 0)
+            break;
+        ig->nevent_hits++;
+        double te = ig->dense_t0 + first_theta * ig->dense_h;
+        for (int i = 0; i < ig->n; i++)
+            y[i] = viv_dense_component(ig->rcont, ig->n, i, first_theta);
+        int act = ig->handler ? ig->handler(first, te, y, first_dir, ig->handler_user) : 0;
+        if (act < 0)
+            return viv_fail(ig->err, VIV_ECALLBACK, "event handler returned %d at t = %.17g", act,
+                            te);
+        if (act > 0) {
+            int rc = stop_at(ig, first_theta, y);
+            if (rc)
+                return rc;
+            stopped = 1;
+            break;
+        }
+        if (first_theta >= 1.0)
+            break;
+        done = first_theta;
+    }
+    for (int j = 0; j < ig->nevents; j++)
+        ig->events[j].g_prev = ig->events[j].g(ig->t, ig->y, ig->events[j].user);
+    return stopped ? VIV_INTEGRATOR_STOPPED : VIV_OK;
+}

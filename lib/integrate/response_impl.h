@@ -1,0 +1,38 @@
+/* The response handle and its per-thread workers (response.c, sweep.c). */
+#ifndef VIV_RESPONSE_IMPL_H
+#define VIV_RESPONSE_IMPL_H
+
+#include <stddef.h>
+
+#include "common/internal.h"
+#include "viv/integrate.h"
+
+/* What one thread needs to run the model: an integrator and the window's
+ * step records. */
+typedef struct {
+    viv_integrator *ig;
+    double *win;
+    size_t win_len, win_cap;
+    long nfev;
+} viv_worker;
+
+struct viv_response {
+    double rtol, atol, t_end, window;
+    int threads;
+    viv_worker main; /* for single runs */
+    long nfev;
+    char err[VIV_ERRMSG_SIZE];
+};
+
+int viv_worker_init(viv_worker *w);
+void viv_worker_free(viv_worker *w);
+
+/* One run from s0 and its measures; on failure a message naming U_r in err. */
+int viv_worker_measure(viv_worker *w, const viv_response *r, const viv_model *m,
+                       const double *s0, double out[VIV_NMEASURES], double *final, char *err);
+
+/* The time history from the model's initial state at the given times. */
+int viv_worker_sample(viv_worker *w, const viv_response *r, const viv_model *m,
+                      const double *times, size_t n, double *states, char *err);
+
+#endif

@@ -1,0 +1,240 @@
+/* The response handle: options, single runs, sweeps over U_r. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "model/model_impl.h"
+#include "response_impl.h"
+
+static const char *const measure_names[VIV_NMEASURES] = {"ax_d", "ay_d", "fy_fn", "xmean_d"};
+
+const char *viv_measure_name(int measure)
+{
+    return measure >= 0 && measure < VIV_NMEASURES ? measure_names[measure] : NULL;
+}
+
+int viv_response_new(viv_response **out)
+{
+    if (!out)
+        return VIV_EINVAL;
+    viv_response *r = calloc(1, sizeof *r);
+    if (!r)
+        return VIV_ENOMEM;
+    if (viv_worker_init(&r->main)) {
+        free(r);
+        return VIV_ENOMEM;
+    }
+    r->rtol = 1e-8;
+    r->atol = 1e-10;
+    r->t_end = 200;
+    r->window = 50;
+    *out = r;
+    return VIV_OK;
+}
+
+void viv_response_free(viv_response *r)
+{
+    if (!r)
+        return;
+    viv_worker_free(&r->main);
+    free(r);
+}
+
+const char *viv_response_errmsg(const viv_response *r) { return r ? r->err : ""; }
+
+int viv_response_set_tolerances(viv_response *r, double rtol, double atol)
+{
+    if (!r)
+        return VIV_EINVAL;
+    if (!viv_finite(rtol) || rtol <= 0)
+        return viv_fail(r->err, VIV_EINVAL, "rtol = %g is invalid: must be finite and > 0", rtol);
+    if (!viv_finite(atol) || atol < 0)
+        return viv_fail(r->err, VIV_EINVAL, "atol = %g is invalid: must be finite and >= 0", atol);
+    r->rtol = rtol;
+    r->atol = atol;
+    return VIV_OK;
+}
+
+int viv_response_set_times(viv_response *r, double t_end, double window)
+{
+    if (!r)
+        return VIV_EINVAL;
+    if (!viv_finite(t_end) || !viv_finite(window) || window <= 0 || window > t_end)
+        return viv_fail(r->err, VIV_EINVAL,
+                        "times t_end = %g, window = %g are invalid: need 0 < window <= t_end",
+                        t_end, window);
+    r->t_end = t_end;
+    r->window = window;
+    return VIV_OK;
+}
+
+int viv_response_set_threads(viv_response *r, int threads)
+{
+    if (!r)
+        return VIV_EINVAL;
+    if (threads < 0)
+        return viv_fail(r->err, VIV_EINVAL, "threads = %d is invalid: must be >= 0", threads);
+    r->threads = threads;
+    return VIV_OK;
+}
+
+int viv_response_get_nfev(const viv_response *r, long *nfev)
+{
+    if (!r || !nfev)
+        return VIV_EINVAL;
+    *nfev = r->nfev;
+    return VIV_OK;
+}
+
+static int check_args(viv_response *r, const viv_model *m, const void *a, const void *b)
+{
+    if (!m || !a || !b)
+        return viv_fail(r->err, VIV_EINVAL, "model, input or output is NULL");
+    return VIV_OK;
+}
+
+int viv_response_compute(viv_response *r, const viv_model *model, double out[VIV_NMEASURES],
+                         double final_state[VIV_MODEL_NSTATE])
+{
+    if (!r)
+        return VIV_EINVAL;
+    int rc = check_args(r, model, out, out);
+    if (rc)
+        return rc;
+    r->main.nfev = 0;
+    double row[VIV_NMEASURES];
+    rc = viv_worker_measure(&r->main, r, model, model->s0, row, final_state, r->err);
+    r->nfev = r->main.nfev;
+    if (rc == 0)
+        memcpy(out, row, sizeof row);
+    return rc;
+}
+
+/* Every U_r must be finite and >= 0 before anything runs. */
+static int check_ur(viv_response *r, const double *ur, size_t n)
+{
+    for (size_t i = 0; i < n; i++)
+        if (!viv_finite(ur[i]) || ur[i] < 0)
+            return viv_fail(r->err, VIV_EINVAL, "ur[%zu] = %g is invalid: must be finite and >= 0",
+                            i, ur[i]);
+    return VIV_OK;
+}
+
+static void fill_nan(double *out, size_t rows)
+{
+    for (size_t i = 0; i < rows * VIV_NMEASURES; i++)
+        out[i] = NAN;
+}
+
+static int thread_count(const viv_response *r, size_t n)
+{
+#ifdef _OPENMP
+    int t = r->threads > 0 ? r->threads : omp_get_max_threads();
+#else
+    int t = 1;
+    (void)r;
+#endif
+    return (size_t)t > n ? (int)n : t;
+}
+
+int viv_response_sweep(viv_response *r, const viv_model *model, const double *ur, size_t n,
+                       double *out)
+{
+    if (!r)
+        return VIV_EINVAL;
+    int rc = check_args(r, model, ur, out);
+    if (rc || (rc = check_ur(r, ur, n)) || n == 0)
+        return rc;
+    int nt = thread_count(r, n);
+    viv_worker *w = calloc((size_t)nt, sizeof *w);
+    viv_model **m = calloc((size_t)nt, sizeof *m);
+    int *status = calloc(n, sizeof *status);
+    int ok = w && m && status;
+    for (int k = 0; ok && k < nt; k++)
+        ok = viv_worker_init(&w[k]) == 0 && viv_model_copy(&m[k], model) == 0;
+    if (!ok) {
+        rc = viv_fail(r->err, VIV_ENOMEM, "out of memory for %d sweep workers", nt);
+        goto done;
+    }
+    /* Each run is independent and deterministic: the thread count
+     * changes only who computes a row, never its value. */
+#pragma omp parallel for num_threads(nt) schedule(dynamic, 1)
+    for (size_t i = 0; i < n; i++) {
+#ifdef _OPENMP
+        int k = omp_get_thread_num();
+#else
+        int k = 0;
+#endif
+        char msg[VIV_ERRMSG_SIZE];
+        m[k]->ur = ur[i];
+        status[i] = viv_worker_measure(&w[k], r, m[k], m[k]->s0, out + i * VIV_NMEASURES, NULL,
+                                       msg);
+        if (status[i])
+            fill_nan(out + i * VIV_NMEASURES, 1);
+    }
+    r->nfev = 0;
+    for (int k = 0; k < nt; k++)
+        r->nfev += w[k].nfev;
+    for (size_t i = 0; i < n && rc == 0; i++)
+        if (status[i]) { /* run it again, alone, for its message */
+            double row[VIV_NMEASURES];
+            m[0]->ur = ur[i];
+            rc = viv_worker_measure(&w[0], r, m[0], m[0]->s0, row, NULL, r->err);
+        }
+done:
+    for (int k = 0; k < nt && w && m; k++) {
+        viv_worker_free(&w[k]);
+        viv_model_free(m[k]);
+    }
+    free(w);
+    free(m);
+    free(status);
+    return rc;
+}
+
+int viv_response_continuation(viv_response *r, const viv_model *model, const double *ur,
+                              size_t n, double *out)
+{
+    if (!r)
+        return VIV_EINVAL;
+    int rc = check_args(r, model, ur, out);
+    if (rc || (rc = check_ur(r, ur, n)))
+        return rc;
+    viv_model *m;
+    if (viv_model_copy(&m, model))
+        return viv_fail(r->err, VIV_ENOMEM, "out of memory");
+    fill_nan(out, n);
+    r->main.nfev = 0;
+    double s[VIV_MODEL_NSTATE];
+    memcpy(s, model->s0, sizeof s);
+    for (size_t i = 0; i < n && rc == 0; i++) {
+        m->ur = ur[i];
+        rc = viv_worker_measure(&r->main, r, m, s, out + i * VIV_NMEASURES, s, r->err);
+    }
+    r->nfev = r->main.nfev;
+    viv_model_free(m);
+    return rc;
+}
+
+int viv_response_sample(viv_response *r, const viv_model *model, const double *times, size_t n,
+                        double *states)
+{
+    if (!r)
+        return VIV_EINVAL;
+    int rc = check_args(r, model, times, states);
+    if (rc)
+        return rc;
+    for (size_t k = 0; k < n; k++)
+        if (!viv_finite(times[k]) || times[k] < 0 || (k > 0 && times[k] < times[k - 1]))
+            return viv_fail(r->err, VIV_EINVAL,
+                            "times[%zu] = %g is invalid: need finite, >= 0, non-decreasing", k,
+                            times[k]);
+    r->main.nfev = 0;
+    rc = viv_worker_sample(&r->main, r, model, times, n, states, r->err);
+    r->nfev = r->main.nfev;
+    return rc;
+}

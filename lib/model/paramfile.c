@@ -1,0 +1,120 @@
+/* Parameter files: `NAME = VALUE` lines, `#` comments. */
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "model_impl.h"
+
+static char *trim(char *s)
+{
+    while (*s == ' ' || *s == '\t')
+        s++;
+    char *e = s + strlen(s);
+    while (e > s && (e[-1] == ' ' || e[-1] == '\t' || e[-1] == '\n' || e[-1] == '\r'))
+        *--e = '\0';
+    return s;
+}
+
+/* One line into (name, value); 0 for a blank or comment line, 1 for an
+ * assignment, VIV_EFORMAT with a message otherwise. */
+static int parse_line(char *line, const char **name, double *value, char *why)
+{
+    char *hash = strchr(line, '#');
+    if (hash)
+        *hash = '\0';
+    char *s = trim(line);
+    if (*s == '\0')
+        return 0;
+    char *eq = strchr(s, '=');
+    if (!eq)
+        return viv_fail(why, VIV_EFORMAT, "expected NAME = VALUE");
+    *eq = '\0';
+    char *n = trim(s), *v = trim(eq + 1), *end;
+    if (*n == '\0')
+        return viv_fail(why, VIV_EFORMAT, "missing parameter name");
+    errno = 0;
+    *value = strtod(v, &end);
+    if (*v == '\0' || *end != '\0' || errno == ERANGE)
+        return viv_fail(why, VIV_EFORMAT, "value '%s' of %s is not a number", v, n);
+    *name = n;
+    return 1;
+}
+
+int viv_model_read_params(viv_model *model, const char *path)
+{
+    if (!model)
+        return VIV_EINVAL;
+    if (!path)
+        return viv_fail(model->err, VIV_EINVAL, "parameter file path is NULL");
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return viv_fail(model->err, VIV_EIO, "cannot open parameter file %s: %s", path,
+                        strerror(errno));
+    double p[P_COUNT];
+    int seen[P_COUNT] = {0};
+    memcpy(p, model->p, sizeof p);
+    char line[1024], why[VIV_ERRMSG_SIZE];
+    int lineno = 0, rc = VIV_OK;
+    while (rc == VIV_OK && fgets(line, sizeof line, f)) {
+        lineno++;
+        const char *name = NULL;
+        double value = 0;
+        int i, kind;
+        if (!strchr(line, '\n') && !feof(f))
+            rc = viv_fail(why, VIV_EFORMAT, "line too long");
+        else if ((kind = parse_line(line, &name, &value, why)) < 0)
+            rc = kind;
+        else if (kind == 0)
+            continue;
+        else if (viv_model_check_param(name, value, &i, why))
+            rc = VIV_EFORMAT;
+        else if (seen[i]++)
+            rc = viv_fail(why, VIV_EFORMAT, "parameter %s given twice", name);
+        else
+            p[i] = value;
+    }
+    if (rc == VIV_OK && ferror(f))
+        rc = viv_fail(why, VIV_EIO, "read error");
+    fclose(f);
+    if (rc)
+        return viv_fail(model->err, rc, "%s:%d: %s", path, lineno, why);
+    memcpy(model->p, p, sizeof p);
+    return VIV_OK;
+}
+
+int viv_model_write_params(const viv_model *model, const char *path)
+{
+    if (!model)
+        return VIV_EINVAL;
+    char *err = ((viv_model *)model)->err;
+    if (!path)
+        return viv_fail(err, VIV_EINVAL, "parameter file path is NULL");
+    size_t len = strlen(path);
+    char *tmp = malloc(len + 8);
+    if (!tmp)
+        return viv_fail(err, VIV_ENOMEM, "out of memory");
+    memcpy(tmp, path, len);
+    memcpy(tmp + len, ".tmpXXX", 8);
+    FILE *f = fopen(tmp, "w");
+    if (!f) {
+        int rc = viv_fail(err, VIV_EIO, "cannot write %s: %s", tmp, strerror(errno));
+        free(tmp);
+        return rc;
+    }
+    fprintf(f, "# libviv %s model parameters\n", viv_version_string());
+    for (int i = 0; i < P_COUNT; i++) {
+        const char *name, *unit;
+        viv_model_param_info(i, &name, &unit, NULL, NULL, NULL, NULL);
+        fprintf(f, "%-5s = %.17g  # %s\n", name, model->p[i], unit);
+    }
+    int bad = ferror(f);
+    bad |= fclose(f) != 0;
+    if (bad || rename(tmp, path) != 0) {
+        remove(tmp);
+        free(tmp);
+        return viv_fail(err, VIV_EIO, "cannot write %s", path);
+    }
+    free(tmp);
+    return VIV_OK;
+}

@@ -1,0 +1,169 @@
+/* The model's right-hand side, fluid force and wake oscillators. */
+#include <math.h>
+
+#include "model_impl.h"
+
+double viv_model_natural_frequency(const viv_model *m)
+{
+    return sqrt(m->p[P_H] / (m->p[P_MS] + m->p[P_MA])) / (2.0 * VIV_PI);
+}
+
+void viv_model_coeffs_init(const viv_model *m, viv_model_coeffs *c)
+{
+    const double *p = m->p;
+    double mass = p[P_MS] + p[P_MA];
+    c->inv_m = 1.0 / mass;
+    c->rs = p[P_RS];
+    c->h = p[P_H];
+    c->U = m->ur * viv_model_natural_frequency(m) * p[P_D];
+    c->half_rho_d = 0.5 * p[P_RHO] * p[P_D];
+    c->cl0_half = 0.5 * p[P_CL0];
+    c->cd0 = p[P_CD0];
+    c->k = p[P_K];
+    c->cdfl_half = 0.5 * p[P_CDFL];
+    c->omega = 2.0 * VIV_PI * p[P_ST] * c->U / p[P_D];
+    c->omega2 = c->omega * c->omega;
+    c->ex2w = 2.0 * p[P_EX] * c->omega;
+    c->eyw = p[P_EY] * c->omega;
+    c->four_w2 = 4.0 * c->omega2;
+    c->ax_d = p[P_AX] / p[P_D];
+    c->ay_d = p[P_AY] / p[P_D];
+    c->coupling = m->coupling;
+}
+
+/* Lift and drag coefficients, then the force along and across the
+ * relative velocity (U - x', -y'). */
+static void fluid_force(const viv_model_coeffs *c, double xd, double yd, double w, double q,
+                        double out[4])
+{
+    double ux = c->U - xd;
+    double ur = sqrt(ux * ux + yd * yd);
+    double cl = c->cl0_half * q;
+    double cd = c->cd0 * (1.0 + c->k * q * q) + c->cdfl_half * w;
+    double a = c->half_rho_d * ur;
+    out[0] = cl;
+    out[1] = cd;
+    out[2] = a * (cd * ux + cl * yd);
+    out[3] = a * (cl * ux - cd * yd);
+}
+
+/* Wake oscillators (3)-(4) driven by the coupling terms cx, cy. */
+static void wake_rhs(const viv_model_coeffs *c, const double wake[4], double cx, double cy,
+                     double dwake[4])
+{
+    double w = wake[0], wd = wake[1], q = wake[2], qd = wake[3];
+    dwake[0] = wd;
+    dwake[1] = -c->ex2w * (w * w - 1.0) * wd - c->four_w2 * w + c->ax_d * cx;
+    dwake[2] = qd;
+    dwake[3] = -c->eyw * (q * q - 1.0) * qd - c->omega2 * q + c->ay_d * cy;
+}
+
+/* The coupling terms from the motion (x, x', x'', y, y', y''). */
+static void coupling_terms(const viv_model_coeffs *c, const double motion[6], double *cx,
+                           double *cy)
+{
+    switch (c->coupling) {
+    case VIV_COUPLING_VELOCITY:
+        *cx = c->omega * motion[1];
+        *cy = c->omega * motion[4];
+        break;
+    case VIV_COUPLING_DISPLACEMENT:
+        *cx = c->omega2 * motion[0];
+        *cy = c->omega2 * motion[3];
+        break;
+    default:
+        *cx = motion[2];
+        *cy = motion[5];
+        break;
+    }
+}
+
+void viv_model_coeffs_rhs(const viv_model_coeffs *c, const double *s, double *ds)
+{
+    double f[4];
+    fluid_force(c, s[1], s[3], s[4], s[6], f);
+    double xdd = (f[2] - c->rs * s[1] - c->h * s[0]) * c->inv_m;
+    double ydd = (f[3] - c->rs * s[3] - c->h * s[2]) * c->inv_m;
+    double motion[6] = {s[0], s[1], xdd, s[2], s[3], ydd};
+    double cx, cy;
+    coupling_terms(c, motion, &cx, &cy);
+    ds[0] = s[1];
+    ds[1] = xdd;
+    ds[2] = s[3];
+    ds[3] = ydd;
+    wake_rhs(c, s + 4, cx, cy, ds + 4);
+}
+
+static int check_model(const viv_model *m) { return m ? VIV_OK : VIV_EINVAL; }
+
+int viv_model_rhs(const viv_model *model, double t, const double s[VIV_MODEL_NSTATE],
+                  double ds[VIV_MODEL_NSTATE])
+{
+    (void)t;
+    if (check_model(model))
+        return VIV_EINVAL;
+    viv_model *m = (viv_model *)model; /* only its error message is written */
+    if (!s || !ds)
+        return viv_fail(m->err, VIV_EINVAL, "viv_model_rhs: state or output is NULL");
+    if (!viv_all_finite(s, VIV_MODEL_NSTATE))
+        return viv_fail(m->err, VIV_EINVAL, "viv_model_rhs: state is not finite");
+    viv_model_coeffs c;
+    viv_model_coeffs_init(model, &c);
+    viv_model_coeffs_rhs(&c, s, ds);
+    return VIV_OK;
+}
+
+int viv_model_rhs_callback(double t, const double *s, double *ds, void *user)
+{
+    (void)t;
+    if (!user)
+        return -1;
+    viv_model_coeffs c;
+    viv_model_coeffs_init((const viv_model *)user, &c);
+    viv_model_coeffs_rhs(&c, s, ds);
+    return 0;
+}
+
+int viv_model_forces(const viv_model *model, const double s[VIV_MODEL_NSTATE], double out[4])
+{
+    if (check_model(model))
+        return VIV_EINVAL;
+    if (!s)
+        return viv_fail(((viv_model *)model)->err, VIV_EINVAL, "viv_model_forces: state is NULL");
+    return viv_model_fluid_force(model, s[1], s[3], s[4], s[6], out);
+}
+
+int viv_model_fluid_force(const viv_model *model, double xdot, double ydot, double w, double q,
+                          double out[4])
+{
+    if (check_model(model))
+        return VIV_EINVAL;
+    viv_model *m = (viv_model *)model;
+    if (!out)
+        return viv_fail(m->err, VIV_EINVAL, "viv_model_forces: output is NULL");
+    double in[4] = {xdot, ydot, w, q};
+    if (!viv_all_finite(in, 4))
+        return viv_fail(m->err, VIV_EINVAL, "viv_model_forces: state is not finite");
+    viv_model_coeffs c;
+    viv_model_coeffs_init(model, &c);
+    fluid_force(&c, xdot, ydot, w, q, out);
+    return VIV_OK;
+}
+
+int viv_model_wake_rhs(const viv_model *model, const double wake[4], const double motion[6],
+                       double dwake[4])
+{
+    if (check_model(model))
+        return VIV_EINVAL;
+    viv_model *m = (viv_model *)model;
+    if (!wake || !motion || !dwake)
+        return viv_fail(m->err, VIV_EINVAL, "viv_model_wake_rhs: an argument is NULL");
+    if (!viv_all_finite(wake, 4) || !viv_all_finite(motion, 6))
+        return viv_fail(m->err, VIV_EINVAL, "viv_model_wake_rhs: wake or motion is not finite");
+    viv_model_coeffs c;
+    viv_model_coeffs_init(model, &c);
+    double cx, cy;
+    coupling_terms(&c, motion, &cx, &cy);
+    wake_rhs(&c, wake, cx, cy, dwake);
+    return VIV_OK;
+}

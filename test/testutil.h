@@ -1,0 +1,37 @@
+/* Shared by the cmocka tests: includes in cmocka's order and the test tier. */
+#ifndef VIV_TESTUTIL_H
+#define VIV_TESTUTIL_H
+
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+/* VIV_TEST_TIER=fast (sanitizer and valgrind runs) skips the heavy,
+ * model-in-the-loop cases; they run in the native tier only. */
+static inline int viv_test_fast(void)
+{
+    const char *tier = getenv("VIV_TEST_TIER");
+    return tier && strcmp(tier, "fast") == 0;
+}
+
+/* Put at the top of a heavy test. */
+#define VIV_SKIP_IN_FAST_TIER()                                                                    \
+    do {                                                                                           \
+        if (viv_test_fast())                                                                       \
+            skip();                                                                                \
+    } while (0)
+
+/* |a - b| <= rel * |b| (b the reference). */
+#define assert_rel(a, b, rel)                                                                      \
+    do {                                                                                           \
+        double a_ = (a), b_ = (b);                                                                 \
+        if (!(fabs(a_ - b_) <= (rel) * fabs(b_)))                                                  \
+            fail_msg("%s = %.17g, expected %.17g within %g relative", #a, a_, b_, (double)(rel));  \
+    } while (0)
+
+#endif
