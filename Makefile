@@ -26,6 +26,8 @@ CFLAGS_ALL := -std=c99 $(OPT) $(WARN) -D_POSIX_C_SOURCE=200809L -Iinclude $(EXTR
 LDLIBS_LIB := -lgsl -lgslcblas -lm
 ifeq ($(OPENMP),1)
 OMPFLAGS := -fopenmp
+else
+OMPFLAGS := -Wno-unknown-pragmas
 endif
 
 LIB_SRC := $(sort $(wildcard lib/*/*.c))
