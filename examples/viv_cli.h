@@ -1,0 +1,184 @@
+/*
+ * The pieces every `viv` command shares: the command table entry, a
+ * table-driven option parser (which also writes `viv CMD --help`), the
+ * model options of cli.md, CSV output to stdout or `-o FILE` (temporary
+ * name + rename), a progress bar, and the exit codes.
+ *
+ * Adding a command: write `examples/viv_<topic>.c` defining
+ *     const viv_cli_command viv_cmd_<name> = {"name", "one line", "usage", run};
+ * declare it below and add it to the table in viv.c.  Inside `run`, list
+ * the command's own options in a viv_cli_option table, hand it to
+ * viv_cli_parse() together with viv_cli_model_options (if the command runs
+ * the model) and viv_cli_output_options, and return a VIV_CLI_* code.
+ */
+#ifndef VIV_CLI_H
+#define VIV_CLI_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include <viv.h>
+
+/** Exit codes (cli.md). */
+enum { VIV_CLI_OK = 0, VIV_CLI_FAIL = 1, VIV_CLI_USAGE = 2 };
+
+/** One command of the tool. */
+typedef struct viv_cli_command {
+    const char *name;    /**< as typed: "sweep" */
+    const char *summary; /**< one line for `viv help` */
+    const char *usage;   /**< the synopsis after "viv NAME ", e.g. "--ur ... [options]" */
+    /** Runs the command; `argv[0]` is its name.  Returns a VIV_CLI_* code. */
+    int (*run)(const struct viv_cli_command *cmd, int argc, char **argv);
+} viv_cli_command;
+
+/* The commands (one file each); viv.c lists them in its table. */
+extern const viv_cli_command viv_cmd_sweep;    /* viv_sweep.c */
+extern const viv_cli_command viv_cmd_simulate; /* viv_simulate.c */
+extern const viv_cli_command viv_cmd_params;   /* viv_params.c */
+extern const viv_cli_command viv_cmd_study;    /* viv_study.c */
+
+/* ---------------------------------------------------------------- options */
+
+/** How an option's value is stored. */
+enum viv_cli_kind {
+    VIV_CLI_FLAG,   /**< no value; `*(int *)target = 1` */
+    VIV_CLI_DOUBLE, /**< a finite number into `*(double *)target` */
+    VIV_CLI_LONG,   /**< an integer into `*(long *)target` */
+    VIV_CLI_STRING, /**< `*(const char **)target = value` */
+    VIV_CLI_CHOICE, /**< one of `choices` (NULL-terminated); its index into `*(int *)target` */
+    VIV_CLI_CALL    /**< `call(target, value)` decides (repeatable options, ranges, ...) */
+};
+
+/**
+ * A value handler for VIV_CLI_CALL (`cmd` is the command's name, for
+ * messages).  Returns 0, or VIV_CLI_USAGE / VIV_CLI_FAIL after printing
+ * (with viv_cli_usage_error() / viv_cli_fail()) what is wrong.
+ */
+typedef int (*viv_cli_call_fn)(void *target, const char *cmd, const char *option,
+                               const char *value);
+
+/** One option; tables end with an entry whose `name` is NULL. */
+typedef struct viv_cli_option {
+    const char *name;    /**< "--dt-out" */
+    int kind;            /**< a viv_cli_kind */
+    void *target;        /**< where the value goes (see viv_cli_kind) */
+    const char *metavar; /**< the value's name in help ("S"); unused for flags */
+    const char *help;    /**< one line */
+    const char *const *choices; /**< VIV_CLI_CHOICE only */
+    viv_cli_call_fn call;       /**< VIV_CLI_CALL only */
+} viv_cli_option;
+
+/**
+ * Parse `argv[1..argc-1]` of command `cmd` against the NULL-terminated
+ * list of option tables.  `--help` prints the command's help and returns
+ * -1 (the caller exits 0).  Arguments that are not options are moved, in
+ * order, to `argv[1..*npos]`; more than `max_pos` of them is a usage error.
+ * `npos` may be NULL when `max_pos` is 0.
+ * @return 0, -1 after --help, or VIV_CLI_USAGE (message printed).
+ */
+int viv_cli_parse(const viv_cli_command *cmd, int argc, char **argv,
+                  const viv_cli_option *const *tables, int max_pos, int *npos);
+
+/** Print `viv CMD: <formatted message>` and a pointer to --help; returns VIV_CLI_USAGE. */
+int viv_cli_usage_error(const char *cmd, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+
+/** Print `viv CMD: <formatted message>` to stderr; returns VIV_CLI_FAIL. */
+int viv_cli_fail(const char *cmd, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+
+/** Parse a whole string as a finite double; 0 or -1. */
+int viv_cli_to_double(const char *s, double *v);
+
+/* ---------------------------------------------------------- model options */
+
+/** The model options of cli.md, as parsed (apply them with viv_cli_model_setup). */
+typedef struct viv_cli_model {
+    double *ur;             /**< --ur values in the order given */
+    size_t nur, ur_cap;
+    const char *params;     /**< --params FILE or NULL */
+    const char **sets;      /**< --set NAME=VALUE strings, in order */
+    size_t nsets, sets_cap;
+    int coupling;           /**< index into the coupling names, -1 = not given */
+    double rtol, atol;      /**< defaults 1e-8, 1e-10 */
+    double t_end, window;   /**< defaults 200, 50 */
+    /* Built by viv_cli_model_setup(): */
+    viv_model *model;
+    viv_response *response;
+    /** --ur, --params, --set, --coupling, --rtol, --atol, --t-end, --window. */
+    viv_cli_option options[9];
+} viv_cli_model;
+
+/** Fill `m` with the defaults and its option table `m->options`. */
+void viv_cli_model_init(viv_cli_model *m);
+/** Free what `m` holds (NULL-safe, idempotent). */
+void viv_cli_model_free(viv_cli_model *m);
+/**
+ * Build `m->model` and `m->response` from the options: parameter file,
+ * then every --set (so they override the file), coupling, tolerances and
+ * times.  A bad value is a usage error naming the option; a file that
+ * cannot be read is a run-time failure.
+ * @return VIV_CLI_OK, VIV_CLI_USAGE or VIV_CLI_FAIL (message printed).
+ */
+int viv_cli_model_setup(const char *cmd, viv_cli_model *m);
+/** Usage error unless exactly `want` --ur values were given (0 = at least one). */
+int viv_cli_model_need_ur(const char *cmd, const viv_cli_model *m, size_t want);
+
+/* ----------------------------------------------------------------- output */
+
+/** Where a command writes its CSV, and whether it shows progress. */
+typedef struct viv_cli_output {
+    const char *path; /**< -o FILE, NULL for stdout */
+    int quiet, progress;
+    FILE *fp;         /**< open while writing */
+    char *tmp, *dest; /**< while open on a file: its temporary and final names */
+    /** -o FILE, --quiet, --progress. */
+    viv_cli_option options[4];
+} viv_cli_output;
+
+/** Set `o` up for `path` (NULL: stdout) and fill its option table `o->options`. */
+void viv_cli_output_init(viv_cli_output *o, const char *path);
+
+/**
+ * Open the output: stdout, or a temporary file beside `path` (`path` is
+ * copied; it need not outlive this call).  Returns VIV_CLI_OK or
+ * VIV_CLI_FAIL (message printed).
+ */
+int viv_cli_output_open(const char *cmd, viv_cli_output *o);
+/**
+ * Finish the output: when `status` is VIV_CLI_OK, flush, close and rename
+ * the temporary file to `path` (a write error turns into VIV_CLI_FAIL);
+ * otherwise remove it, so a failed run leaves no file.  Returns the final
+ * status.
+ */
+int viv_cli_output_close(const char *cmd, viv_cli_output *o, int status);
+
+/** Write one CSV number (%.17g, NaN as "nan"), preceded by a comma unless `first`. */
+void viv_cli_csv_number(FILE *fp, double v, int first);
+/** Write a row of `n` numbers and a newline. */
+void viv_cli_csv_row(FILE *fp, const double *v, size_t n);
+
+/* --------------------------------------------------------------- progress */
+
+/** A progress bar on stderr: shown with --progress, or when stderr is a terminal, unless --quiet. */
+typedef struct viv_cli_progress {
+    int on;
+    size_t total, done;
+    const char *label;
+} viv_cli_progress;
+
+/** Start a bar for `total` units of work. */
+void viv_cli_progress_start(viv_cli_progress *p, const viv_cli_output *o, const char *label,
+                            size_t total);
+/** `done` more units finished. */
+void viv_cli_progress_add(viv_cli_progress *p, size_t done);
+/** Finish the bar (clears the line). */
+void viv_cli_progress_end(viv_cli_progress *p);
+
+#endif /* VIV_CLI_H */

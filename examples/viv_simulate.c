@@ -1,0 +1,83 @@
+/* viv simulate: the time history t,x_d,y_d,w,q,cl,cd from the initial state. */
+#include <math.h>
+#include <stdlib.h>
+
+#include "viv_cli.h"
+
+/* More samples than this is surely a typo in --dt-out. */
+#define MAX_SAMPLES 10000000.0
+
+static int write_history(FILE *fp, const viv_model *model, const double *times,
+                         const double *states, size_t n)
+{
+    double D;
+    if (viv_model_get(model, "D", &D))
+        return -1;
+    fputs("t,x_d,y_d,w,q,cl,cd\n", fp);
+    for (size_t i = 0; i < n; i++) {
+        const double *s = states + i * VIV_MODEL_NSTATE;
+        double f[4]; /* C_L, C_D, F_x, F_y */
+        if (viv_model_forces(model, s, f))
+            return -1;
+        double row[7] = {times[i], s[0] / D, s[2] / D, s[4], s[6], f[0], f[1]};
+        viv_cli_csv_row(fp, row, 7);
+    }
+    return 0;
+}
+
+static int history(const char *cmd, viv_cli_model *m, double dt, viv_cli_output *o)
+{
+    double k = floor(m->t_end / dt + 1e-9);
+    if (!(k < MAX_SAMPLES))
+        return viv_cli_usage_error(cmd, "--dt-out %g gives more than %.0f samples", dt,
+                                   MAX_SAMPLES);
+    size_t n = (size_t)k + 1;
+    double *times = malloc(n * sizeof *times);
+    double *states = malloc(n * VIV_MODEL_NSTATE * sizeof *states);
+    int rc = times && states ? VIV_CLI_OK : viv_cli_fail(cmd, "out of memory for %zu samples", n);
+    for (size_t i = 0; rc == VIV_CLI_OK && i < n; i++)
+        times[i] = (double)i * dt;
+    if (rc == VIV_CLI_OK && viv_model_set_ur(m->model, m->ur[0]))
+        rc = viv_cli_usage_error(cmd, "--ur: %s", viv_model_errmsg(m->model));
+    if (rc == VIV_CLI_OK && viv_response_sample(m->response, m->model, times, n, states))
+        rc = viv_cli_fail(cmd, "simulation at ur = %.17g failed: %s", m->ur[0],
+                          viv_response_errmsg(m->response));
+    if (rc == VIV_CLI_OK)
+        rc = viv_cli_output_open(cmd, o);
+    if (rc == VIV_CLI_OK && write_history(o->fp, m->model, times, states, n))
+        rc = viv_cli_fail(cmd, "forces: %s", viv_model_errmsg(m->model));
+    free(times);
+    free(states);
+    return rc;
+}
+
+static int simulate(const viv_cli_command *cmd, int argc, char **argv)
+{
+    viv_cli_model m;
+    viv_cli_output o;
+    double dt = 0.01;
+    const viv_cli_option own[] = {
+        {"--dt-out", VIV_CLI_DOUBLE, &dt, "S", "output interval [s] (default 0.01)", NULL, NULL},
+        {NULL, 0, NULL, NULL, NULL, NULL, NULL},
+    };
+    viv_cli_model_init(&m);
+    viv_cli_output_init(&o, NULL);
+    const viv_cli_option *const tables[] = {m.options, own, o.options, NULL};
+    int rc = viv_cli_parse(cmd, argc, argv, tables, 0, NULL);
+    if (rc == 0)
+        rc = viv_cli_model_need_ur(cmd->name, &m, 1);
+    if (rc == 0 && !(dt > 0))
+        rc = viv_cli_usage_error(cmd->name, "--dt-out %g: must be > 0", dt);
+    if (rc == 0 && m.window > m.t_end) /* the window is not used here */
+        m.window = m.t_end;
+    if (rc == 0)
+        rc = viv_cli_model_setup(cmd->name, &m);
+    if (rc == 0)
+        rc = viv_cli_output_close(cmd->name, &o, history(cmd->name, &m, dt, &o));
+    viv_cli_model_free(&m);
+    return rc < 0 ? VIV_CLI_OK : rc;
+}
+
+const viv_cli_command viv_cmd_simulate = {
+    "simulate", "time history t,x_d,y_d,w,q,cl,cd from the initial state at one U_r",
+    "--ur VALUE [--dt-out S] [options]", simulate};

@@ -1,0 +1,60 @@
+/*
+ * viv study: the seed study (study.md) as a table of parts, one figure
+ * (or a few close ones) each, one function per file (viv_study_<fig>.c).
+ *
+ * Adding a figure: write `viv_study_figN.c` defining
+ *     const viv_study_part viv_study_figN = {"N", "figN_name", "what it shows", run};
+ * declare it below and add it to the table in viv_study.c.  `run` writes
+ * DIR/<file>.csv with viv_study_open()/viv_study_close() and, when gnuplot
+ * is there, the PNG with viv_study_plot(); --quick asks it for a reduced
+ * version (coarser grids) that finishes in a few seconds.
+ */
+#ifndef VIV_STUDY_H
+#define VIV_STUDY_H
+
+#include "viv_cli.h"
+
+/** What every part gets. */
+typedef struct viv_study {
+    const char *dir;           /**< output directory (exists) */
+    int quick;                 /**< --quick: reduced version */
+    int gnuplot;               /**< 1 when gnuplot is on PATH */
+    const viv_cli_output *out; /**< --quiet / --progress, for progress bars */
+} viv_study;
+
+/** One part of the study. */
+typedef struct viv_study_part {
+    const char *figure; /**< figure number as in the seed ("2", "4b") */
+    const char *file;   /**< DIR/<file>.csv and DIR/<file>.png */
+    const char *title;  /**< one line on what it shows, for index.md */
+    /** Compute and write the figure.  Returns a VIV_CLI_* code (message printed). */
+    int (*run)(const viv_study *st, const struct viv_study_part *part);
+} viv_study_part;
+
+/* The parts (one file each); viv_study.c lists them in its table. */
+extern const viv_study_part viv_study_fig2; /* viv_study_fig2.c */
+extern const viv_study_part viv_study_fig3; /* viv_study_fig3.c */
+
+/**
+ * Open DIR/<file>.csv for writing (a temporary name, renamed on close).
+ * Returns VIV_CLI_OK or VIV_CLI_FAIL (message printed).
+ */
+int viv_study_open(const viv_study *st, const char *file, viv_cli_output *o);
+/** Close what viv_study_open() opened; see viv_cli_output_close(). */
+int viv_study_close(viv_cli_output *o, int status);
+
+/**
+ * Draw DIR/<file>.png with gnuplot when it is installed (otherwise do
+ * nothing and return VIV_CLI_OK).  `script` is gnuplot code that plots
+ * from the variable `csv` (the CSV's path); the terminal, the output,
+ * the CSV separator and the header line are already set.
+ */
+int viv_study_plot(const viv_study *st, const char *file, const char *script);
+
+/**
+ * A response handle and a default model (seed defaults, acceleration
+ * coupling, t_end 200 s, window 50 s).  Returns VIV_CLI_OK or VIV_CLI_FAIL.
+ */
+int viv_study_model(viv_model **model, viv_response **response);
+
+#endif /* VIV_STUDY_H */

@@ -1,0 +1,71 @@
+/* Figure 2: ax_d and ay_d vs U_r in [0, 12], step 0.1, seed defaults, acceleration coupling. */
+#include <stdlib.h>
+
+#include "viv_study.h"
+
+#define UR_STOP 12.0
+
+static const char plot[] =
+    "set title 'Steady response amplitudes (seed defaults, acceleration coupling)'\n"
+    "set xlabel 'reduced velocity U_r [-]'\n"
+    "set ylabel 'amplitude A/D [-]'\n"
+    "set key top right\n"
+    "plot csv using 1:2 with linespoints pt 7 ps 0.5 title 'in-line a_x/D', \\\n"
+    "     csv using 1:3 with linespoints pt 5 ps 0.5 title 'cross-flow a_y/D'\n";
+
+/* Independent runs, in chunks so the bar moves (a chunk is one parallel sweep). */
+static int sweep(const viv_study *st, viv_response *r, const viv_model *m, const double *ur,
+                 size_t n, double *out)
+{
+    viv_cli_progress bar;
+    size_t chunk = n / 20 + 1;
+    int rc = VIV_CLI_OK;
+    viv_cli_progress_start(&bar, st->out, "figure 2", n);
+    for (size_t i = 0; i < n && rc == VIV_CLI_OK; i += chunk) {
+        size_t k = n - i < chunk ? n - i : chunk;
+        if (viv_response_sweep(r, m, ur + i, k, out + i * VIV_NMEASURES))
+            rc = viv_cli_fail("study", "figure 2 sweep: %s", viv_response_errmsg(r));
+        viv_cli_progress_add(&bar, k);
+    }
+    viv_cli_progress_end(&bar);
+    return rc;
+}
+
+static int run(const viv_study *st, const viv_study_part *part)
+{
+    double step = st->quick ? 1.0 : 0.1;
+    size_t n = (size_t)(UR_STOP / step + 1e-9) + 1;
+    double *ur = malloc(n * sizeof *ur), *out = malloc(n * VIV_NMEASURES * sizeof *out);
+    viv_model *m;
+    viv_response *r;
+    int rc = viv_study_model(&m, &r);
+    if (rc == VIV_CLI_OK && (!ur || !out))
+        rc = viv_cli_fail("study", "out of memory");
+    for (size_t i = 0; rc == VIV_CLI_OK && i < n; i++)
+        ur[i] = (double)i * step;
+    if (rc == VIV_CLI_OK)
+        rc = sweep(st, r, m, ur, n, out);
+    viv_cli_output o;
+    if (rc == VIV_CLI_OK && (rc = viv_study_open(st, part->file, &o)) == VIV_CLI_OK) {
+        fputs("ur,ax_d,ay_d\n", o.fp);
+        for (size_t i = 0; i < n; i++) {
+            double row[3] = {ur[i], out[i * VIV_NMEASURES + VIV_AX_D],
+                             out[i * VIV_NMEASURES + VIV_AY_D]};
+            viv_cli_csv_row(o.fp, row, 3);
+        }
+        rc = viv_study_close(&o, VIV_CLI_OK);
+    }
+    if (rc == VIV_CLI_OK)
+        rc = viv_study_plot(st, part->file, plot);
+    free(ur);
+    free(out);
+    viv_model_free(m);
+    viv_response_free(r);
+    return rc;
+}
+
+const viv_study_part viv_study_fig2 = {
+    "2", "fig2_amplitude",
+    "in-line and cross-flow amplitudes ax_d, ay_d vs reduced velocity U_r in [0, 12] "
+    "(step 0.1; 1 with --quick): the in-line resonance near U_r 2.5 and the cross-flow lock-in",
+    run};

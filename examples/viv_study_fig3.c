@@ -1,0 +1,84 @@
+/* Figure 3: trajectories y/D vs x/D over the last 10 s of the window, at five U_r. */
+#include <stdlib.h>
+
+#include "viv_study.h"
+
+static const double urs[] = {3, 5, 6.4, 8, 10};
+#define NUR (sizeof urs / sizeof urs[0])
+#define LAST 10.0 /* seconds of trajectory, ending at t_end */
+#define T_END 200.0
+
+static const char plot[] =
+    "set terminal pngcairo size 1800,1100 font ',14' linewidth 2\n"
+    "set multiplot layout 2,3 title 'Cylinder trajectories over the last 10 s (seed defaults)'\n"
+    "set format x '%.3g'\n"
+    "set xtics rotate by -30\n"
+    "set xlabel 'in-line x/D [-]'\n"
+    "set ylabel 'cross-flow y/D [-]'\n"
+    "set key below\n"
+    "do for [u in '3 5 6.4 8 10'] {\n"
+    "    plot csv using ($1 == u + 0 ? $3 : 1/0):4 with lines title sprintf('U_r = %s', u)\n"
+    "}\n"
+    "unset multiplot\n";
+
+/* Sample one U_r on [T_END - LAST, T_END] into `states` (n rows). */
+static int trajectory(viv_response *r, viv_model *m, double ur, const double *t, size_t n,
+                      double *states)
+{
+    if (viv_model_set_ur(m, ur))
+        return viv_cli_fail("study", "figure 3: %s", viv_model_errmsg(m));
+    if (viv_response_sample(r, m, t, n, states))
+        return viv_cli_fail("study", "figure 3 at U_r = %g: %s", ur, viv_response_errmsg(r));
+    return VIV_CLI_OK;
+}
+
+static void write_rows(FILE *fp, double ur, double D, const double *t, size_t n,
+                       const double *states)
+{
+    for (size_t i = 0; i < n; i++) {
+        const double *s = states + i * VIV_MODEL_NSTATE;
+        double row[4] = {ur, t[i], s[0] / D, s[2] / D};
+        viv_cli_csv_row(fp, row, 4);
+    }
+}
+
+static int run(const viv_study *st, const viv_study_part *part)
+{
+    double dt = st->quick ? 0.05 : 0.01, D = 0;
+    size_t n = (size_t)(LAST / dt + 1e-9) + 1;
+    double *t = malloc(n * sizeof *t), *states = malloc(NUR * n * VIV_MODEL_NSTATE * sizeof *states);
+    viv_model *m;
+    viv_response *r;
+    viv_cli_progress bar;
+    int rc = viv_study_model(&m, &r);
+    if (rc == VIV_CLI_OK && (!t || !states || viv_model_get(m, "D", &D)))
+        rc = viv_cli_fail("study", "out of memory");
+    for (size_t i = 0; rc == VIV_CLI_OK && i < n; i++)
+        t[i] = T_END - LAST + (double)i * dt;
+    viv_cli_progress_start(&bar, st->out, "figure 3", NUR);
+    for (size_t k = 0; rc == VIV_CLI_OK && k < NUR; k++) {
+        rc = trajectory(r, m, urs[k], t, n, states + k * n * VIV_MODEL_NSTATE);
+        viv_cli_progress_add(&bar, 1);
+    }
+    viv_cli_progress_end(&bar);
+    viv_cli_output o;
+    if (rc == VIV_CLI_OK && (rc = viv_study_open(st, part->file, &o)) == VIV_CLI_OK) {
+        fputs("ur,t,x_d,y_d\n", o.fp);
+        for (size_t k = 0; k < NUR; k++)
+            write_rows(o.fp, urs[k], D, t, n, states + k * n * VIV_MODEL_NSTATE);
+        rc = viv_study_close(&o, VIV_CLI_OK);
+    }
+    if (rc == VIV_CLI_OK)
+        rc = viv_study_plot(st, part->file, plot);
+    free(t);
+    free(states);
+    viv_model_free(m);
+    viv_response_free(r);
+    return rc;
+}
+
+const viv_study_part viv_study_fig3 = {
+    "3", "fig3_trajectories",
+    "cylinder trajectories y/D vs x/D over the last 10 s of the 200 s run at U_r = 3, 5, 6.4, 8, "
+    "10: figure-eight orbits in lock-in",
+    run};

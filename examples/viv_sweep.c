@@ -1,0 +1,155 @@
+/* viv sweep: steady-state measures over a list of U_r, independent or by continuation. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "viv_cli.h"
+
+/* --continuation choices; NONE when the option is absent. */
+enum { CONT_UP, CONT_DOWN, CONT_BOTH, CONT_NONE };
+static const char *const continuation_names[] = {"up", "down", "both", NULL};
+
+/* Independent runs in chunks, so the bar moves; each chunk is one parallel sweep. */
+static int run_independent(const char *cmd, viv_cli_model *m, viv_cli_progress *bar,
+                           double *out)
+{
+    size_t chunk = m->nur / 40 + 1;
+    for (size_t i = 0; i < m->nur; i += chunk) {
+        size_t n = m->nur - i < chunk ? m->nur - i : chunk;
+        if (viv_response_sweep(m->response, m->model, m->ur + i, n, out + i * VIV_NMEASURES))
+            return viv_cli_fail(cmd, "sweep failed: %s", viv_response_errmsg(m->response));
+        viv_cli_progress_add(bar, n);
+    }
+    return VIV_CLI_OK;
+}
+
+static int cmp_up(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/*
+ * A continuation branch through `ur` (already ordered): each run starts
+ * from the final state of the previous one, exactly what
+ * viv_response_continuation() does, one point at a time for the bar.
+ */
+static int run_branch(const char *cmd, viv_cli_model *m, const double *ur, size_t n,
+                      viv_cli_progress *bar, double *out)
+{
+    viv_model *model;
+    if (viv_model_copy(&model, m->model))
+        return viv_cli_fail(cmd, "out of memory");
+    int rc = VIV_CLI_OK;
+    for (size_t i = 0; i < n && rc == VIV_CLI_OK; i++) {
+        double final[VIV_MODEL_NSTATE];
+        if (viv_model_set_ur(model, ur[i]) ||
+            viv_response_compute(m->response, model, out + i * VIV_NMEASURES, final))
+            rc = viv_cli_fail(cmd, "continuation failed at ur = %.17g: %s", ur[i],
+                              viv_response_errmsg(m->response));
+        else if (viv_model_set_initial_state(model, final))
+            rc = viv_cli_fail(cmd, "at ur = %.17g: %s", ur[i], viv_model_errmsg(model));
+        viv_cli_progress_add(bar, 1);
+    }
+    viv_model_free(model);
+    return rc;
+}
+
+static void write_rows(FILE *fp, const double *ur, const double *out, size_t n,
+                       const char *direction)
+{
+    for (size_t i = 0; i < n; i++) {
+        viv_cli_csv_number(fp, ur[i], 1);
+        if (direction)
+            fprintf(fp, ",%s", direction);
+        for (int k = 0; k < VIV_NMEASURES; k++)
+            viv_cli_csv_number(fp, out[i * VIV_NMEASURES + k], 0);
+        fputc('\n', fp);
+    }
+}
+
+static void write_header(FILE *fp, int with_direction)
+{
+    fputs(with_direction ? "ur,direction" : "ur", fp);
+    for (int k = 0; k < VIV_NMEASURES; k++)
+        fprintf(fp, ",%s", viv_measure_name(k));
+    fputc('\n', fp);
+}
+
+/* The continuation branches: ascending, descending, or both (up then down). */
+static int run_continuation(const char *cmd, viv_cli_model *m, int mode, viv_cli_output *o,
+                            viv_cli_progress *bar)
+{
+    size_t n = m->nur;
+    double *up = malloc(n * sizeof *up), *down = malloc(n * sizeof *down);
+    double *out = malloc(2 * n * VIV_NMEASURES * sizeof *out);
+    int rc = up && down && out ? VIV_CLI_OK : viv_cli_fail(cmd, "out of memory");
+    if (rc == VIV_CLI_OK) {
+        memcpy(up, m->ur, n * sizeof *up);
+        qsort(up, n, sizeof *up, cmp_up);
+        for (size_t i = 0; i < n; i++)
+            down[i] = up[n - 1 - i];
+    }
+    if (rc == VIV_CLI_OK && mode != CONT_DOWN)
+        rc = run_branch(cmd, m, up, n, bar, out);
+    if (rc == VIV_CLI_OK && mode != CONT_UP)
+        rc = run_branch(cmd, m, down, n, bar, out + n * VIV_NMEASURES);
+    if (rc == VIV_CLI_OK && (rc = viv_cli_output_open(cmd, o)) == VIV_CLI_OK) {
+        write_header(o->fp, 1);
+        if (mode != CONT_DOWN)
+            write_rows(o->fp, up, out, n, "up");
+        if (mode != CONT_UP)
+            write_rows(o->fp, down, out + n * VIV_NMEASURES, n, "down");
+    }
+    free(up);
+    free(down);
+    free(out);
+    return rc;
+}
+
+static int run_sweep(const char *cmd, viv_cli_model *m, viv_cli_output *o, viv_cli_progress *bar)
+{
+    double *out = malloc(m->nur * VIV_NMEASURES * sizeof *out);
+    int rc = out ? run_independent(cmd, m, bar, out) : viv_cli_fail(cmd, "out of memory");
+    if (rc == VIV_CLI_OK && (rc = viv_cli_output_open(cmd, o)) == VIV_CLI_OK) {
+        write_header(o->fp, 0);
+        write_rows(o->fp, m->ur, out, m->nur, NULL);
+    }
+    free(out);
+    return rc;
+}
+
+static int sweep(const viv_cli_command *cmd, int argc, char **argv)
+{
+    viv_cli_model m;
+    viv_cli_output o;
+    viv_cli_progress bar;
+    int mode = CONT_NONE;
+    const viv_cli_option own[] = {
+        {"--continuation", VIV_CLI_CHOICE, &mode, NULL,
+         "each run from the previous final state, U_r ascending, descending or both", 
+         continuation_names, NULL},
+        {NULL, 0, NULL, NULL, NULL, NULL, NULL},
+    };
+    viv_cli_model_init(&m);
+    viv_cli_output_init(&o, NULL);
+    const viv_cli_option *const tables[] = {m.options, own, o.options, NULL};
+    int rc = viv_cli_parse(cmd, argc, argv, tables, 0, NULL);
+    if (rc == 0)
+        rc = viv_cli_model_need_ur(cmd->name, &m, 0);
+    if (rc == 0)
+        rc = viv_cli_model_setup(cmd->name, &m);
+    if (rc == 0) {
+        size_t runs = mode == CONT_BOTH ? 2 * m.nur : m.nur;
+        viv_cli_progress_start(&bar, &o, "sweep", runs);
+        rc = mode == CONT_NONE ? run_sweep(cmd->name, &m, &o, &bar)
+                               : run_continuation(cmd->name, &m, mode, &o, &bar);
+        viv_cli_progress_end(&bar);
+        rc = viv_cli_output_close(cmd->name, &o, rc);
+    }
+    viv_cli_model_free(&m);
+    return rc < 0 ? VIV_CLI_OK : rc;
+}
+
+const viv_cli_command viv_cmd_sweep = {
+    "sweep", "steady-state response ur,ax_d,ay_d,fy_fn,xmean_d over a list of U_r",
+    "--ur START:STOP:STEP|VALUE ... [--continuation up|down|both] [options]", sweep};
