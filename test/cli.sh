@@ -1,0 +1,185 @@
+#!/bin/sh
+# End-to-end tests of the viv command line tool (cli.md).  Usage: cli.sh PATH/TO/viv
+# Short runs (--t-end 20 --window 10) wherever the numbers themselves do not matter.
+set -u
+VIV=${1:?usage: cli.sh PATH/TO/viv}
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+FAST="--t-end 20 --window 10"
+failures=0
+tests=0
+
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+pass() { :; }
+
+# expect_exit CODE PATTERN ARGS...: exit status CODE and stderr matching PATTERN (grep -E).
+expect_exit() {
+    want=$1 pattern=$2
+    shift 2
+    tests=$((tests + 1))
+    "$VIV" "$@" >"$T/out" 2>"$T/err"
+    got=$?
+    if [ "$got" != "$want" ]; then
+        fail "viv $* exited $got, expected $want; stderr: $(cat "$T/err")"
+    elif [ -n "$pattern" ] && ! grep -Eq -- "$pattern" "$T/err"; then
+        fail "viv $*: stderr does not match '$pattern': $(cat "$T/err")"
+    fi
+}
+
+# expect_eq WHAT GOT WANT
+expect_eq() {
+    tests=$((tests + 1))
+    [ "$2" = "$3" ] || fail "$1: got '$2', expected '$3'"
+}
+
+# columns FILE: number of fields in every line, deduplicated (one number if rectangular).
+columns() { awk -F, '{ print NF }' "$1" | sort -u | tr '\n' ' ' | sed 's/ $//'; }
+
+# ------------------------------------------------------------------ basics
+expect_exit 0 "" --version
+expect_eq "--version" "$(cat "$T/out")" "$("$VIV" --version)"
+grep -Eq '^viv [0-9]+\.[0-9]+\.[0-9]+ \(libviv [0-9]+\.[0-9]+\.[0-9]+\)$' "$T/out" ||
+    fail "--version prints '$(cat "$T/out")'"
+expect_exit 0 "" --help
+grep -q sweep "$T/out" && grep -q simulate "$T/out" && grep -q params "$T/out" ||
+    fail "--help does not list the commands"
+expect_exit 0 "" help
+expect_exit 0 "" help sweep
+grep -q -- '--continuation' "$T/out" || fail "viv help sweep does not show --continuation"
+for cmd in sweep simulate params study; do
+    expect_exit 0 "" "$cmd" --help
+    grep -q "^usage: viv $cmd" "$T/out" || fail "viv $cmd --help has no usage line"
+done
+
+# ------------------------------------------------------------------ params
+expect_exit 0 "" params
+expect_eq "params header" "$(head -n 1 "$T/out")" "name,unit,default,min,max"
+expect_eq "params columns" "$(columns "$T/out")" 5
+expect_eq "params rows (15 parameters + header)" "$(wc -l <"$T/out" | tr -d ' ')" 16
+# model.md: D > 0 (open bound printed as 0, no upper bound), default 0.0381.
+expect_eq "params D row" "$(grep '^D,' "$T/out")" "D,m,0.038100000000000002,0,inf"
+expect_eq "params ma row" "$(grep '^ma,' "$T/out")" "ma,kg/m,1.1399999999999999,0,inf"
+
+# ------------------------------------------------------------------- sweep
+expect_exit 0 "" sweep --ur 0:2:1 $FAST
+expect_eq "sweep header" "$(head -n 1 "$T/out")" "ur,ax_d,ay_d,fy_fn,xmean_d"
+expect_eq "sweep columns" "$(columns "$T/out")" 5
+# U_r = 0 means no flow and a zero response (model.md).
+expect_eq "sweep U_r = 0 row" "$(sed -n 2p "$T/out")" "0,0,0,0,0"
+# --ur ranges: floor((STOP-START)/STEP + 1e-9) + 1 values, kept in order.
+expect_exit 0 "" sweep --ur 0:1:0.1 --ur 7 --ur 3:4:0.5 $FAST
+expect_eq "--ur 0:1:0.1 --ur 7 --ur 3:4:0.5 rows" "$(($(wc -l <"$T/out") - 1))" $((11 + 1 + 3))
+expect_eq "--ur values in order" "$(cut -d, -f1 "$T/out" | sed -n '2p;12p;13p;16p' | tr '\n' ' ')" \
+    "0 1 7 4 "
+expect_eq "--ur 0.1 step is START + i*STEP" "$(sed -n 5p "$T/out" | cut -d, -f1)" \
+    "0.30000000000000004"
+expect_exit 0 "" sweep --ur 6.4 --ur 6.4 $FAST
+expect_eq "sweep is deterministic" "$(sed -n 2p "$T/out")" "$(sed -n 3p "$T/out")"
+# Continuation: one row per U_r and direction, ascending then descending.
+expect_exit 0 "" sweep --ur 5 --ur 4 --continuation both $FAST
+expect_eq "continuation header" "$(head -n 1 "$T/out")" "ur,direction,ax_d,ay_d,fy_fn,xmean_d"
+expect_eq "continuation columns" "$(columns "$T/out")" 6
+expect_eq "continuation rows" "$(cut -d, -f1,2 "$T/out" | sed 1d | tr '\n' ' ')" \
+    "4,up 5,up 5,down 4,down "
+expect_exit 0 "" sweep --ur 4:5:1 --continuation down $FAST
+expect_eq "continuation down" "$(cut -d, -f1,2 "$T/out" | sed 1d | tr '\n' ' ')" "5,down 4,down "
+# The first run of a branch starts from the initial state, like an independent run.
+"$VIV" sweep --ur 5 $FAST >"$T/ind5"
+expect_eq "continuation down: first point (5) = independent run" \
+    "$(sed -n 2p "$T/ind5" | cut -d, -f2-)" "$(sed -n 2p "$T/out" | cut -d, -f3-)"
+# --set and --params change the result; --set overrides the file.
+printf 'CL0 = 0.2\n' >"$T/p.txt"
+"$VIV" sweep --ur 6 $FAST --set CL0=0.2 >"$T/set"
+expect_exit 0 "" sweep --ur 6 $FAST --params "$T/p.txt"
+expect_eq "--params CL0 = --set CL0" "$(cat "$T/out")" "$(cat "$T/set")"
+expect_exit 0 "" sweep --ur 6 $FAST --set CL0=0.2 --params "$T/p.txt" --set CL0=0.3
+"$VIV" sweep --ur 6 $FAST >"$T/default"
+expect_eq "--set overrides --params" "$(cat "$T/out")" "$(cat "$T/default")"
+[ "$(cat "$T/set")" != "$(cat "$T/default")" ] || fail "--set CL0=0.2 changes nothing"
+expect_exit 0 "" sweep --ur 6 $FAST --coupling velocity
+[ "$(cat "$T/out")" != "$(cat "$T/default")" ] || fail "--coupling velocity changes nothing"
+
+# ---------------------------------------------------------------- simulate
+expect_exit 0 "" simulate --ur 6.4 --t-end 1 --dt-out 0.25
+expect_eq "simulate header" "$(head -n 1 "$T/out")" "t,x_d,y_d,w,q,cl,cd"
+expect_eq "simulate columns" "$(columns "$T/out")" 7
+expect_eq "simulate times" "$(cut -d, -f1 "$T/out" | sed 1d | tr '\n' ' ')" "0 0.25 0.5 0.75 1 "
+# At t = 0 the default state (0,0,0,0,2,0,2,0): C_L = CL0 q/2 = 0.3,
+# C_D = CD0 (1 + K q^2) + CDfl w/2 = 0.12 * 5 + 0.2 = 0.8 (model.md), as %.17g.
+expect_eq "simulate t = 0 row" "$(sed -n 2p "$T/out")" \
+    "0,0,0,2,2,$(printf '%.17g,%.17g' 0.3 0.8)"
+expect_exit 0 "" simulate --ur 6.4 --t-end 2
+expect_eq "simulate default --dt-out 0.01 rows" "$(($(wc -l <"$T/out") - 1))" 201
+
+# ------------------------------------------------------------ usage errors
+expect_exit 2 "unknown command 'frobnicate'.*sweep" frobnicate
+expect_exit 2 "" ;  # no command at all
+expect_exit 2 "--ur.*'3:1:1'.*STOP" sweep --ur 3:1:1
+expect_exit 2 "--ur.*'1:3:0'.*STEP" sweep --ur 1:3:0
+expect_exit 2 "--ur.*'1:3:-1'.*STEP" sweep --ur 1:3:-1
+expect_exit 2 "--ur.*'abc'.*START:STOP:STEP" sweep --ur abc
+expect_exit 2 "--ur.*'1:2'" sweep --ur 1:2
+expect_exit 2 "--ur.*'-1'" sweep --ur -1
+expect_exit 2 "--ur.*nan" sweep --ur nan
+expect_exit 2 "--ur is required" sweep
+expect_exit 2 "--ur.*exactly 1" simulate --ur 1:3:1
+expect_exit 2 "--set.*unknown parameter 'Foo'.*CL0" sweep --ur 1 --set Foo=1
+expect_exit 2 "--set.*NAME=VALUE" sweep --ur 1 --set CL0
+expect_exit 2 "--set 'D=-1'" sweep --ur 1 --set D=-1
+expect_exit 2 "--coupling 'sideways'.*acceleration[|]velocity[|]displacement" sweep --ur 1 --coupling sideways
+expect_exit 2 "--continuation 'left'.*up[|]down[|]both" sweep --ur 1 --continuation left
+expect_exit 2 "--rtol needs a value" sweep --ur 1 --rtol
+expect_exit 2 "--rtol 'x'" sweep --ur 1 --rtol x
+expect_exit 2 "--rtol.*rtol" sweep --ur 1 --rtol -1
+expect_exit 2 "--window" sweep --ur 1 --t-end 10 --window 20
+expect_exit 2 "--dt-out" simulate --ur 1 --dt-out 0
+expect_exit 2 "unknown option '--bogus'.*--ur" sweep --ur 1 --bogus
+expect_exit 2 "unexpected argument 'extra'" params extra
+expect_exit 2 "unknown command 'nope'" help nope
+
+# ------------------------------------------------------- run-time failures
+expect_exit 1 "--params '$T/missing.txt'" sweep --ur 1 --params "$T/missing.txt"
+printf 'CL0 = 0.2\nbogus = 1\n' >"$T/bad.txt"
+expect_exit 1 "bad.txt:2" sweep --ur 1 --params "$T/bad.txt"
+# rtol = 1e-300 cannot be met in floating point: the integrator fails and says at what time.
+expect_exit 1 "6.4.*t = " sweep --ur 6.4 --rtol 1e-300 --atol 0 $FAST
+expect_exit 1 "" simulate --ur 6.4 --rtol 1e-300 --atol 0 --t-end 1
+
+# -o: written atomically; a failed run leaves no file (and no temporary).
+expect_exit 0 "" sweep --ur 2:3:1 $FAST -o "$T/ok.csv"
+expect_eq "-o leaves stdout empty" "$(wc -c <"$T/out" | tr -d ' ')" 0
+expect_eq "-o file" "$(cat "$T/ok.csv")" "$("$VIV" sweep --ur 2:3:1 $FAST)"
+expect_exit 1 "" sweep --ur 6.4 --rtol 1e-300 --atol 0 $FAST -o "$T/failed.csv"
+[ ! -e "$T/failed.csv" ] || fail "-o left a file after a failed run"
+cp "$T/ok.csv" "$T/keep.csv"
+expect_exit 1 "" simulate --ur 6.4 --rtol 1e-300 --atol 0 --t-end 1 -o "$T/keep.csv"
+expect_eq "-o keeps the old file after a failed run" "$(cat "$T/keep.csv")" "$(cat "$T/ok.csv")"
+expect_exit 1 "cannot create '$T/no/such/dir.csv'" params -o "$T/no/such/dir.csv"
+expect_eq "no temporary files left" "$(ls "$T" | grep -c 'csv\.')" 0
+
+# ------------------------------------------------------------------- study
+expect_exit 0 "" study --quick --quiet --out "$T/study"
+for f in fig2_amplitude.csv fig3_trajectories.csv index.md; do
+    [ -s "$T/study/$f" ] || fail "study --quick did not write $f"
+done
+expect_eq "fig2 header" "$(head -n 1 "$T/study/fig2_amplitude.csv")" "ur,ax_d,ay_d"
+expect_eq "fig2 columns" "$(columns "$T/study/fig2_amplitude.csv")" 3
+expect_eq "fig3 header" "$(head -n 1 "$T/study/fig3_trajectories.csv")" "ur,t,x_d,y_d"
+expect_eq "fig3 U_r values" "$(sed 1d "$T/study/fig3_trajectories.csv" | cut -d, -f1 | uniq | tr '\n' ' ')" \
+    "3 5 6.4000000000000004 8 10 "
+# The last 10 s of the 200 s run.
+expect_eq "fig3 time span" "$(sed -n 2p "$T/study/fig3_trajectories.csv" | cut -d, -f2),$(tail -n 1 "$T/study/fig3_trajectories.csv" | cut -d, -f2)" "190,200"
+grep -q fig2_amplitude "$T/study/index.md" && grep -q fig3_trajectories "$T/study/index.md" ||
+    fail "index.md does not list the figures"
+if command -v gnuplot >/dev/null 2>&1; then
+    for f in fig2_amplitude.png fig3_trajectories.png; do
+        [ -s "$T/study/$f" ] || fail "study did not draw $f although gnuplot is installed"
+    done
+else
+    grep -q "plots were skipped" "$T/study/index.md" || fail "index.md does not say plots were skipped"
+fi
+expect_exit 2 "unknown option '-o'" study -o x
+expect_exit 1 "not a directory|cannot create" study --quick --out "$T/ok.csv"
+
+echo "cli.sh: $tests checks, $failures failed"
+[ "$failures" = 0 ]
