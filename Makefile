@@ -26,6 +26,8 @@ CFLAGS_ALL := -std=c99 $(OPT) $(WARN) -D_POSIX_C_SOURCE=200809L -Iinclude $(EXTR
 LDLIBS_LIB := -lgsl -lgslcblas -lm
 ifeq ($(OPENMP),1)
 OMPFLAGS := -fopenmp
+# The OpenMP runtime a static link needs (pkg-config --static): gcc's or clang's.
+OMPLIB := $(if $(findstring clang,$(shell $(CC) --version 2>/dev/null)),-lomp,-lgomp)
 else
 OMPFLAGS := -Wno-unknown-pragmas
 endif
@@ -41,10 +43,11 @@ TEST_SRC := $(sort $(wildcard test/test_*.c))
 TEST_BIN := $(TEST_SRC:test/%.c=$(B)/test/%)
 BENCH_SRC := $(sort $(wildcard test/bench/bench_*.c))
 BENCH_BIN := $(BENCH_SRC:test/bench/%.c=$(B)/bench/%)
-EXAMPLES := $(B)/bin/viv
+EXAMPLES := $(B)/bin/viv $(B)/bin/readme_example
 
-.PHONY: all deps-lib deps-test check check-unit check-fast check-cli check-abi check-install check-cxx \
-        check-sanitize check-valgrind check-clang demo bench docs install uninstall clean deps
+.PHONY: all tests deps-lib deps-test check check-unit check-fast check-cli check-abi check-install check-cxx \
+        check-readme check-sanitize check-valgrind check-clang demo bench docs install uninstall \
+        abi-baseline clean deps
 
 all: deps-lib $(SHLIB) $(STLIB) $(EXAMPLES)
 
@@ -69,7 +72,12 @@ LINK_VIV := -L$(B)/lib -Wl,-rpath,$(abspath $(B)/lib) -lviv $(OMPFLAGS) $(LDLIBS
 
 $(B)/bin/viv: $(wildcard examples/viv*.c examples/viv*.h) $(SHLIB)
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_ALL) -o $@ $(filter %.c,$^) $(LINK_VIV)
+	$(CC) $(CFLAGS_ALL) $(OMPFLAGS) -o $@ $(filter %.c,$^) $(LINK_VIV)
+
+# The README's example, built as the README says.
+$(B)/bin/readme_example: examples/readme_example.c $(SHLIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_ALL) -o $@ $< $(LINK_VIV)
 
 # ------------------------------------------------------------------ tests
 # Each test/test_<module>.c is one cmocka program.  VIV_TEST_TIER=fast
@@ -82,9 +90,11 @@ $(B)/bench/%: test/bench/%.c test/bench/benchutil.h $(SHLIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_ALL) -Itest/bench -o $@ $< $(LINK_VIV)
 
-check: all deps-test check-unit check-cli check-abi check-cxx check-install check-clang \
-       check-sanitize check-valgrind
+check: all deps-test check-unit check-cli check-readme check-abi check-cxx check-install \
+       check-clang check-sanitize check-valgrind
 	@echo "make check: all passed"
+
+tests: $(TEST_BIN)
 
 check-unit: $(TEST_BIN)
 	@for t in $(TEST_BIN); do echo "== $$t"; $$t || exit 1; done
@@ -92,23 +102,34 @@ check-unit: $(TEST_BIN)
 check-cli: $(B)/bin/viv
 	sh test/cli.sh $(B)/bin/viv
 
-check-abi: $(SHLIB)
-	sh test/abi.sh $(SHLIB) lib/libviv.map abi/libviv.abi
+check-readme: $(B)/bin/readme_example
+	sh test/readme.sh README.md examples/readme_example.c $(B)/bin/readme_example
 
-check-cxx:
-	sh test/cxx.sh
+check-abi: $(SHLIB)
+	sh test/abi.sh $(SHLIB) lib/libviv.map abi/libviv.abi include
+
+# The ABI baseline check-abi compares against (commit it after a deliberate change).
+abi-baseline: $(SHLIB)
+	@mkdir -p abi
+	abidw --no-corpus-path --headers-dir include --out-file abi/libviv.abi $(SHLIB)
+
+check-cxx: $(SHLIB)
+	sh test/cxx.sh $(B)
 
 check-install: all
-	sh test/install.sh
+	sh test/install.sh $(B)
 
+# Everything (library, tools, tests) again with clang, warnings as errors.
 check-clang:
-	$(MAKE) --no-print-directory B=$(B)/clang CC=clang $(B)/clang/lib/libviv.a
+	$(MAKE) --no-print-directory B=$(B)/clang CC=clang all tests
 
-# The fast tier again, built with ASan + UBSan, then under valgrind.
+# The fast tier again, built with ASan + UBSan (OPENMP=0: the OpenMP runtime
+# is not instrumented), and the CLI tests on the instrumented viv; then the
+# fast tier under valgrind.
 check-sanitize:
 	$(MAKE) --no-print-directory B=$(B)/asan OPENMP=0 OPT="-O1 -g -fno-omit-frame-pointer" \
 	    EXTRA_CFLAGS="-fsanitize=address,undefined -fno-sanitize-recover=all" \
-	    LDFLAGS_EXTRA="-fsanitize=address,undefined" check-fast
+	    LDFLAGS_EXTRA="-fsanitize=address,undefined" check-fast check-cli
 
 check-valgrind: $(TEST_BIN)
 	@for t in $(TEST_BIN); do echo "== valgrind $$t"; \
@@ -135,13 +156,17 @@ INCDIR := $(PREFIX)/include
 BINDIR := $(PREFIX)/bin
 MANDIR := $(PREFIX)/share/man
 
-$(B)/viv.pc: pkgconfig/viv.pc.in include/viv/common.h
-	sed -e 's|@PREFIX@|$(PREFIX)|g' -e 's|@VERSION@|$(VERSION)|g' $< > $@
+# The package files are written at install time, for the PREFIX given then.
+SUBST := sed -e 's|@PREFIX@|$(PREFIX)|g' -e 's|@VERSION@|$(VERSION)|g' \
+    -e 's|@VERSION_MAJOR@|$(VERSION_MAJOR)|g' -e 's|@VERSION_MINOR@|$(VERSION_MINOR)|g' \
+    -e 's|@SONAME@|$(SONAME)|g' -e 's|@LIBS_PRIVATE@|$(strip $(OMPLIB) -lm)|g'
+INSTALLED := $(LIBDIR)/libviv.so.$(VERSION) $(LIBDIR)/$(SONAME) $(LIBDIR)/libviv.so \
+    $(LIBDIR)/libviv.a $(LIBDIR)/pkgconfig/viv.pc $(LIBDIR)/cmake/viv/vivConfig.cmake \
+    $(LIBDIR)/cmake/viv/vivConfigVersion.cmake $(INCDIR)/viv.h \
+    $(addprefix $(INCDIR)/viv/,$(notdir $(wildcard include/viv/*.h))) $(BINDIR)/viv \
+    $(MANDIR)/man1/viv.1 $(MANDIR)/man3/libviv.3
 
-$(B)/vivConfig.cmake: pkgconfig/vivConfig.cmake.in include/viv/common.h
-	sed -e 's|@PREFIX@|$(PREFIX)|g' -e 's|@VERSION@|$(VERSION)|g' -e 's|@SONAME@|$(SONAME)|g' $< > $@
-
-install: all $(B)/viv.pc $(B)/vivConfig.cmake
+install: all
 	install -d $(DESTDIR)$(LIBDIR)/pkgconfig $(DESTDIR)$(LIBDIR)/cmake/viv \
 	    $(DESTDIR)$(INCDIR)/viv $(DESTDIR)$(BINDIR) $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man3
 	install -m 755 $(SHLIB) $(DESTDIR)$(LIBDIR)/
@@ -150,20 +175,17 @@ install: all $(B)/viv.pc $(B)/vivConfig.cmake
 	install -m 644 $(STLIB) $(DESTDIR)$(LIBDIR)/
 	install -m 644 include/viv.h $(DESTDIR)$(INCDIR)/
 	install -m 644 include/viv/*.h $(DESTDIR)$(INCDIR)/viv/
-	install -m 644 $(B)/viv.pc $(DESTDIR)$(LIBDIR)/pkgconfig/
-	install -m 644 $(B)/vivConfig.cmake $(DESTDIR)$(LIBDIR)/cmake/viv/
-	$(CC) $(CFLAGS_ALL) -o $(DESTDIR)$(BINDIR)/viv $(wildcard examples/viv*.c) \
-	    -L$(B)/lib -Wl,-rpath,$(LIBDIR) -lviv $(OMPFLAGS) $(LDLIBS_LIB)
+	$(SUBST) pkgconfig/viv.pc.in > $(DESTDIR)$(LIBDIR)/pkgconfig/viv.pc
+	$(SUBST) pkgconfig/vivConfig.cmake.in > $(DESTDIR)$(LIBDIR)/cmake/viv/vivConfig.cmake
+	$(SUBST) pkgconfig/vivConfigVersion.cmake.in > $(DESTDIR)$(LIBDIR)/cmake/viv/vivConfigVersion.cmake
+	@# viv again, with its rpath pointing at the installed library.
+	$(CC) $(CFLAGS_ALL) $(OMPFLAGS) -o $(DESTDIR)$(BINDIR)/viv $(wildcard examples/viv*.c) \
+	    -L$(B)/lib -Wl,-rpath,$(LIBDIR) -lviv $(LDLIBS_LIB)
 	install -m 644 docs/viv.1 $(DESTDIR)$(MANDIR)/man1/
 	install -m 644 docs/libviv.3 $(DESTDIR)$(MANDIR)/man3/
 
 uninstall:
-	rm -f $(DESTDIR)$(LIBDIR)/libviv.so.$(VERSION) $(DESTDIR)$(LIBDIR)/$(SONAME) \
-	    $(DESTDIR)$(LIBDIR)/libviv.so $(DESTDIR)$(LIBDIR)/libviv.a \
-	    $(DESTDIR)$(LIBDIR)/pkgconfig/viv.pc $(DESTDIR)$(LIBDIR)/cmake/viv/vivConfig.cmake \
-	    $(DESTDIR)$(INCDIR)/viv.h $(DESTDIR)$(BINDIR)/viv \
-	    $(DESTDIR)$(MANDIR)/man1/viv.1 $(DESTDIR)$(MANDIR)/man3/libviv.3
-	rm -f $(addprefix $(DESTDIR)$(INCDIR)/viv/,$(notdir $(wildcard include/viv/*.h)))
+	rm -f $(addprefix $(DESTDIR),$(INSTALLED))
 	-rmdir $(DESTDIR)$(INCDIR)/viv $(DESTDIR)$(LIBDIR)/cmake/viv 2>/dev/null
 
 # ------------------------------------------------------------ dependencies

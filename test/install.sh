@@ -1,0 +1,124 @@
+#!/bin/sh
+# End to end: make install into a temporary prefix, then build and run consumers the three
+# ways a user would (pkg-config, pkg-config --static, CMake find_package), then make
+# uninstall and check nothing of ours is left.  Also a staged install (DESTDIR).
+# Usage: install.sh [BUILD_DIR]   (run from the source tree)
+set -u
+B=${1:-build}
+MAKE=${MAKE:-make}
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+P=$T/usr
+status=0
+bad() { echo "install: FAIL: $*"; status=1; }
+quiet() { "$@" >"$T/log" 2>&1 || { cat "$T/log"; return 1; }; }
+
+quiet $MAKE --no-print-directory B="$B" install PREFIX="$P" DESTDIR= || { bad "make install"; exit 1; }
+for f in lib/libviv.so lib/libviv.a lib/pkgconfig/viv.pc lib/cmake/viv/vivConfig.cmake \
+    include/viv.h include/viv/common.h bin/viv share/man/man1/viv.1 share/man/man3/libviv.3; do
+    [ -e "$P/$f" ] || bad "make install did not install $f"
+done
+[ "$(readlink "$P/lib/libviv.so")" = libviv.so.0 ] || bad "lib/libviv.so does not point to libviv.so.0"
+
+# A consumer that computes something real: the response at U_r = 6.4 over a short run.
+cat >"$T/prog.c" <<'C'
+#include <stdio.h>
+#include <viv.h>
+
+int main(void)
+{
+    if (viv_version_number() != VIV_VERSION_NUMBER) {
+        fprintf(stderr, "library %d, headers %d\n", viv_version_number(), VIV_VERSION_NUMBER);
+        return 1;
+    }
+    viv_model *m = NULL;
+    viv_response *r = NULL;
+    double out[VIV_NMEASURES];
+    int rc = viv_model_new(&m);
+    if (!rc) rc = viv_response_new(&r);
+    if (!rc) rc = viv_model_set_ur(m, 6.4);
+    if (!rc) rc = viv_response_set_times(r, 20, 10);
+    if (!rc) rc = viv_response_compute(r, m, out, NULL);
+    if (!rc)
+        printf("%.17g,%.17g,%.17g,%.17g\n", out[0], out[1], out[2], out[3]);
+    viv_response_free(r);
+    viv_model_free(m);
+    return rc ? 1 : 0;
+}
+C
+export PKG_CONFIG_PATH="$P/lib/pkgconfig"
+# The installed viv computes the same row: every consumer must print it.
+want=$(LD_LIBRARY_PATH= "$P/bin/viv" sweep --ur 6.4 --t-end 20 --window 10 | sed -n 2p | cut -d, -f2-)
+[ -n "$want" ] || bad "the installed bin/viv does not run"
+
+check_run() { # NAME PROGRAM
+    got=$(LD_LIBRARY_PATH="$P/lib" "$2") || { bad "$1 consumer exited $?"; return; }
+    [ "$got" = "$want" ] || bad "$1 consumer printed '$got', bin/viv '$want'"
+    echo "install: $1 consumer ok"
+}
+
+if cc -std=c99 -Wall -Werror -o "$T/shared" "$T/prog.c" $(pkg-config --cflags --libs viv); then
+    check_run pkg-config "$T/shared"
+    readelf -d "$T/shared" | grep -q 'NEEDED.*libviv.so.0' || bad "shared consumer does not need libviv.so.0"
+else
+    bad "cc prog.c \$(pkg-config --cflags --libs viv) failed"
+fi
+# A fully static executable: libviv.a plus everything --static lists (GSL, libm, OpenMP).
+if cc -std=c99 -Wall -Werror -static -o "$T/static" "$T/prog.c" \
+    $(pkg-config --static --cflags --libs viv) 2>"$T/log"; then
+    check_run "pkg-config --static" "$T/static"
+    readelf -d "$T/static" 2>/dev/null | grep -q NEEDED && bad "static consumer still has shared libraries"
+else
+    cat "$T/log"
+    bad "cc -static prog.c \$(pkg-config --static --cflags --libs viv) failed"
+fi
+
+mkdir -p "$T/cmake/src"
+cp "$T/prog.c" "$T/cmake/src/"
+cat >"$T/cmake/src/CMakeLists.txt" <<'CMAKE'
+cmake_minimum_required(VERSION 3.13)
+project(viv_consumer C)
+find_package(viv 0.1 REQUIRED)
+add_executable(consumer prog.c)
+target_link_libraries(consumer PRIVATE viv::viv)
+# The old-style variables as well.
+add_executable(consumer_vars prog.c)
+target_include_directories(consumer_vars PRIVATE ${VIV_INCLUDE_DIRS})
+target_link_libraries(consumer_vars PRIVATE ${VIV_LIBRARIES})
+CMAKE
+if quiet cmake -S "$T/cmake/src" -B "$T/cmake/build" -DCMAKE_PREFIX_PATH="$P" &&
+    quiet cmake --build "$T/cmake/build"; then
+    check_run "CMake viv::viv" "$T/cmake/build/consumer"
+    check_run "CMake VIV_LIBRARIES" "$T/cmake/build/consumer_vars"
+else
+    bad "CMake find_package(viv) consumer"
+fi
+# find_package with an incompatible version must not find it.
+sed -i 's/find_package(viv 0.1 REQUIRED)/find_package(viv 1.0 REQUIRED)/' "$T/cmake/src/CMakeLists.txt"
+cmake -S "$T/cmake/src" -B "$T/cmake/build1" -DCMAKE_PREFIX_PATH="$P" >/dev/null 2>&1 &&
+    bad "find_package(viv 1.0) accepted version $(pkg-config --modversion viv)"
+
+# The man pages render without a groff warning.
+for page in man1/viv.1 man3/libviv.3; do
+    warnings=$(groff -man -Tutf8 -ww -z "$P/share/man/$page" 2>&1)
+    [ -z "$warnings" ] || bad "$page: $warnings"
+done
+
+quiet $MAKE --no-print-directory B="$B" uninstall PREFIX="$P" DESTDIR= || bad "make uninstall"
+left=$(find "$P" \( -type f -o -type l \) -print)
+[ -z "$left" ] || bad "make uninstall left: $left"
+for d in include/viv lib/cmake/viv; do
+    [ -d "$P/$d" ] && bad "make uninstall left the directory $d"
+done
+
+# Staged: DESTDIR + PREFIX puts files under DESTDIR, paths inside name PREFIX only.
+S=$T/stage
+quiet $MAKE --no-print-directory B="$B" install PREFIX=/opt/viv DESTDIR="$S" || bad "staged install"
+[ -f "$S/opt/viv/include/viv.h" ] || bad "staged install: no $S/opt/viv/include/viv.h"
+grep -q '^prefix=/opt/viv$' "$S/opt/viv/lib/pkgconfig/viv.pc" || bad "staged viv.pc prefix is not /opt/viv"
+quiet $MAKE --no-print-directory B="$B" uninstall PREFIX=/opt/viv DESTDIR="$S" || bad "staged uninstall"
+left=$(find "$S" \( -type f -o -type l \) -print)
+[ -z "$left" ] || bad "staged uninstall left: $left"
+
+[ $status = 0 ] && echo "install: ok"
+exit $status
