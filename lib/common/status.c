@@ -22,7 +22,7 @@ static const char *const status_names[] = {
 const char *viv_strerror(int code)
 {
     int n = (int)(sizeof status_names / sizeof status_names[0]);
-    if (code > 0 || -code >= n)
+    if (code > 0 || code <= -n) /* not -code >= n: -INT_MIN overflows */
         return "unknown error";
     return status_names[-code];
 }
