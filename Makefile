@@ -47,12 +47,12 @@ EXAMPLES := $(B)/bin/viv $(B)/bin/readme_example
 
 .PHONY: all tests deps-lib deps-test check check-unit check-fast check-cli check-abi check-install check-cxx \
         check-readme check-sanitize check-valgrind check-clang demo bench docs install uninstall \
-        abi-baseline clean deps
+        abi-baseline clean deps deps-demo
 
 all: deps-lib $(SHLIB) $(STLIB) $(EXAMPLES)
 
 # ---------------------------------------------------------------- library
-$(B)/obj/lib/%.o: lib/%.c $(HEADERS) $(wildcard lib/*/*.h)
+$(B)/obj/lib/%.o: lib/%.c $(HEADERS) $(wildcard lib/*/*.h) | deps-lib
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_ALL) $(OMPFLAGS) -fPIC -fvisibility=hidden -DVIV_BUILDING_LIBRARY -Ilib -c $< -o $@
 
@@ -82,7 +82,7 @@ $(B)/bin/readme_example: examples/readme_example.c $(SHLIB)
 # ------------------------------------------------------------------ tests
 # Each test/test_<module>.c is one cmocka program.  VIV_TEST_TIER=fast
 # skips the heavy model-in-the-loop cases (used under sanitizers/valgrind).
-$(B)/test/%: test/%.c test/testutil.h $(SHLIB)
+$(B)/test/%: test/%.c test/testutil.h $(SHLIB) | deps-test
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_ALL) -Itest -o $@ $< $(LINK_VIV) -lcmocka
 
@@ -140,7 +140,7 @@ check-fast: $(TEST_BIN)
 	@for t in $(TEST_BIN); do echo "== fast $$t"; VIV_TEST_TIER=fast $$t || exit 1; done
 
 # ------------------------------------------------------------- demo, bench
-demo: all
+demo: all deps-demo
 	$(B)/bin/viv study --out out/study
 
 bench: $(BENCH_BIN)
@@ -194,6 +194,8 @@ deps-lib:
 	@sh mk/deps.sh lib
 deps-test:
 	@sh mk/deps.sh test
+deps-demo:
+	@sh mk/deps.sh demo
 
 clean:
 	rm -rf $(B)
