@@ -408,6 +408,22 @@ int viv_cli_model_need_ur(const char *cmd, const viv_cli_model *m, size_t want)
     return VIV_CLI_OK;
 }
 
+int viv_cli_model_begin(const viv_cli_command *cmd, int argc, char **argv,
+                        const viv_cli_option *own, size_t nur, int uses_window,
+                        viv_cli_model *m, viv_cli_output *o)
+{
+    static const viv_cli_option none[] = {{NULL, 0, NULL, NULL, NULL, NULL, NULL}};
+    viv_cli_model_init(m);
+    viv_cli_output_init(o, NULL);
+    const viv_cli_option *const tables[] = {m->options, own ? own : none, o->options, NULL};
+    int rc = viv_cli_parse(cmd, argc, argv, tables, 0, NULL);
+    if (rc == 0)
+        rc = viv_cli_model_need_ur(cmd->name, m, nur);
+    if (rc == 0 && !uses_window && m->window > m->t_end)
+        m->window = m->t_end;
+    return rc ? rc : viv_cli_model_setup(cmd->name, m);
+}
+
 /* ----------------------------------------------------------------- output */
 
 void viv_cli_output_init(viv_cli_output *o, const char *path)
@@ -544,4 +560,22 @@ void viv_cli_progress_end(viv_cli_progress *p)
     if (p->on)
         fputc('\n', stderr);
     p->on = 0;
+}
+
+/* ------------------------------------------------------------------ sweep */
+
+/* Enough chunks for a bar that moves, few enough to keep the threads busy. */
+#define SWEEP_CHUNKS 40
+
+int viv_cli_sweep(const char *cmd, viv_response *r, const viv_model *model, const double *ur,
+                  size_t n, double *out, viv_cli_progress *bar)
+{
+    size_t chunk = n / SWEEP_CHUNKS + 1;
+    for (size_t i = 0; i < n; i += chunk) {
+        size_t k = n - i < chunk ? n - i : chunk;
+        if (viv_response_sweep(r, model, ur + i, k, out + i * VIV_NMEASURES))
+            return viv_cli_fail(cmd, "sweep failed: %s", viv_response_errmsg(r));
+        viv_cli_progress_add(bar, k);
+    }
+    return VIV_CLI_OK;
 }

@@ -7,9 +7,11 @@
  * Adding a command: write `examples/viv_<topic>.c` defining
  *     const viv_cli_command viv_cmd_<name> = {"name", "one line", "usage", run};
  * declare it below and add it to the table in viv.c.  Inside `run`, list
- * the command's own options in a viv_cli_option table, hand it to
- * viv_cli_parse() together with viv_cli_model_options (if the command runs
- * the model) and viv_cli_output_options, and return a VIV_CLI_* code.
+ * the command's own options in a viv_cli_option table and hand it to
+ * viv_cli_model_begin() (a command that runs the model) or to
+ * viv_cli_parse() with the other tables it takes (`m.options`,
+ * `o.options`); return a VIV_CLI_* code.  `viv CMD --help` is written
+ * from the tables.
  */
 #ifndef VIV_CLI_H
 #define VIV_CLI_H
@@ -130,6 +132,7 @@ int viv_cli_model_setup(const char *cmd, viv_cli_model *m);
 /** Usage error unless exactly `want` --ur values were given (0 = at least one). */
 int viv_cli_model_need_ur(const char *cmd, const viv_cli_model *m, size_t want);
 
+
 /* ----------------------------------------------------------------- output */
 
 /** Where a command writes its CSV, and whether it shows progress. */
@@ -164,6 +167,19 @@ void viv_cli_csv_number(FILE *fp, double v, int first);
 /** Write a row of `n` numbers and a newline. */
 void viv_cli_csv_row(FILE *fp, const double *v, size_t n);
 
+/**
+ * The start of a command that runs the model: initialise `m` and `o`,
+ * parse the model options, the command's own options `own` (NULL-name
+ * terminated; may be NULL) and the output options, require `nur` --ur
+ * values (0: at least one), then viv_cli_model_setup().  `uses_window` 0
+ * says the command ignores --window (it is then clamped to --t-end).
+ * Call viv_cli_model_free(m) afterwards in every case.
+ * @return 0, -1 after --help, VIV_CLI_USAGE or VIV_CLI_FAIL (message printed).
+ */
+int viv_cli_model_begin(const viv_cli_command *cmd, int argc, char **argv,
+                        const viv_cli_option *own, size_t nur, int uses_window,
+                        viv_cli_model *m, viv_cli_output *o);
+
 /* --------------------------------------------------------------- progress */
 
 /** A progress bar on stderr: shown with --progress, or when stderr is a terminal, unless --quiet. */
@@ -180,5 +196,13 @@ void viv_cli_progress_start(viv_cli_progress *p, const viv_cli_output *o, const 
 void viv_cli_progress_add(viv_cli_progress *p, size_t done);
 /** Finish the bar (clears the line). */
 void viv_cli_progress_end(viv_cli_progress *p);
+
+/**
+ * viv_response_sweep() over `ur[0..n-1]` in chunks, moving `bar` after
+ * each (every chunk is itself a parallel sweep; the rows do not depend on
+ * the chunking).  Returns VIV_CLI_OK or VIV_CLI_FAIL naming the failed U_r.
+ */
+int viv_cli_sweep(const char *cmd, viv_response *r, const viv_model *model, const double *ur,
+                  size_t n, double *out, viv_cli_progress *bar);
 
 #endif /* VIV_CLI_H */

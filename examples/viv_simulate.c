@@ -60,18 +60,9 @@ static int simulate(const viv_cli_command *cmd, int argc, char **argv)
         {"--dt-out", VIV_CLI_DOUBLE, &dt, "S", "output interval [s] (default 0.01)", NULL, NULL},
         {NULL, 0, NULL, NULL, NULL, NULL, NULL},
     };
-    viv_cli_model_init(&m);
-    viv_cli_output_init(&o, NULL);
-    const viv_cli_option *const tables[] = {m.options, own, o.options, NULL};
-    int rc = viv_cli_parse(cmd, argc, argv, tables, 0, NULL);
-    if (rc == 0)
-        rc = viv_cli_model_need_ur(cmd->name, &m, 1);
+    int rc = viv_cli_model_begin(cmd, argc, argv, own, 1, 0, &m, &o);
     if (rc == 0 && !(dt > 0))
         rc = viv_cli_usage_error(cmd->name, "--dt-out %g: must be > 0", dt);
-    if (rc == 0 && m.window > m.t_end) /* the window is not used here */
-        m.window = m.t_end;
-    if (rc == 0)
-        rc = viv_cli_model_setup(cmd->name, &m);
     if (rc == 0)
         rc = viv_cli_output_close(cmd->name, &o, history(cmd->name, &m, dt, &o));
     viv_cli_model_free(&m);

@@ -90,6 +90,20 @@ int viv_study_close(viv_cli_output *o, int status)
     return viv_cli_output_close(CMD, o, status);
 }
 
+int viv_study_write(const viv_study *st, const viv_study_part *part, const char *header,
+                    void (*rows)(FILE *fp, const void *data), const void *data,
+                    const char *plot)
+{
+    viv_cli_output o;
+    int rc = viv_study_open(st, part->file, &o);
+    if (rc)
+        return rc;
+    fprintf(o.fp, "%s\n", header);
+    rows(o.fp, data);
+    rc = viv_study_close(&o, VIV_CLI_OK);
+    return rc || !plot ? rc : viv_study_plot(st, part->file, plot);
+}
+
 /* `s` as a gnuplot single-quoted string (a quote is doubled). */
 static void gnuplot_string(FILE *fp, const char *s)
 {

@@ -5,9 +5,9 @@
  * Adding a figure: write `viv_study_figN.c` defining
  *     const viv_study_part viv_study_figN = {"N", "figN_name", "what it shows", run};
  * declare it below and add it to the table in viv_study.c.  `run` writes
- * DIR/<file>.csv with viv_study_open()/viv_study_close() and, when gnuplot
- * is there, the PNG with viv_study_plot(); --quick asks it for a reduced
- * version (coarser grids) that finishes in a few seconds.
+ * DIR/<file>.csv and the PNG with viv_study_write() (or, for more files,
+ * viv_study_open()/viv_study_close() and viv_study_plot()); --quick asks
+ * it for a reduced version (coarser grids) that finishes in a few seconds.
  */
 #ifndef VIV_STUDY_H
 #define VIV_STUDY_H
@@ -42,6 +42,15 @@ extern const viv_study_part viv_study_fig3; /* viv_study_fig3.c */
 int viv_study_open(const viv_study *st, const char *file, viv_cli_output *o);
 /** Close what viv_study_open() opened; see viv_cli_output_close(). */
 int viv_study_close(viv_cli_output *o, int status);
+
+/**
+ * The usual end of a part: DIR/<part->file>.csv with the `header` line
+ * and what `rows(fp, data)` writes, then its PNG from `plot` (gnuplot
+ * code as for viv_study_plot(); NULL for none).  Returns a VIV_CLI_* code.
+ */
+int viv_study_write(const viv_study *st, const viv_study_part *part, const char *header,
+                    void (*rows)(FILE *fp, const void *data), const void *data,
+                    const char *plot);
 
 /**
  * Draw DIR/<file>.png with gnuplot when it is installed (otherwise do

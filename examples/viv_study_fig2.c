@@ -13,22 +13,20 @@ static const char plot[] =
     "plot csv using 1:2 with linespoints pt 7 ps 0.5 title 'in-line a_x/D', \\\n"
     "     csv using 1:3 with linespoints pt 5 ps 0.5 title 'cross-flow a_y/D'\n";
 
-/* Independent runs, in chunks so the bar moves (a chunk is one parallel sweep). */
-static int sweep(const viv_study *st, viv_response *r, const viv_model *m, const double *ur,
-                 size_t n, double *out)
+/* What the figure shows, for the writer. */
+typedef struct {
+    const double *ur, *out;
+    size_t n;
+} result;
+
+static void rows(FILE *fp, const void *data)
 {
-    viv_cli_progress bar;
-    size_t chunk = n / 20 + 1;
-    int rc = VIV_CLI_OK;
-    viv_cli_progress_start(&bar, st->out, "figure 2", n);
-    for (size_t i = 0; i < n && rc == VIV_CLI_OK; i += chunk) {
-        size_t k = n - i < chunk ? n - i : chunk;
-        if (viv_response_sweep(r, m, ur + i, k, out + i * VIV_NMEASURES))
-            rc = viv_cli_fail("study", "figure 2 sweep: %s", viv_response_errmsg(r));
-        viv_cli_progress_add(&bar, k);
+    const result *res = data;
+    for (size_t i = 0; i < res->n; i++) {
+        const double *m = res->out + i * VIV_NMEASURES;
+        double row[3] = {res->ur[i], m[VIV_AX_D], m[VIV_AY_D]};
+        viv_cli_csv_row(fp, row, 3);
     }
-    viv_cli_progress_end(&bar);
-    return rc;
 }
 
 static int run(const viv_study *st, const viv_study_part *part)
@@ -43,20 +41,16 @@ static int run(const viv_study *st, const viv_study_part *part)
         rc = viv_cli_fail("study", "out of memory");
     for (size_t i = 0; rc == VIV_CLI_OK && i < n; i++)
         ur[i] = (double)i * step;
-    if (rc == VIV_CLI_OK)
-        rc = sweep(st, r, m, ur, n, out);
-    viv_cli_output o;
-    if (rc == VIV_CLI_OK && (rc = viv_study_open(st, part->file, &o)) == VIV_CLI_OK) {
-        fputs("ur,ax_d,ay_d\n", o.fp);
-        for (size_t i = 0; i < n; i++) {
-            double row[3] = {ur[i], out[i * VIV_NMEASURES + VIV_AX_D],
-                             out[i * VIV_NMEASURES + VIV_AY_D]};
-            viv_cli_csv_row(o.fp, row, 3);
-        }
-        rc = viv_study_close(&o, VIV_CLI_OK);
+    if (rc == VIV_CLI_OK) {
+        viv_cli_progress bar;
+        viv_cli_progress_start(&bar, st->out, "figure 2", n);
+        rc = viv_cli_sweep("study", r, m, ur, n, out, &bar);
+        viv_cli_progress_end(&bar);
     }
-    if (rc == VIV_CLI_OK)
-        rc = viv_study_plot(st, part->file, plot);
+    if (rc == VIV_CLI_OK) {
+        result res = {ur, out, n};
+        rc = viv_study_write(st, part, "ur,ax_d,ay_d", rows, &res, plot);
+    }
     free(ur);
     free(out);
     viv_model_free(m);

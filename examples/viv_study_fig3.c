@@ -32,14 +32,22 @@ static int trajectory(viv_response *r, viv_model *m, double ur, const double *t,
     return VIV_CLI_OK;
 }
 
-static void write_rows(FILE *fp, double ur, double D, const double *t, size_t n,
-                       const double *states)
+/* What the figure shows, for the writer. */
+typedef struct {
+    const double *t, *states; /* states: NUR blocks of n rows */
+    size_t n;
+    double D;
+} result;
+
+static void rows(FILE *fp, const void *data)
 {
-    for (size_t i = 0; i < n; i++) {
-        const double *s = states + i * VIV_MODEL_NSTATE;
-        double row[4] = {ur, t[i], s[0] / D, s[2] / D};
-        viv_cli_csv_row(fp, row, 4);
-    }
+    const result *res = data;
+    for (size_t k = 0; k < NUR; k++)
+        for (size_t i = 0; i < res->n; i++) {
+            const double *s = res->states + (k * res->n + i) * VIV_MODEL_NSTATE;
+            double row[4] = {urs[k], res->t[i], s[0] / res->D, s[2] / res->D};
+            viv_cli_csv_row(fp, row, 4);
+        }
 }
 
 static int run(const viv_study *st, const viv_study_part *part)
@@ -61,15 +69,10 @@ static int run(const viv_study *st, const viv_study_part *part)
         viv_cli_progress_add(&bar, 1);
     }
     viv_cli_progress_end(&bar);
-    viv_cli_output o;
-    if (rc == VIV_CLI_OK && (rc = viv_study_open(st, part->file, &o)) == VIV_CLI_OK) {
-        fputs("ur,t,x_d,y_d\n", o.fp);
-        for (size_t k = 0; k < NUR; k++)
-            write_rows(o.fp, urs[k], D, t, n, states + k * n * VIV_MODEL_NSTATE);
-        rc = viv_study_close(&o, VIV_CLI_OK);
+    if (rc == VIV_CLI_OK) {
+        result res = {t, states, n, D};
+        rc = viv_study_write(st, part, "ur,t,x_d,y_d", rows, &res, plot);
     }
-    if (rc == VIV_CLI_OK)
-        rc = viv_study_plot(st, part->file, plot);
     free(t);
     free(states);
     viv_model_free(m);

@@ -8,20 +8,6 @@
 enum { CONT_UP, CONT_DOWN, CONT_BOTH, CONT_NONE };
 static const char *const continuation_names[] = {"up", "down", "both", NULL};
 
-/* Independent runs in chunks, so the bar moves; each chunk is one parallel sweep. */
-static int run_independent(const char *cmd, viv_cli_model *m, viv_cli_progress *bar,
-                           double *out)
-{
-    size_t chunk = m->nur / 40 + 1;
-    for (size_t i = 0; i < m->nur; i += chunk) {
-        size_t n = m->nur - i < chunk ? m->nur - i : chunk;
-        if (viv_response_sweep(m->response, m->model, m->ur + i, n, out + i * VIV_NMEASURES))
-            return viv_cli_fail(cmd, "sweep failed: %s", viv_response_errmsg(m->response));
-        viv_cli_progress_add(bar, n);
-    }
-    return VIV_CLI_OK;
-}
-
 static int cmp_up(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;
@@ -109,7 +95,8 @@ static int run_continuation(const char *cmd, viv_cli_model *m, int mode, viv_cli
 static int run_sweep(const char *cmd, viv_cli_model *m, viv_cli_output *o, viv_cli_progress *bar)
 {
     double *out = malloc(m->nur * VIV_NMEASURES * sizeof *out);
-    int rc = out ? run_independent(cmd, m, bar, out) : viv_cli_fail(cmd, "out of memory");
+    int rc = out ? viv_cli_sweep(cmd, m->response, m->model, m->ur, m->nur, out, bar)
+                 : viv_cli_fail(cmd, "out of memory");
     if (rc == VIV_CLI_OK && (rc = viv_cli_output_open(cmd, o)) == VIV_CLI_OK) {
         write_header(o->fp, 0);
         write_rows(o->fp, m->ur, out, m->nur, NULL);
@@ -126,18 +113,11 @@ static int sweep(const viv_cli_command *cmd, int argc, char **argv)
     int mode = CONT_NONE;
     const viv_cli_option own[] = {
         {"--continuation", VIV_CLI_CHOICE, &mode, NULL,
-         "each run from the previous final state, U_r ascending, descending or both", 
+         "each run from the previous final state, U_r ascending, descending or both",
          continuation_names, NULL},
         {NULL, 0, NULL, NULL, NULL, NULL, NULL},
     };
-    viv_cli_model_init(&m);
-    viv_cli_output_init(&o, NULL);
-    const viv_cli_option *const tables[] = {m.options, own, o.options, NULL};
-    int rc = viv_cli_parse(cmd, argc, argv, tables, 0, NULL);
-    if (rc == 0)
-        rc = viv_cli_model_need_ur(cmd->name, &m, 0);
-    if (rc == 0)
-        rc = viv_cli_model_setup(cmd->name, &m);
+    int rc = viv_cli_model_begin(cmd, argc, argv, own, 0, 1, &m, &o);
     if (rc == 0) {
         size_t runs = mode == CONT_BOTH ? 2 * m.nur : m.nur;
         viv_cli_progress_start(&bar, &o, "sweep", runs);
