@@ -100,7 +100,10 @@ int viv_cli_to_double(const char *s, double *v);
 
 /* ---------------------------------------------------------- model options */
 
-/** The model options of cli.md, as parsed (apply them with viv_cli_model_setup). */
+/**
+ * The model options of cli.md, as parsed (apply them with
+ * viv_cli_model_setup).  Its option table points into it: do not copy one.
+ */
 typedef struct viv_cli_model {
     double *ur;             /**< --ur values in the order given */
     size_t nur, ur_cap;
@@ -132,10 +135,9 @@ int viv_cli_model_setup(const char *cmd, viv_cli_model *m);
 /** Usage error unless exactly `want` --ur values were given (0 = at least one). */
 int viv_cli_model_need_ur(const char *cmd, const viv_cli_model *m, size_t want);
 
-
 /* ----------------------------------------------------------------- output */
 
-/** Where a command writes its CSV, and whether it shows progress. */
+/** Where a command writes its CSV, and whether it shows progress (do not copy one). */
 typedef struct viv_cli_output {
     const char *path; /**< -o FILE, NULL for stdout */
     int quiet, progress;
