@@ -111,6 +111,29 @@ expect_eq "simulate t = 0 row" "$(sed -n 2p "$T/out")" \
 expect_exit 0 "" simulate --ur 6.4 --t-end 2
 expect_eq "simulate default --dt-out 0.01 rows" "$(($(wc -l <"$T/out") - 1))" 201
 
+# U_r = 0 is no flow (model.md): the cylinder stays at rest, the wake at its initial
+# (2, 0, 2, 0), so C_L = 0.3 and C_D = 0.8 throughout.
+expect_exit 0 "" simulate --ur 0 --t-end 5 --dt-out 0.5
+expect_eq "simulate U_r = 0 is at rest" "$(sed 1d "$T/out" | cut -d, -f2- | sort -u)" \
+    "0,0,2,2,$(printf '%.17g,%.17g' 0.3 0.8)"
+# sweep and simulate agree: ay_d = (max y - min y) / (2 D) over the window, from the
+# history sampled every 1 ms (sampling a ~2 Hz sine at 1 kHz misses its peak by ~2e-5 relative).
+"$VIV" simulate --ur 6.4 $FAST --dt-out 0.001 |
+    awk -F, 'NR > 1 && $1 >= 10 { if (n++ == 0 || $3 > hi) hi = $3; if (n == 1 || $3 < lo) lo = $3 }
+             END { printf "%.17g\n", (hi - lo) / 2 }' >"$T/ay_sim"
+"$VIV" sweep --ur 6.4 $FAST | sed -n 2p | cut -d, -f3 >"$T/ay_sweep"
+tests=$((tests + 1))
+awk -v a="$(cat "$T/ay_sim")" -v b="$(cat "$T/ay_sweep")" \
+    'BEGIN { exit !(b > 0 && (a - b) / b < 1e-4 && (b - a) / b < 1e-4) }' ||
+    fail "ay_d from simulate $(cat "$T/ay_sim") vs sweep $(cat "$T/ay_sweep")"
+# --quiet: nothing on stderr; --progress: a bar that ends at total/total.
+expect_exit 0 "" sweep --ur 0:1:1 $FAST --quiet --progress
+expect_eq "--quiet stderr" "$(wc -c <"$T/err" | tr -d ' ')" 0
+expect_exit 0 "sweep \[#+\] 2/2" sweep --ur 0:1:1 $FAST --progress
+# --name=value is the same as --name value.
+expect_exit 0 "" sweep --ur=0:1:1 --t-end=20 --window=10
+expect_eq "--ur=... form" "$(cat "$T/out")" "$("$VIV" sweep --ur 0:1:1 $FAST)"
+
 # ------------------------------------------------------------ usage errors
 expect_exit 2 "unknown command 'frobnicate'.*sweep" frobnicate
 expect_exit 2 "" ;  # no command at all
@@ -178,6 +201,20 @@ if command -v gnuplot >/dev/null 2>&1; then
 else
     grep -q "plots were skipped" "$T/study/index.md" || fail "index.md does not say plots were skipped"
 fi
+# The study's figures are the tool's own results: figure 2 is viv sweep, figure 3 the
+# history of viv simulate (sampled at other times on the same dense output).
+"$VIV" sweep --ur 0:12:1 | cut -d, -f1-3 | sed 1d >"$T/f2"
+expect_eq "fig2 = viv sweep" "$(sed 1d "$T/study/fig2_amplitude.csv")" "$(cat "$T/f2")"
+"$VIV" simulate --ur 6.4 --dt-out 0.05 >"$T/f3sim"
+tests=$((tests + 1))
+awk -F, 'FNR == NR { if ($1 == "6.4000000000000004") { x[sprintf("%.2f", $2)] = $3; y[sprintf("%.2f", $2)] = $4 } next }
+    FNR > 1 && $1 >= 190 { k = sprintf("%.2f", $1); n++
+        if (!(k in x)) { bad = "t = " k " missing"; exit }
+        d = x[k] - $2; if (d < 0) d = -d; if (d > 1e-9) bad = "x_d at t = " k
+        d = y[k] - $3; if (d < 0) d = -d; if (d > 1e-9) bad = "y_d at t = " k }
+    END { if (n != 201) bad = bad " " n " rows"; if (bad != "") { print bad; exit 1 } }' \
+    "$T/study/fig3_trajectories.csv" "$T/f3sim" >"$T/f3cmp" ||
+    fail "fig3 at U_r = 6.4 differs from viv simulate: $(cat "$T/f3cmp")"
 expect_exit 2 "unknown option '-o'" study -o x
 expect_exit 1 "not a directory|cannot create" study --quick --out "$T/ok.csv"
 
