@@ -40,11 +40,13 @@ comm -23 "$T/decl" "$T/map" >"$T/undeclared"
 [ -s "$T/undeclared" ] && bad "declared VIV_API but not in $MAP: $(tr '\n' ' ' <"$T/undeclared")"
 
 # Each /* module */ block of the map sorted (LC_ALL=C: plain byte order).
+# (A block is a module within one version node: a node opens with '{'.)
 sed -e 's,^[ \t]*/\*[ \t]*\([a-z]*\)[ \t]*\*/,@\1,' "$MAP" | tr -d ' \t' |
-    awk '/^@/ { block = $0; next } /^[A-Za-z_][A-Za-z0-9_]*;$/ { print block, $0 }' >"$T/blocks"
+    awk '/\{/ { node++ } /^@/ { block = "@" node ":" substr($0, 2); next }
+         /^[A-Za-z_][A-Za-z0-9_]*;$/ { print block, $0 }' >"$T/blocks"
 for b in $(cut -d' ' -f1 "$T/blocks" | uniq); do
     grep "^$b " "$T/blocks" | cut -d' ' -f2 >"$T/b"
-    LC_ALL=C sort -c "$T/b" 2>/dev/null || bad "the ${b#@} block of $MAP is not in alphabetical order"
+    LC_ALL=C sort -c "$T/b" 2>/dev/null || bad "the ${b#@*:} block of $MAP is not in alphabetical order"
 done
 
 # SONAME from the major version in the header.
