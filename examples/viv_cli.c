@@ -186,9 +186,13 @@ int viv_cli_parse(const viv_cli_command *cmd, int argc, char **argv,
         const char *value = len != strlen(arg) ? arg + len + 1 : NULL;
         if (!value && i + 1 < argc)
             value = argv[++i];
-        if (!value)
+        if (!value) {
+            char list[128];
             return viv_cli_usage_error(cmd->name, "%s needs a value (%s)", o->name,
-                                       kind_metavar(o));
+                                       o->kind == VIV_CLI_CHOICE
+                                           ? choice_list(o->choices, list, sizeof list)
+                                           : kind_metavar(o));
+        }
         int rc = store(cmd->name, o, value);
         if (rc)
             return rc;

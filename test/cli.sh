@@ -152,6 +152,8 @@ expect_exit 2 "--set 'D=-1'" sweep --ur 1 --set D=-1
 expect_exit 2 "--coupling 'sideways'.*acceleration[|]velocity[|]displacement" sweep --ur 1 --coupling sideways
 expect_exit 2 "--continuation 'left'.*up[|]down[|]both" sweep --ur 1 --continuation left
 expect_exit 2 "--rtol needs a value" sweep --ur 1 --rtol
+expect_exit 2 "--coupling needs a value \(acceleration[|]velocity[|]displacement\)" sweep --ur 1 --coupling
+expect_exit 2 "--ur needs a value \(START:STOP:STEP" sweep --ur
 expect_exit 2 "--rtol 'x'" sweep --ur 1 --rtol x
 expect_exit 2 "--rtol.*rtol" sweep --ur 1 --rtol -1
 expect_exit 2 "--window" sweep --ur 1 --t-end 10 --window 20
