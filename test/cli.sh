@@ -217,6 +217,12 @@ awk -F, 'FNR == NR { if ($1 == "6.4000000000000004") { x[sprintf("%.2f", $2)] = 
     END { if (n != 201) bad = bad " " n " rows"; if (bad != "") { print bad; exit 1 } }' \
     "$T/study/fig3_trajectories.csv" "$T/f3sim" >"$T/f3cmp" ||
     fail "fig3 at U_r = 6.4 differs from viv simulate: $(cat "$T/f3cmp")"
+# Without gnuplot: the CSVs all the same, no PNG, and index.md says so.
+tests=$((tests + 1))
+env PATH=/nonexistent "$VIV" study --quick --quiet --out "$T/noplot" >/dev/null 2>"$T/err" ||
+    fail "study without gnuplot failed: $(cat "$T/err")"
+[ -s "$T/noplot/fig2_amplitude.csv" ] && [ ! -e "$T/noplot/fig2_amplitude.png" ] &&
+    grep -q "plots were skipped" "$T/noplot/index.md" || fail "study without gnuplot: wrong files"
 expect_exit 2 "unknown option '-o'" study -o x
 expect_exit 1 "not a directory|cannot create" study --quick --out "$T/ok.csv"
 
