@@ -174,7 +174,7 @@ static int write_index(const viv_study *st, const double *seconds, double total)
     fprintf(fp, "\nTotal: %.2f s.%s\n", total,
             st->gnuplot ? "" : " gnuplot is not installed: the plots were skipped.");
     for (size_t i = 0; st->gnuplot && i < NPARTS; i++)
-        fprintf(fp, "\n## Figure %s\n\n![%s](%s.png)\n", parts[i]->figure, parts[i]->title,
+        fprintf(fp, "\n## Figure %s\n\n![Figure %s](%s.png)\n", parts[i]->figure, parts[i]->figure,
                 parts[i]->file);
     return viv_cli_output_close(CMD, &o, VIV_CLI_OK);
 }

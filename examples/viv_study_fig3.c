@@ -83,5 +83,5 @@ static int run(const viv_study *st, const viv_study_part *part)
 const viv_study_part viv_study_fig3 = {
     "3", "fig3_trajectories",
     "cylinder trajectories y/D vs x/D over the last 10 s of the 200 s run at U_r = 3, 5, 6.4, 8, "
-    "10: figure-eight orbits in lock-in",
+    "10: the orbit shapes (crescents, figure-eights) through the lock-in band",
     run};
