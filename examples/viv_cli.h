@@ -184,7 +184,7 @@ int viv_cli_model_begin(const viv_cli_command *cmd, int argc, char **argv,
 
 /* --------------------------------------------------------------- progress */
 
-/** A progress bar on stderr: shown with --progress, or when stderr is a terminal, unless --quiet. */
+/** A bar on stderr: with --progress, or when stderr is a terminal; never with --quiet. */
 typedef struct viv_cli_progress {
     int on;
     size_t total, done;

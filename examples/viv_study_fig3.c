@@ -54,7 +54,8 @@ static int run(const viv_study *st, const viv_study_part *part)
 {
     double dt = st->quick ? 0.05 : 0.01, D = 0;
     size_t n = (size_t)(LAST / dt + 1e-9) + 1;
-    double *t = malloc(n * sizeof *t), *states = malloc(NUR * n * VIV_MODEL_NSTATE * sizeof *states);
+    double *t = malloc(n * sizeof *t);
+    double *states = malloc(NUR * n * VIV_MODEL_NSTATE * sizeof *states);
     viv_model *m;
     viv_response *r;
     viv_cli_progress bar;
