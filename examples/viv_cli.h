@@ -143,7 +143,10 @@ typedef struct viv_cli_output {
     int quiet, progress;
     FILE *fp;         /**< open while writing */
     char *tmp, *dest; /**< while open on a file: its temporary and final names */
-    /** -o FILE, --quiet, --progress. */
+    /**
+     * -o FILE, --quiet, --progress, in this order: `options + 1` is the
+     * table without -o, for commands that write files of their own.
+     */
     viv_cli_option options[4];
 } viv_cli_output;
 

@@ -191,7 +191,7 @@ static int study(const viv_cli_command *cmd, int argc, char **argv)
         {NULL, 0, NULL, NULL, NULL, NULL, NULL},
     };
     viv_cli_output_init(&o, NULL);
-    /* -o makes no sense here: only --quiet and --progress. */
+    /* The study writes files of its own: --quiet and --progress, no -o. */
     const viv_cli_option *const tables[] = {own, o.options + 1, NULL};
     int rc = viv_cli_parse(cmd, argc, argv, tables, 0, NULL);
     if (rc)
