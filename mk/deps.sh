@@ -12,6 +12,7 @@ have_header() { printf '#include <%s>\n' "$1" | ${CC:-cc} -E -x c - >/dev/null 2
 need_cmd() { command -v "$1" >/dev/null 2>&1 || need="$need $2"; }
 case $mode in
 lib)
+    need_cmd "${CC:-cc}" build-essential
     have_header gsl/gsl_rng.h || need="$need libgsl-dev"
     ;;
 test)
