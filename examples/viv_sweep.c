@@ -15,25 +15,25 @@ static int cmp_up(const void *a, const void *b)
 }
 
 /*
- * A continuation branch through `ur` (already ordered): each run starts
- * from the final state of the previous one, exactly what
- * viv_response_continuation() does, one point at a time for the bar.
+ * A continuation branch through `ur` (already ordered) from the state
+ * `s` (updated to the branch's final state): each run starts from the
+ * final state of the previous one, as viv_response_continuation() does,
+ * one point at a time for the bar.
  */
 static int run_branch(const char *cmd, viv_cli_model *m, const double *ur, size_t n,
-                      viv_cli_progress *bar, double *out)
+                      const char *direction, double s[VIV_MODEL_NSTATE], viv_cli_progress *bar,
+                      double *out)
 {
     viv_model *model;
     if (viv_model_copy(&model, m->model))
         return viv_cli_fail(cmd, "out of memory");
     int rc = VIV_CLI_OK;
     for (size_t i = 0; i < n && rc == VIV_CLI_OK; i++) {
-        double final[VIV_MODEL_NSTATE];
-        if (viv_model_set_ur(model, ur[i]) ||
-            viv_response_compute(m->response, model, out + i * VIV_NMEASURES, final))
-            rc = viv_cli_fail(cmd, "continuation failed at ur = %.17g: %s", ur[i],
-                              viv_response_errmsg(m->response));
-        else if (viv_model_set_initial_state(model, final))
+        if (viv_model_set_initial_state(model, s) || viv_model_set_ur(model, ur[i]))
             rc = viv_cli_fail(cmd, "at ur = %.17g: %s", ur[i], viv_model_errmsg(model));
+        else if (viv_response_compute(m->response, model, out + i * VIV_NMEASURES, s))
+            rc = viv_cli_fail(cmd, "continuation %s failed at ur = %.17g: %s", direction, ur[i],
+                              viv_response_errmsg(m->response));
         viv_cli_progress_add(bar, 1);
     }
     viv_model_free(model);
@@ -61,7 +61,11 @@ static void write_header(FILE *fp, int with_direction)
     fputc('\n', fp);
 }
 
-/* The continuation branches: ascending, descending, or both (up then down). */
+/*
+ * The continuation branches: ascending or descending from the initial
+ * state, or both: up, then down from where the up branch ended (one
+ * experiment that raises the flow and lowers it again).
+ */
 static int run_continuation(const char *cmd, viv_cli_model *m, int mode, viv_cli_output *o,
                             viv_cli_progress *bar)
 {
@@ -75,10 +79,13 @@ static int run_continuation(const char *cmd, viv_cli_model *m, int mode, viv_cli
         for (size_t i = 0; i < n; i++)
             down[i] = up[n - 1 - i];
     }
+    double s[VIV_MODEL_NSTATE];
+    if (rc == VIV_CLI_OK && viv_model_get_initial_state(m->model, s))
+        rc = viv_cli_fail(cmd, "%s", viv_model_errmsg(m->model));
     if (rc == VIV_CLI_OK && mode != CONT_DOWN)
-        rc = run_branch(cmd, m, up, n, bar, out);
+        rc = run_branch(cmd, m, up, n, "up", s, bar, out);
     if (rc == VIV_CLI_OK && mode != CONT_UP)
-        rc = run_branch(cmd, m, down, n, bar, out + n * VIV_NMEASURES);
+        rc = run_branch(cmd, m, down, n, "down", s, bar, out + n * VIV_NMEASURES);
     if (rc == VIV_CLI_OK && (rc = viv_cli_output_open(cmd, o)) == VIV_CLI_OK) {
         write_header(o->fp, 1);
         if (mode != CONT_DOWN)

@@ -83,6 +83,11 @@ expect_eq "continuation rows" "$(cut -d, -f1,2 "$T/out" | sed 1d | tr '\n' ' ')"
     "4,up 5,up 5,down 4,down "
 expect_exit 0 "" sweep --ur 4:5:1 --continuation down $FAST
 expect_eq "continuation down" "$(cut -d, -f1,2 "$T/out" | sed 1d | tr '\n' ' ')" "5,down 4,down "
+# Both: the up branch as --continuation up, then down from where it ended.
+"$VIV" sweep --ur 4:5:1 --continuation up $FAST >"$T/up"
+"$VIV" sweep --ur 4:5:1 --continuation both $FAST >"$T/both"
+expect_eq "continuation both: up rows = --continuation up" "$(sed -n 2,3p "$T/both")" \
+    "$(sed 1d "$T/up")"
 # The first run of a branch starts from the initial state, like an independent run.
 "$VIV" sweep --ur 5 $FAST >"$T/ind5"
 expect_eq "continuation down: first point (5) = independent run" \
