@@ -185,7 +185,7 @@ cp "$T/ok.csv" "$T/keep.csv"
 expect_exit 1 "" simulate --ur 6.4 --rtol 1e-300 --atol 0 --t-end 1 -o "$T/keep.csv"
 expect_eq "-o keeps the old file after a failed run" "$(cat "$T/keep.csv")" "$(cat "$T/ok.csv")"
 expect_exit 1 "cannot create '$T/no/such/dir.csv'" params -o "$T/no/such/dir.csv"
-expect_eq "no temporary files left" "$(ls "$T" | grep -c 'csv\.')" 0
+expect_eq "no temporary files left" "$(find "$T" -name '*.csv.*' | wc -l | tr -d ' ')" 0
 
 # ------------------------------------------------------------------- study
 expect_exit 0 "" study --quick --quiet --out "$T/study"

@@ -48,7 +48,7 @@ int main(void)
 C
 export PKG_CONFIG_PATH="$P/lib/pkgconfig"
 # The installed viv computes the same row: every consumer must print it.
-want=$(LD_LIBRARY_PATH= "$P/bin/viv" sweep --ur 6.4 --t-end 20 --window 10 | sed -n 2p | cut -d, -f2-)
+want=$(LD_LIBRARY_PATH='' "$P/bin/viv" sweep --ur 6.4 --t-end 20 --window 10 | sed -n 2p | cut -d, -f2-)
 [ -n "$want" ] || bad "the installed bin/viv does not run"
 
 check_run() { # NAME PROGRAM
@@ -57,6 +57,7 @@ check_run() { # NAME PROGRAM
     echo "install: $1 consumer ok"
 }
 
+# shellcheck disable=SC2046 # the flags are meant to be split into words
 if cc -std=c99 -Wall -Werror -o "$T/shared" "$T/prog.c" $(pkg-config --cflags --libs viv); then
     check_run pkg-config "$T/shared"
     readelf -d "$T/shared" | grep -q 'NEEDED.*libviv.so.0' || bad "shared consumer does not need libviv.so.0"
@@ -64,6 +65,7 @@ else
     bad "cc prog.c \$(pkg-config --cflags --libs viv) failed"
 fi
 # A fully static executable: libviv.a plus everything --static lists (GSL, libm, OpenMP).
+# shellcheck disable=SC2046
 if cc -std=c99 -Wall -Werror -static -o "$T/static" "$T/prog.c" \
     $(pkg-config --static --cflags --libs viv) 2>"$T/log"; then
     check_run "pkg-config --static" "$T/static"
