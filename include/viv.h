@@ -11,5 +11,6 @@
 #include "viv/common.h"
 #include "viv/model.h"
 #include "viv/integrate.h"
+#include "viv/mcmc.h"
 
 #endif /* VIV_H */

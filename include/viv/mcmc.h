@@ -1,0 +1,409 @@
+/**
+ * @file viv/mcmc.h
+ * @brief viv_mcmc: Bayesian calibration by MCMC (DRAM family).
+ *
+ * Samples a posterior `pi(q | v) ∝ pi(v | q) pi(q)` of `d` parameters.
+ * Two objects:
+ *  - `viv_mcmc`, the sampler: priors, a target (a user log-likelihood, or
+ *    the Gaussian likelihood of a user prediction on observations), one of
+ *    four samplers -- random-walk Metropolis, adaptive Metropolis (Haario,
+ *    Saksman & Tamminen 2001), delayed rejection (Tierney & Mira 1999;
+ *    Mira 2001) or both, DRAM (Haario, Laine, Mira & Saksman 2006, the
+ *    default) -- run as several chains in parallel threads, each with its
+ *    own random stream, so that the results never depend on the number of
+ *    threads.  Samples can be streamed to CSV while they are made and the
+ *    whole sampler state checkpointed; a resumed run gives exactly the
+ *    numbers of an uninterrupted one.  Diagnostics (acceptance per stage,
+ *    integrated autocorrelation time, ESS, split-R-hat, MCSE, Geweke z)
+ *    and summaries (mean, sd, quantiles, correlation, kernel density,
+ *    running means) are read from the handle after a run.
+ *  - `viv_mcmc_obs`, the VIV pieces: synthetic data from the model of
+ *    viv/model.h and the two observation models -- (a) the time series of
+ *    `x/D`, `y/D` from the initial state, (b) the steady-state measures
+ *    `ax_d`, `ay_d`, `fy_fn` at a set of `U_r` -- attached to a sampler as
+ *    its Gaussian likelihood.
+ *
+ * Run cycle: the run advances every chain by one block of iterations (in
+ * parallel over chains), then, in the calling thread, streams the block
+ * to the output file, calls the progress callback and, when due, writes a
+ * checkpoint.
+ *
+ * A handle is used by one thread at a time; separate handles are
+ * independent.  User callbacks are called from several threads at once
+ * (one chain per thread), with the chain's index so that they can keep
+ * one workspace per chain.
+ */
+#ifndef VIV_MCMC_H
+#define VIV_MCMC_H
+
+#include <stddef.h>
+
+#include "common.h"
+#include "integrate.h"
+#include "model.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Opaque sampler handle. */
+typedef struct viv_mcmc viv_mcmc;
+
+/** The samplers. */
+enum viv_mcmc_sampler {
+    VIV_MCMC_RWM = 0, /**< random-walk Metropolis, fixed Gaussian proposal */
+    VIV_MCMC_AM = 1,  /**< adaptive Metropolis (Haario et al. 2001) */
+    VIV_MCMC_DR = 2,  /**< delayed rejection, two stages, fixed proposal */
+    VIV_MCMC_DRAM = 3 /**< delayed rejection + adaptive Metropolis (default) */
+};
+
+/** Returned (positive) by run and resume when the progress callback stopped the run. */
+#define VIV_MCMC_STOPPED 1
+
+/**
+ * A user log-likelihood: store `log pi(v | theta)` (the prior is added by
+ * the library) in `*logl` and return 0.  A nonzero return is a failed
+ * model run: the proposal is rejected and counted, the run goes on.  A
+ * non-finite `*logl` is rejected and counted the same way.  `theta` has
+ * `d` values and lies inside the prior's support.  Called concurrently
+ * for different chains (`chain` = 0 ... chains-1).
+ */
+typedef int (*viv_mcmc_loglik_fn)(const double *theta, double *logl, int chain, void *user);
+
+/**
+ * A user prediction for the Gaussian likelihood: store the `n` predicted
+ * observations `f(theta)` in `pred` and return 0; nonzero is a failed run
+ * (rejected and counted).  Called concurrently for different chains.
+ */
+typedef int (*viv_mcmc_predict_fn)(const double *theta, double *pred, int chain, void *user);
+
+/**
+ * Progress, called in the thread that called run/resume after each block
+ * with the iterations done per chain so far and the total.  Return 0 to go
+ * on, nonzero to stop: the run then writes a checkpoint (when one is set)
+ * and returns #VIV_MCMC_STOPPED; the samples so far stay readable.
+ */
+typedef int (*viv_mcmc_progress_fn)(long done, long total, void *user);
+
+/**
+ * Create a sampler for `d >= 1` parameters (named `p0`, `p1`, ...).
+ * Defaults: no prior (set one per parameter), no target, DRAM, 4 chains,
+ * 10000 iterations per chain, seed 1, starting points drawn from the
+ * prior, initial proposal covariance `diag((width_i / 10)^2)` with the
+ * prior's width (`hi - lo`, or 4 standard deviations), adaptation from
+ * iteration 500 every 100 iterations, second-stage scale 1/3, blocks of
+ * 100 iterations, OpenMP's default number of threads.
+ * @return 0, VIV_EINVAL (NULL `out`, `d < 1`), VIV_ENOMEM.
+ */
+VIV_API int viv_mcmc_new(viv_mcmc **out, int d);
+/** Free a sampler (and close its output file).  NULL is allowed. */
+VIV_API void viv_mcmc_free(viv_mcmc *m);
+/** The message of the last error on this handle ("" if none).  Never NULL. */
+VIV_API const char *viv_mcmc_errmsg(const viv_mcmc *m);
+
+/** @name Parameters and priors
+ * A point outside a prior's support is rejected without calling the target. */
+/**@{*/
+/** Name parameter `i` (copied; at most 63 characters, no comma or quote). */
+VIV_API int viv_mcmc_set_param_name(viv_mcmc *m, int i, const char *name);
+/** Name of parameter `i` (owned by the handle), NULL when out of range. */
+VIV_API const char *viv_mcmc_param_name(const viv_mcmc *m, int i);
+/** Number of parameters `d` (VIV_EINVAL for NULL). */
+VIV_API int viv_mcmc_dim(const viv_mcmc *m);
+/** Uniform prior on `[lo, hi]`, finite, `lo < hi`. */
+VIV_API int viv_mcmc_set_prior_uniform(viv_mcmc *m, int i, double lo, double hi);
+/** Normal prior `N(mean, sd^2)`, `sd > 0`. */
+VIV_API int viv_mcmc_set_prior_normal(viv_mcmc *m, int i, double mean, double sd);
+/** Log-normal prior: `log theta ~ N(mu, sigma^2)`, `sigma > 0`; support `theta > 0`. */
+VIV_API int viv_mcmc_set_prior_lognormal(viv_mcmc *m, int i, double mu, double sigma);
+/**
+ * The log prior density at `theta` (`d` values) into `*logp`: `-Inf`
+ * outside the support.  VIV_EINVAL if a prior is unset or `theta` not finite.
+ */
+VIV_API int viv_mcmc_prior_logpdf(const viv_mcmc *m, const double *theta, double *logp);
+/**@}*/
+
+/** @name Target (one of the two; setting one replaces the other) */
+/**@{*/
+/** A user log-likelihood. */
+VIV_API int viv_mcmc_set_loglik(viv_mcmc *m, viv_mcmc_loglik_fn f, void *user);
+/**
+ * The Gaussian likelihood with fixed `sigma` per observation group:
+ * `log pi(v | q) = sum_i [-log(sigma_g(i) sqrt(2 pi)) - (v_i - f_i(q))^2 / (2 sigma_g(i)^2)]`.
+ * `obs` has `n >= 1` finite values; `group` (may be NULL: all in group 0)
+ * gives each a group in `0 ... ngroups-1`; `sigma` has `ngroups >= 1`
+ * values, each finite and `> 0`.  The arrays are copied.
+ */
+VIV_API int viv_mcmc_set_gaussian(viv_mcmc *m, viv_mcmc_predict_fn f, void *user, size_t n,
+                                  const double *obs, const int *group, int ngroups,
+                                  const double *sigma);
+/**@}*/
+
+/** @name Sampler */
+/**@{*/
+/** Choose the sampler (a `viv_mcmc_sampler` value). */
+VIV_API int viv_mcmc_set_sampler(viv_mcmc *m, int sampler);
+/** Parse "rwm", "am", "dr" or "dram". */
+VIV_API int viv_mcmc_sampler_from_name(const char *name, int *sampler);
+/** Name of a sampler ("dram"), NULL when it is not one. */
+VIV_API const char *viv_mcmc_sampler_name(int sampler);
+/**
+ * Initial (for RWM and DR: fixed) proposal covariance, `d*d` values row
+ * by row, symmetric positive definite.
+ */
+VIV_API int viv_mcmc_set_proposal_cov(viv_mcmc *m, const double *cov);
+/**
+ * Adaptation (AM, DRAM): the proposal covariance becomes
+ * `2.38^2/d (C_k + eps diag(C_0))` with `C_k` the covariance of the chain's
+ * iterations so far, recomputed at iteration `start` and every `interval`
+ * iterations after (`start >= 1`, `interval >= 1`, `eps >= 0`, default 1e-8).
+ */
+VIV_API int viv_mcmc_set_adaptation(viv_mcmc *m, long start, long interval, double eps);
+/**
+ * Delayed rejection (DR, DRAM): the second-stage proposal is the first
+ * scaled by `scale` in standard deviation, `0 < scale < 1` (default 1/3).
+ */
+VIV_API int viv_mcmc_set_dr_scale(viv_mcmc *m, double scale);
+/** Number of chains (`>= 1`); clears starting points set before. */
+VIV_API int viv_mcmc_set_chains(viv_mcmc *m, int chains);
+/** Number of chains (VIV_EINVAL for NULL). */
+VIV_API int viv_mcmc_chains(const viv_mcmc *m);
+/** Iterations per chain, `>= 1` (the starting point is iteration 0). */
+VIV_API int viv_mcmc_set_samples(viv_mcmc *m, long samples);
+/**
+ * Seed of the random streams: chain `k` uses a Mersenne twister seeded
+ * from (`seed`, `k`), independent of the other chains and of threads.
+ */
+VIV_API int viv_mcmc_set_seed(viv_mcmc *m, unsigned long seed);
+/**
+ * Starting point of `chain` (`d` finite values inside the prior's
+ * support, checked again when the run starts).  Unset chains start at a
+ * draw from the prior in their own stream.
+ */
+VIV_API int viv_mcmc_set_start(viv_mcmc *m, int chain, const double *theta);
+/** Threads (`>= 1`, or 0 for OpenMP's default).  Results never depend on it. */
+VIV_API int viv_mcmc_set_threads(viv_mcmc *m, int threads);
+/** Iterations per block (`>= 1`): the unit of streaming, progress and checkpoints. */
+VIV_API int viv_mcmc_set_block(viv_mcmc *m, long block);
+/** Progress callback (may be NULL). */
+VIV_API int viv_mcmc_set_progress(viv_mcmc *m, viv_mcmc_progress_fn f, void *user);
+/**@}*/
+
+/** @name Output and checkpoints */
+/**@{*/
+/**
+ * Stream samples to the CSV file `path` (NULL: none) while running:
+ * header `chain,iter,logpost,<names>`, then after each block the block's
+ * rows, chain by chain.  A killed run keeps every block but the last.
+ * The file is created (truncated) when the run starts; a resumed run
+ * rewrites it with the checkpoint's samples first.
+ */
+VIV_API int viv_mcmc_set_output(viv_mcmc *m, const char *path);
+/**
+ * Checkpoint the complete sampler state (positions, adaptation, random
+ * streams, samples so far) to `path` (NULL: none) at the end of the first
+ * block that reaches each multiple of `every >= 1` iterations, and when
+ * the run is stopped.  Written to a temporary name and renamed, so the
+ * file is always a complete checkpoint.  The format is binary, for the
+ * same machine type and library version.
+ */
+VIV_API int viv_mcmc_set_checkpoint(viv_mcmc *m, const char *path, long every);
+/**@}*/
+
+/** @name Running */
+/**@{*/
+/**
+ * Run every chain from its start to the set number of iterations.
+ * Checks the configuration first (every prior and the target set, the
+ * starts inside the support, a finite log-posterior at each start).
+ * @return 0, #VIV_MCMC_STOPPED, VIV_EINVAL, VIV_ESTATE (no target or
+ * prior), VIV_ENONFINITE (the log-posterior at a start is not finite),
+ * VIV_EIO (output or checkpoint file), VIV_ENOMEM.
+ */
+VIV_API int viv_mcmc_run(viv_mcmc *m);
+/**
+ * Continue from the checkpoint `path` written by a run of the same
+ * configuration (parameters, priors, target data, sampler settings,
+ * chains, iterations, seed, starts); the result is the same, bit for bit,
+ * as that of the uninterrupted run.  A checkpoint of another configuration
+ * is VIV_EINVAL, a truncated or damaged one VIV_EFORMAT; the handle is then
+ * unchanged.
+ */
+VIV_API int viv_mcmc_resume(viv_mcmc *m, const char *path);
+/** Iterations done per chain (0 before a run). */
+VIV_API long viv_mcmc_iterations(const viv_mcmc *m);
+/**@}*/
+
+/** @name Results (after a run; `burn` leading iterations of every chain dropped) */
+/**@{*/
+/**
+ * The samples of `chain`, iterations `0 ... iterations-1`: `theta` gets
+ * `iterations * d` values row by row, `logpost` (may be NULL) the
+ * log-posterior of each.
+ */
+VIV_API int viv_mcmc_get_chain(const viv_mcmc *m, int chain, double *theta, double *logpost);
+
+/** Counters of one chain, read with viv_mcmc_get_counts(). */
+enum viv_mcmc_count {
+    VIV_MCMC_PROPOSED = 0,  /**< first-stage proposals (one per iteration) */
+    VIV_MCMC_ACCEPTED1 = 1, /**< accepted at the first stage */
+    VIV_MCMC_PROPOSED2 = 2, /**< second-stage proposals */
+    VIV_MCMC_ACCEPTED2 = 3, /**< accepted at the second stage */
+    VIV_MCMC_OUTSIDE = 4,   /**< proposals outside the prior's support (target not run) */
+    VIV_MCMC_FAILED = 5,    /**< target callbacks that failed */
+    VIV_MCMC_NONFINITE = 6  /**< target values that were not finite */
+};
+/** Number of counters. */
+#define VIV_MCMC_NCOUNTS 7
+/** The counters of `chain` into `counts[VIV_MCMC_NCOUNTS]`. */
+VIV_API int viv_mcmc_get_counts(const viv_mcmc *m, int chain, long counts[VIV_MCMC_NCOUNTS]);
+
+/** Statistics of one parameter, read with viv_mcmc_summary(). */
+enum viv_mcmc_stat {
+    VIV_MCMC_MEAN = 0,   /**< sample mean */
+    VIV_MCMC_SD = 1,     /**< sample standard deviation */
+    VIV_MCMC_Q025 = 2,   /**< 2.5 % quantile */
+    VIV_MCMC_Q500 = 3,   /**< median */
+    VIV_MCMC_Q975 = 4,   /**< 97.5 % quantile */
+    VIV_MCMC_IACT = 5,   /**< integrated autocorrelation time (mean over chains) */
+    VIV_MCMC_ESS = 6,    /**< effective sample size (sum over chains of n / IACT) */
+    VIV_MCMC_MCSE = 7,   /**< Monte Carlo standard error of the mean, sd / sqrt(ESS) */
+    VIV_MCMC_RHAT = 8,   /**< split-R-hat (Gelman et al., BDA3 11.4) */
+    VIV_MCMC_GEWEKE = 9  /**< Geweke z, first 10 % vs last 50 % (of the largest magnitude over chains) */
+};
+/** Number of statistics. */
+#define VIV_MCMC_NSTATS 10
+/** Name of a statistic ("mean", "q025", "ess", ...), NULL when out of range. */
+VIV_API const char *viv_mcmc_stat_name(int stat);
+
+/**
+ * Statistics of parameter `param` over the chains `chain` (one chain), or
+ * all chains pooled when `chain` is -1, into `out[VIV_MCMC_NSTATS]`.
+ * Needs at least 4 iterations after `burn`.  The integrated
+ * autocorrelation time uses Sokal's adaptive window (`M >= 5 tau`).
+ */
+VIV_API int viv_mcmc_summary(const viv_mcmc *m, long burn, int chain, int param,
+                             double out[VIV_MCMC_NSTATS]);
+/** Correlation matrix of the parameters (`d*d` values), chains pooled. */
+VIV_API int viv_mcmc_correlation(const viv_mcmc *m, long burn, double *corr);
+/**
+ * Gaussian kernel density estimate of parameter `param`, chains pooled,
+ * at the `n` points `x` into `density`; bandwidth by Silverman's rule
+ * `0.9 min(sd, IQR/1.34) N^(-1/5)`.
+ */
+VIV_API int viv_mcmc_kde(const viv_mcmc *m, long burn, int param, const double *x, size_t n,
+                         double *density);
+/**
+ * Running mean of parameter `param` in `chain` over iterations
+ * `0 ... iterations-1` (`out[k]` = mean of iterations 0..k).
+ */
+VIV_API int viv_mcmc_running_mean(const viv_mcmc *m, int chain, int param, double *out);
+/**
+ * Write every sample to the CSV file `path`, header
+ * `chain,iter,logpost,<names>`, rows by chain then iteration (`%.17g`);
+ * through a temporary name, renamed when complete.
+ */
+VIV_API int viv_mcmc_write_chains(const viv_mcmc *m, const char *path);
+/**@}*/
+
+/**
+ * The second-stage acceptance probability of delayed rejection (Mira
+ * 2001, eq. 2), the one the samplers use; exported so that it can be
+ * checked against detailed balance.  From `x`, the first stage proposed
+ * `y1` (rejected) and the second `y2`.  All arguments are logs: `lp_*` of
+ * the target at each point, `lq1_a_b` of the first-stage proposal density
+ * of `b` from `a`, `lq2_fwd` of the second-stage density of `y2` from
+ * `(x, y1)` and `lq2_rev` of `x` from `(y2, y1)`.  Returns
+ * `min(1, pi(y2) q1(y2,y1) q2(y2,y1,x) [1 - a1(y2,y1)] /
+ *          (pi(x) q1(x,y1) q2(x,y1,y2) [1 - a1(x,y1)]))`
+ * with `a1` the first-stage probability; 0 when the numerator is 0.
+ */
+VIV_API double viv_mcmc_dr_alpha2(double lp_x, double lp_y1, double lp_y2, double lq1_x_y1,
+                                  double lq1_y1_x, double lq1_y2_y1, double lq1_y1_y2,
+                                  double lq2_fwd, double lq2_rev);
+
+/* ------------------------------------------------------------------------ */
+
+/** Opaque VIV observation model. */
+typedef struct viv_mcmc_obs viv_mcmc_obs;
+
+/** The two observation models. */
+enum viv_mcmc_observe {
+    VIV_MCMC_OBS_SERIES = 0,  /**< (a) `x/D`, `y/D` at sample times, from the initial state */
+    VIV_MCMC_OBS_MEASURES = 1 /**< (b) `ax_d`, `ay_d`, `fy_fn` at a set of `U_r` */
+};
+
+/**
+ * Create an observation model on a copy of `model` (its parameters, `U_r`,
+ * coupling and initial state; calibrated parameters are overridden per
+ * evaluation).  Defaults: the integrator tolerances of viv_response
+ * (`rtol = 1e-8`, `atol = 1e-10`), `t_end = 200`, `window = 50` for the
+ * measures, no data, no calibrated parameters.
+ */
+VIV_API int viv_mcmc_obs_new(viv_mcmc_obs **out, const viv_model *model);
+VIV_API void viv_mcmc_obs_free(viv_mcmc_obs *obs);
+VIV_API const char *viv_mcmc_obs_errmsg(const viv_mcmc_obs *obs);
+
+/** Which model parameters `theta` holds, by name (viv_model_set names), `n >= 1`. */
+VIV_API int viv_mcmc_obs_set_params(viv_mcmc_obs *obs, const char *const *names, int n);
+/** Integrator tolerances inside the likelihood, `rtol > 0`, `atol >= 0`. */
+VIV_API int viv_mcmc_obs_set_tolerances(viv_mcmc_obs *obs, double rtol, double atol);
+/** Simulated time and measuring window of the measures, `0 < window <= t_end`. */
+VIV_API int viv_mcmc_obs_set_times(viv_mcmc_obs *obs, double t_end, double window);
+
+/**
+ * Observation model (a): `n >= 1` sample times (finite, `>= 0`,
+ * non-decreasing) with the observed `x/D` and `y/D` (finite).  Copied.
+ */
+VIV_API int viv_mcmc_obs_set_series(viv_mcmc_obs *obs, const double *t, const double *x_d,
+                                    const double *y_d, size_t n);
+/**
+ * Observation model (b): `n >= 1` reduced velocities (finite, `>= 0`)
+ * with the observed `ax_d`, `ay_d`, `fy_fn` (finite).  Copied.
+ */
+VIV_API int viv_mcmc_obs_set_measures(viv_mcmc_obs *obs, const double *ur, const double *ax_d,
+                                      const double *ay_d, const double *fy_fn, size_t n);
+/**
+ * Read model (a) data from a CSV file with header `t,x_d,y_d`, or model
+ * (b) data with header `ur,ax_d,ay_d,fy_fn` (`observe` a
+ * `viv_mcmc_observe` value).  An empty file, a wrong header, a line with
+ * the wrong number of fields, a non-number or a non-finite value is
+ * VIV_EFORMAT with a message naming the line; the data are then unchanged.
+ */
+VIV_API int viv_mcmc_obs_read(viv_mcmc_obs *obs, const char *path, int observe);
+/** The observation model in use (a `viv_mcmc_observe` value), VIV_ESTATE before any data. */
+VIV_API int viv_mcmc_obs_observe(const viv_mcmc_obs *obs);
+/** Number of data rows (sample times or `U_r` values); 0 before any data. */
+VIV_API size_t viv_mcmc_obs_size(const viv_mcmc_obs *obs);
+
+/**
+ * Synthetic data: `x/D`, `y/D` of the model (as given to viv_mcmc_obs_new,
+ * calibrated parameters not overridden) at the `n` times `t`, plus
+ * independent Gaussian noise of standard deviation `sigma >= 0` from a
+ * Mersenne twister seeded with `seed`, into `x_d` and `y_d`.
+ */
+VIV_API int viv_mcmc_obs_synth(viv_mcmc_obs *obs, const double *t, size_t n, double sigma,
+                               unsigned long seed, double *x_d, double *y_d);
+
+/**
+ * The model's prediction of the observations at `theta` (one value per
+ * calibrated parameter) into `pred`: model (a) `n` values of `x/D` then
+ * `n` of `y/D`; model (b) `ax_d`, `ay_d`, `fy_fn` for each `U_r` in turn.
+ */
+VIV_API int viv_mcmc_obs_predict(viv_mcmc_obs *obs, const double *theta, double *pred);
+
+/**
+ * Make `obs` the Gaussian likelihood of `m`: parameter names, the
+ * observations and one `sigma` per group -- model (a): `sigma[0]` for
+ * `x/D`, `sigma[1]` for `y/D`; model (b): `sigma[0..2]` for `ax_d`,
+ * `ay_d`, `fy_fn` (each finite, `> 0`).  Allocates one workspace per chain
+ * of `m` (set the number of chains first); `obs` must outlive the runs
+ * of `m` and must not be changed meanwhile.
+ */
+VIV_API int viv_mcmc_obs_attach(viv_mcmc_obs *obs, viv_mcmc *m, const double *sigma);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* VIV_MCMC_H */

@@ -1,0 +1,243 @@
+/* Several chains, block by block, in parallel threads.  Each chain owns
+ * its random stream and workspace and is advanced by exactly one thread
+ * per block, so the numbers never depend on the number of threads; the
+ * calling thread alone streams, checkpoints and reports between blocks. */
+#include <stdlib.h>
+#include <string.h>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "mcmc_impl.h"
+
+/* Attempts at drawing a start from the prior with a finite log-posterior. */
+enum { START_DRAWS = 1000 };
+
+static size_t work_size(const viv_mcmc *m)
+{
+    size_t d = (size_t)m->d;
+    return 4 * d + m->gauss.n + 2 * d * d;
+}
+
+void viv_chains_destroy(viv_chain *c, int n)
+{
+    if (!c)
+        return;
+    for (int k = 0; k < n; k++) {
+        free(c[k].x);
+        free(c[k].mean);
+        free(c[k].cov);
+        free(c[k].chol);
+        free(c[k].work);
+        free(c[k].samples);
+        if (c[k].rng)
+            gsl_rng_free(c[k].rng);
+    }
+    free(c);
+}
+
+void viv_chains_free(viv_mcmc *m)
+{
+    viv_chains_destroy(m->chains, m->nchains);
+    m->chains = NULL;
+    m->done = 0;
+}
+
+void viv_chains_install(viv_mcmc *m, viv_chain *c, long done)
+{
+    viv_chains_free(m);
+    m->chains = c;
+    m->done = done;
+}
+
+viv_chain *viv_chains_alloc(const viv_mcmc *m)
+{
+    size_t d = (size_t)m->d;
+    viv_chain *c = calloc((size_t)m->nchains, sizeof *c);
+    if (!c)
+        return NULL;
+    for (int k = 0; k < m->nchains; k++) {
+        viv_chain *ck = &c[k];
+        ck->x = calloc(d, sizeof(double));
+        ck->mean = calloc(d, sizeof(double));
+        ck->cov = calloc(d * d, sizeof(double));
+        ck->chol = calloc(d * d, sizeof(double));
+        ck->work = calloc(work_size(m), sizeof(double));
+        ck->samples = malloc(sizeof(double) * (d + 1) * (size_t)m->nsamples);
+        ck->rng = gsl_rng_alloc(gsl_rng_mt19937);
+        if (!ck->x || !ck->mean || !ck->cov || !ck->chol || !ck->work || !ck->samples ||
+            !ck->rng) {
+            viv_chains_destroy(c, m->nchains);
+            return NULL;
+        }
+    }
+    return c;
+}
+
+/* splitmix64: decorrelates the seeds of neighbouring chains. */
+static unsigned long chain_seed(unsigned long seed, int k)
+{
+    uint64_t z = (uint64_t)seed + 0x9E3779B97F4A7C15ULL * (uint64_t)(k + 1);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+    return (unsigned long)(z ^ (z >> 31));
+}
+
+/* Iteration 0 of chain k: its stream, start, log-posterior and proposal. */
+static int chain_init(viv_mcmc *m, viv_chain *c, int k, const double *L0)
+{
+    int d = m->d;
+    gsl_rng_set(c->rng, chain_seed(m->seed, k));
+    memcpy(c->chol, L0, sizeof *L0 * d * d);
+    if (m->start_set[k]) {
+        memcpy(c->x, m->starts + (size_t)k * d, sizeof *c->x * d);
+        viv_mcmc_logpost(m, c, k, c->x, &c->s.logpost);
+    } else {
+        c->s.logpost = -INFINITY;
+        for (int t = 0; t < START_DRAWS && !(c->s.logpost > -INFINITY); t++) {
+            for (int i = 0; i < d; i++)
+                c->x[i] = viv_prior_draw(&m->prior[i], c->rng);
+            viv_mcmc_logpost(m, c, k, c->x, &c->s.logpost);
+        }
+    }
+    if (!(c->s.logpost > -INFINITY))
+        return viv_fail(m->err, VIV_ENONFINITE,
+                        m->start_set[k] ? "chain %d: the log-posterior at the start is not finite"
+                                        : "chain %d: no start drawn from the prior has a finite "
+                                          "log-posterior",
+                        k);
+    memset(c->s.counts, 0, sizeof c->s.counts);
+    c->samples[0] = c->s.logpost;
+    memcpy(c->samples + 1, c->x, sizeof *c->x * d);
+    if (viv_mcmc_adaptive(m)) {
+        memcpy(c->mean, c->x, sizeof *c->x * d);
+        c->s.nadapt = 1;
+    }
+    return VIV_OK;
+}
+
+/* Everything a run needs set, and the starts inside the support. */
+static int check_config(viv_mcmc *m)
+{
+    for (int i = 0; i < m->d; i++)
+        if (m->prior[i].kind == PRIOR_NONE)
+            return viv_fail(m->err, VIV_ESTATE, "no prior set for %s", m->names[i]);
+    if (m->target == TARGET_NONE)
+        return viv_fail(m->err, VIV_ESTATE, "no target set (log-likelihood or Gaussian)");
+    for (int k = 0; k < m->nchains; k++) {
+        int i = m->start_set[k] ? viv_prior_check(m, m->starts + (size_t)k * m->d) : -1;
+        if (i >= 0)
+            return viv_fail(m->err, VIV_EINVAL, "start of chain %d: %s = %g outside the prior",
+                            k, m->names[i], m->starts[(size_t)k * m->d + i]);
+    }
+    return VIV_OK;
+}
+
+static int init_chains(viv_mcmc *m, viv_chain **out)
+{
+    int d = m->d, rc = check_config(m);
+    if (rc != 0)
+        return rc;
+    viv_chain *c = viv_chains_alloc(m);
+    double *cov = malloc(sizeof *cov * d * d * 2);
+    if (!c || !cov) {
+        viv_chains_destroy(c, m->nchains);
+        free(cov);
+        return VIV_ENOMEM;
+    }
+    viv_mcmc_cov0(m, cov);
+    if (viv_cholesky_reg(cov, d, cov + d * d, c[0].work) != 0)
+        rc = viv_fail(m->err, VIV_EINVAL, "initial proposal covariance not positive definite");
+    for (int k = 0; k < m->nchains && rc == 0; k++)
+        rc = chain_init(m, &c[k], k, cov + d * d);
+    free(cov);
+    if (rc != 0) {
+        viv_chains_destroy(c, m->nchains);
+        return rc;
+    }
+    *out = c;
+    return VIV_OK;
+}
+
+static int thread_count(const viv_mcmc *m)
+{
+    int nt = m->threads;
+#ifdef _OPENMP
+    if (nt == 0)
+        nt = omp_get_max_threads();
+#endif
+    if (nt < 1)
+        nt = 1;
+    return nt < m->nchains ? nt : m->nchains;
+}
+
+/* Advance every chain over iterations [from, to). */
+static void run_block(viv_mcmc *m, long from, long to)
+{
+    int nt = thread_count(m);
+    (void)nt;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
+    for (int k = 0; k < m->nchains; k++)
+        for (long it = from; it < to; it++)
+            viv_mcmc_step(m, &m->chains[k], k, it);
+}
+
+/* The blocks from m->done to the end, with streaming, checkpoints and progress. */
+static int run_blocks(viv_mcmc *m, FILE *out)
+{
+    int rc = VIV_OK;
+    while (rc == 0 && m->done < m->nsamples) {
+        long from = m->done, to = from + m->block < m->nsamples ? from + m->block : m->nsamples;
+        run_block(m, from, to);
+        m->done = to;
+        if (out)
+            rc = viv_output_rows(m, out, from, to);
+        int due = m->ckpt_path && from / m->ckpt_every != to / m->ckpt_every;
+        if (rc == 0 && due)
+            rc = viv_checkpoint_write(m);
+        if (rc == 0 && m->progress && m->progress(to, m->nsamples, m->progress_user) != 0) {
+            if (m->ckpt_path && !due)
+                rc = viv_checkpoint_write(m);
+            if (rc == 0)
+                rc = VIV_MCMC_STOPPED;
+        }
+    }
+    return rc;
+}
+
+/* Stream what exists so far and run the rest. */
+static int continue_run(viv_mcmc *m)
+{
+    FILE *out = NULL;
+    int rc = m->out_path ? viv_output_open(m, &out) : VIV_OK;
+    if (rc == 0 && out)
+        rc = viv_output_rows(m, out, 0, m->done);
+    if (rc == 0)
+        rc = run_blocks(m, out);
+    if (out && fclose(out) != 0 && rc >= 0)
+        rc = viv_fail(m->err, VIV_EIO, "cannot write %s", m->out_path);
+    return rc;
+}
+
+int viv_mcmc_run(viv_mcmc *m)
+{
+    if (!m)
+        return VIV_EINVAL;
+    viv_chain *c = NULL;
+    int rc = init_chains(m, &c);
+    if (rc != 0)
+        return rc;
+    viv_chains_install(m, c, 1);
+    return continue_run(m);
+}
+
+int viv_mcmc_resume(viv_mcmc *m, const char *path)
+{
+    if (!m || !path)
+        return m ? viv_fail(m->err, VIV_EINVAL, "checkpoint file name is NULL") : VIV_EINVAL;
+    int rc = check_config(m);
+    if (rc == 0)
+        rc = viv_checkpoint_read(m, path);
+    return rc == 0 ? continue_run(m) : rc;
+}

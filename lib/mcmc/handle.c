@@ -1,0 +1,335 @@
+/* The sampler handle: creation and configuration. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "mcmc_impl.h"
+
+#define CHECK_HANDLE(m)                                                                            \
+    do {                                                                                           \
+        if (!(m))                                                                                  \
+            return VIV_EINVAL;                                                                     \
+    } while (0)
+
+int viv_mcmc_new(viv_mcmc **out, int d)
+{
+    if (!out || d < 1 || d > 1000)
+        return VIV_EINVAL;
+    *out = NULL;
+    viv_mcmc *m = calloc(1, sizeof *m);
+    if (!m)
+        return VIV_ENOMEM;
+    m->d = d;
+    m->names = calloc((size_t)d, sizeof *m->names);
+    m->prior = calloc((size_t)d, sizeof *m->prior);
+    if (!m->names || !m->prior) {
+        viv_mcmc_free(m);
+        return VIV_ENOMEM;
+    }
+    for (int i = 0; i < d; i++)
+        snprintf(m->names[i], VIV_MCMC_NAME_SIZE, "p%d", i);
+    m->sampler = VIV_MCMC_DRAM;
+    m->adapt_start = 500;
+    m->adapt_interval = 100;
+    m->adapt_eps = 1e-8;
+    m->dr_scale = 1.0 / 3.0;
+    m->nsamples = 10000;
+    m->block = 100;
+    m->seed = 1;
+    if (viv_mcmc_set_chains(m, 4) != 0) {
+        viv_mcmc_free(m);
+        return VIV_ENOMEM;
+    }
+    *out = m;
+    return VIV_OK;
+}
+
+void viv_mcmc_free(viv_mcmc *m)
+{
+    if (!m)
+        return;
+    viv_chains_free(m);
+    viv_gauss_clear(&m->gauss);
+    free(m->names);
+    free(m->prior);
+    free(m->cov0);
+    free(m->starts);
+    free(m->start_set);
+    free(m->out_path);
+    free(m->ckpt_path);
+    free(m);
+}
+
+const char *viv_mcmc_errmsg(const viv_mcmc *m) { return m ? m->err : ""; }
+
+int viv_mcmc_dim(const viv_mcmc *m) { return m ? m->d : VIV_EINVAL; }
+
+int viv_mcmc_chains(const viv_mcmc *m) { return m ? m->nchains : VIV_EINVAL; }
+
+long viv_mcmc_iterations(const viv_mcmc *m) { return m ? m->done : 0; }
+
+static int bad_index(viv_mcmc *m, int i)
+{
+    return viv_fail(m->err, VIV_EINVAL, "parameter index %d outside 0..%d", i, m->d - 1);
+}
+
+int viv_mcmc_set_param_name(viv_mcmc *m, int i, const char *name)
+{
+    CHECK_HANDLE(m);
+    if (i < 0 || i >= m->d)
+        return bad_index(m, i);
+    if (!name || !*name || strlen(name) >= VIV_MCMC_NAME_SIZE || strpbrk(name, ",\"\n\r"))
+        return viv_fail(m->err, VIV_EINVAL,
+                        "parameter %d: name must be 1 to %d characters without comma or quote",
+                        i, VIV_MCMC_NAME_SIZE - 1);
+    strcpy(m->names[i], name);
+    return VIV_OK;
+}
+
+const char *viv_mcmc_param_name(const viv_mcmc *m, int i)
+{
+    return (m && i >= 0 && i < m->d) ? m->names[i] : NULL;
+}
+
+/* Shared checks of the three prior setters. */
+static int set_prior(viv_mcmc *m, int i, int kind, double a, double b, const char *what)
+{
+    CHECK_HANDLE(m);
+    if (i < 0 || i >= m->d)
+        return bad_index(m, i);
+    if (!viv_finite(a) || !viv_finite(b))
+        return viv_fail(m->err, VIV_EINVAL, "%s prior of %s: values must be finite (%g, %g)",
+                        what, m->names[i], a, b);
+    if (kind == PRIOR_UNIFORM && !(a < b))
+        return viv_fail(m->err, VIV_EINVAL, "uniform prior of %s: lo = %g must be < hi = %g",
+                        m->names[i], a, b);
+    if (kind != PRIOR_UNIFORM && !(b > 0))
+        return viv_fail(m->err, VIV_EINVAL, "%s prior of %s: scale %g must be > 0", what,
+                        m->names[i], b);
+    m->prior[i] = (viv_prior){kind, a, b};
+    return VIV_OK;
+}
+
+int viv_mcmc_set_prior_uniform(viv_mcmc *m, int i, double lo, double hi)
+{
+    return set_prior(m, i, PRIOR_UNIFORM, lo, hi, "uniform");
+}
+
+int viv_mcmc_set_prior_normal(viv_mcmc *m, int i, double mean, double sd)
+{
+    return set_prior(m, i, PRIOR_NORMAL, mean, sd, "normal");
+}
+
+int viv_mcmc_set_prior_lognormal(viv_mcmc *m, int i, double mu, double sigma)
+{
+    return set_prior(m, i, PRIOR_LOGNORMAL, mu, sigma, "log-normal");
+}
+
+int viv_mcmc_set_loglik(viv_mcmc *m, viv_mcmc_loglik_fn f, void *user)
+{
+    CHECK_HANDLE(m);
+    if (!f)
+        return viv_fail(m->err, VIV_EINVAL, "log-likelihood callback is NULL");
+    viv_gauss_clear(&m->gauss);
+    m->target = TARGET_LOGLIK;
+    m->loglik = f;
+    m->loglik_user = user;
+    return VIV_OK;
+}
+
+static const char *const sampler_names[] = {"rwm", "am", "dr", "dram"};
+enum { NSAMPLERS = (int)(sizeof sampler_names / sizeof sampler_names[0]) };
+
+int viv_mcmc_set_sampler(viv_mcmc *m, int sampler)
+{
+    CHECK_HANDLE(m);
+    if (sampler < 0 || sampler >= NSAMPLERS)
+        return viv_fail(m->err, VIV_EINVAL, "sampler %d is not one of rwm, am, dr, dram",
+                        sampler);
+    m->sampler = sampler;
+    return VIV_OK;
+}
+
+int viv_mcmc_sampler_from_name(const char *name, int *sampler)
+{
+    if (!name || !sampler)
+        return VIV_EINVAL;
+    for (int i = 0; i < NSAMPLERS; i++)
+        if (strcmp(name, sampler_names[i]) == 0) {
+            *sampler = i;
+            return VIV_OK;
+        }
+    return VIV_EINVAL;
+}
+
+const char *viv_mcmc_sampler_name(int sampler)
+{
+    return (sampler >= 0 && sampler < NSAMPLERS) ? sampler_names[sampler] : NULL;
+}
+
+int viv_mcmc_set_proposal_cov(viv_mcmc *m, const double *cov)
+{
+    CHECK_HANDLE(m);
+    int d = m->d;
+    if (!cov || !viv_all_finite(cov, (size_t)d * d))
+        return viv_fail(m->err, VIV_EINVAL, "proposal covariance is NULL or not finite");
+    double *copy = malloc(sizeof *copy * d * d), *L = malloc(sizeof *L * d * d);
+    if (!copy || !L) {
+        free(copy);
+        free(L);
+        return VIV_ENOMEM;
+    }
+    int rc = VIV_OK;
+    for (int i = 0; i < d && rc == 0; i++)
+        for (int j = 0; j < i; j++)
+            if (cov[i * d + j] != cov[j * d + i]) {
+                rc = viv_fail(m->err, VIV_EINVAL, "proposal covariance not symmetric at (%d, %d)",
+                              i, j);
+                break;
+            }
+    if (rc == 0 && viv_cholesky(cov, d, 0.0, L) != 0)
+        rc = viv_fail(m->err, VIV_EINVAL, "proposal covariance not positive definite");
+    free(L);
+    if (rc != 0) {
+        free(copy);
+        return rc;
+    }
+    memcpy(copy, cov, sizeof *copy * d * d);
+    free(m->cov0);
+    m->cov0 = copy;
+    return VIV_OK;
+}
+
+int viv_mcmc_set_adaptation(viv_mcmc *m, long start, long interval, double eps)
+{
+    CHECK_HANDLE(m);
+    if (start < 1 || interval < 1 || !(eps >= 0) || !viv_finite(eps))
+        return viv_fail(m->err, VIV_EINVAL,
+                        "adaptation: start = %ld, interval = %ld must be >= 1, eps = %g >= 0",
+                        start, interval, eps);
+    m->adapt_start = start;
+    m->adapt_interval = interval;
+    m->adapt_eps = eps;
+    return VIV_OK;
+}
+
+int viv_mcmc_set_dr_scale(viv_mcmc *m, double scale)
+{
+    CHECK_HANDLE(m);
+    if (!(scale > 0 && scale < 1))
+        return viv_fail(m->err, VIV_EINVAL, "delayed-rejection scale %g not in (0, 1)", scale);
+    m->dr_scale = scale;
+    return VIV_OK;
+}
+
+int viv_mcmc_set_chains(viv_mcmc *m, int chains)
+{
+    CHECK_HANDLE(m);
+    if (chains < 1 || chains > 4096)
+        return viv_fail(m->err, VIV_EINVAL, "chains = %d must be in 1..4096", chains);
+    double *starts = calloc((size_t)chains * m->d, sizeof *starts);
+    char *set = calloc((size_t)chains, 1);
+    if (!starts || !set) {
+        free(starts);
+        free(set);
+        return VIV_ENOMEM;
+    }
+    viv_chains_free(m);
+    free(m->starts);
+    free(m->start_set);
+    m->starts = starts;
+    m->start_set = set;
+    m->nchains = chains;
+    return VIV_OK;
+}
+
+int viv_mcmc_set_samples(viv_mcmc *m, long samples)
+{
+    CHECK_HANDLE(m);
+    if (samples < 1 || samples > 1000000000L)
+        return viv_fail(m->err, VIV_EINVAL, "samples = %ld must be in 1..1e9", samples);
+    m->nsamples = samples;
+    return VIV_OK;
+}
+
+int viv_mcmc_set_seed(viv_mcmc *m, unsigned long seed)
+{
+    CHECK_HANDLE(m);
+    m->seed = seed;
+    return VIV_OK;
+}
+
+int viv_mcmc_set_start(viv_mcmc *m, int chain, const double *theta)
+{
+    CHECK_HANDLE(m);
+    if (chain < 0 || chain >= m->nchains)
+        return viv_fail(m->err, VIV_EINVAL, "chain %d outside 0..%d", chain, m->nchains - 1);
+    if (!theta || !viv_all_finite(theta, (size_t)m->d))
+        return viv_fail(m->err, VIV_EINVAL, "start of chain %d is NULL or not finite", chain);
+    for (int i = 0; i < m->d; i++)
+        if (m->prior[i].kind != PRIOR_NONE && !viv_finite(viv_prior_logpdf(&m->prior[i], theta[i])))
+            return viv_fail(m->err, VIV_EINVAL, "start of chain %d: %s = %g outside the prior",
+                            chain, m->names[i], theta[i]);
+    memcpy(m->starts + (size_t)chain * m->d, theta, sizeof *theta * m->d);
+    m->start_set[chain] = 1;
+    return VIV_OK;
+}
+
+int viv_mcmc_set_threads(viv_mcmc *m, int threads)
+{
+    CHECK_HANDLE(m);
+    if (threads < 0)
+        return viv_fail(m->err, VIV_EINVAL, "threads = %d must be >= 0", threads);
+    m->threads = threads;
+    return VIV_OK;
+}
+
+int viv_mcmc_set_block(viv_mcmc *m, long block)
+{
+    CHECK_HANDLE(m);
+    if (block < 1)
+        return viv_fail(m->err, VIV_EINVAL, "block = %ld must be >= 1", block);
+    m->block = block;
+    return VIV_OK;
+}
+
+int viv_mcmc_set_progress(viv_mcmc *m, viv_mcmc_progress_fn f, void *user)
+{
+    CHECK_HANDLE(m);
+    m->progress = f;
+    m->progress_user = user;
+    return VIV_OK;
+}
+
+/* Replace *dst by a copy of path (NULL clears). */
+static int set_path(viv_mcmc *m, char **dst, const char *path)
+{
+    char *copy = NULL;
+    if (path) {
+        if (!*path)
+            return viv_fail(m->err, VIV_EINVAL, "empty file name");
+        if (!(copy = malloc(strlen(path) + 1)))
+            return VIV_ENOMEM;
+        strcpy(copy, path);
+    }
+    free(*dst);
+    *dst = copy;
+    return VIV_OK;
+}
+
+int viv_mcmc_set_output(viv_mcmc *m, const char *path)
+{
+    CHECK_HANDLE(m);
+    return set_path(m, &m->out_path, path);
+}
+
+int viv_mcmc_set_checkpoint(viv_mcmc *m, const char *path, long every)
+{
+    CHECK_HANDLE(m);
+    if (every < 1)
+        return viv_fail(m->err, VIV_EINVAL, "checkpoint interval %ld must be >= 1", every);
+    int rc = set_path(m, &m->ckpt_path, path);
+    if (rc == 0)
+        m->ckpt_every = every;
+    return rc;
+}

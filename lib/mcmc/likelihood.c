@@ -1,0 +1,99 @@
+/* The target: log prior + log-likelihood, from a user log-likelihood or the
+ * Gaussian likelihood with fixed sigma per group on a user prediction. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "mcmc_impl.h"
+
+#define LOG_SQRT_2PI 0.91893853320467274178
+
+void viv_gauss_clear(viv_gauss *g)
+{
+    free(g->obs);
+    free(g->group);
+    free(g->inv2s2);
+    memset(g, 0, sizeof *g);
+}
+
+int viv_mcmc_set_gaussian(viv_mcmc *m, viv_mcmc_predict_fn f, void *user, size_t n,
+                          const double *obs, const int *group, int ngroups, const double *sigma)
+{
+    if (!m)
+        return VIV_EINVAL;
+    if (!f || !obs || !sigma || n < 1 || ngroups < 1)
+        return viv_fail(m->err, VIV_EINVAL,
+                        "Gaussian likelihood: callback, data (n = %zu >= 1) and sigma "
+                        "(groups = %d >= 1) are required", n, ngroups);
+    for (int g = 0; g < ngroups; g++)
+        if (!(sigma[g] > 0) || !viv_finite(sigma[g]))
+            return viv_fail(m->err, VIV_EINVAL, "Gaussian likelihood: sigma[%d] = %g must be > 0",
+                            g, sigma[g]);
+    for (size_t i = 0; i < n; i++) {
+        if (!viv_finite(obs[i]))
+            return viv_fail(m->err, VIV_EINVAL, "Gaussian likelihood: observation %zu = %g", i,
+                            obs[i]);
+        if (group && (group[i] < 0 || group[i] >= ngroups))
+            return viv_fail(m->err, VIV_EINVAL,
+                            "Gaussian likelihood: group[%zu] = %d outside 0..%d", i, group[i],
+                            ngroups - 1);
+    }
+    viv_gauss g = {f, user, n, malloc(sizeof(double) * n), malloc(sizeof(int) * n), ngroups,
+                   malloc(sizeof(double) * ngroups), 0.0};
+    if (!g.obs || !g.group || !g.inv2s2) {
+        viv_gauss_clear(&g);
+        return VIV_ENOMEM;
+    }
+    memcpy(g.obs, obs, sizeof *obs * n);
+    for (int k = 0; k < ngroups; k++)
+        g.inv2s2[k] = 0.5 / (sigma[k] * sigma[k]);
+    for (size_t i = 0; i < n; i++) {
+        g.group[i] = group ? group[i] : 0;
+        g.lognorm -= log(sigma[g.group[i]]) + LOG_SQRT_2PI;
+    }
+    viv_gauss_clear(&m->gauss);
+    m->gauss = g;
+    m->target = TARGET_GAUSSIAN;
+    m->loglik = NULL;
+    return VIV_OK;
+}
+
+/* The Gaussian log-likelihood: prediction into pred, then the weighted SS. */
+static int gauss_loglik(const viv_gauss *g, const double *theta, double *pred, int chain,
+                        double *logl)
+{
+    if (g->f(theta, pred, chain, g->user) != 0)
+        return -1;
+    double s = 0;
+    for (size_t i = 0; i < g->n; i++) {
+        double r = g->obs[i] - pred[i];
+        s += r * r * g->inv2s2[g->group[i]];
+    }
+    *logl = g->lognorm - s;
+    return 0;
+}
+
+void viv_mcmc_logpost(const viv_mcmc *m, viv_chain *c, int chain, const double *theta,
+                      double *lp)
+{
+    double prior = 0;
+    for (int i = 0; i < m->d; i++)
+        prior += viv_prior_logpdf(&m->prior[i], theta[i]);
+    *lp = -INFINITY;
+    if (!viv_finite(prior)) {
+        c->s.counts[VIV_MCMC_OUTSIDE]++;
+        return;
+    }
+    double logl = 0;
+    int rc = m->target == TARGET_GAUSSIAN
+                 ? gauss_loglik(&m->gauss, theta, c->work + 4 * m->d, chain, &logl)
+                 : m->loglik(theta, &logl, chain, m->loglik_user);
+    if (rc != 0) {
+        c->s.counts[VIV_MCMC_FAILED]++;
+        return;
+    }
+    if (!viv_finite(logl)) {
+        c->s.counts[VIV_MCMC_NONFINITE]++;
+        return;
+    }
+    *lp = prior + logl;
+}

@@ -1,0 +1,138 @@
+/* The sampler handle and what its source files share. */
+#ifndef VIV_MCMC_IMPL_H
+#define VIV_MCMC_IMPL_H
+
+#include <stdint.h>
+#include <stdio.h>
+
+#include <gsl/gsl_rng.h>
+
+#include "common/internal.h"
+#include "viv/mcmc.h"
+
+#define VIV_MCMC_NAME_SIZE 64
+
+enum prior_kind { PRIOR_NONE = 0, PRIOR_UNIFORM, PRIOR_NORMAL, PRIOR_LOGNORMAL };
+
+typedef struct {
+    int kind;
+    double a, b; /* lo/hi, mean/sd, mu/sigma */
+} viv_prior;
+
+enum target_kind { TARGET_NONE = 0, TARGET_LOGLIK, TARGET_GAUSSIAN };
+
+/* The Gaussian likelihood's data. */
+typedef struct {
+    viv_mcmc_predict_fn f;
+    void *user;
+    size_t n;
+    double *obs;
+    int *group;
+    int ngroups;
+    double *inv2s2; /* 1 / (2 sigma_g^2) per group */
+    double lognorm; /* -sum_i log(sigma_g(i) sqrt(2 pi)) */
+} viv_gauss;
+
+/* One chain's complete state: everything a checkpoint saves besides the
+ * samples (the struct is saved as raw bytes, the arrays one by one). */
+typedef struct {
+    long counts[VIV_MCMC_NCOUNTS];
+    long nadapt; /* iterations in the running mean/covariance */
+    double logpost;
+} viv_chain_scalars;
+
+typedef struct {
+    viv_chain_scalars s;
+    double *x;     /* d: current position */
+    double *mean;  /* d: running mean of the chain (AM) */
+    double *cov;   /* d*d: running sum of squared deviations (Welford) */
+    double *chol;  /* d*d: lower Cholesky factor of the first-stage proposal */
+    double *work;  /* 4d + pred: y1, y2, z, scratch, then the prediction */
+    double *samples; /* samples * (d + 1): logpost, theta */
+    gsl_rng *rng;
+} viv_chain;
+
+struct viv_mcmc {
+    int d;
+    char (*names)[VIV_MCMC_NAME_SIZE];
+    viv_prior *prior;
+    int target;
+    viv_mcmc_loglik_fn loglik;
+    void *loglik_user;
+    viv_gauss gauss;
+
+    int sampler;
+    double *cov0;    /* d*d, NULL: default from the priors */
+    long adapt_start, adapt_interval;
+    double adapt_eps, dr_scale;
+    int nchains;
+    long nsamples, block;
+    unsigned long seed;
+    double *starts;  /* nchains * d */
+    char *start_set; /* nchains flags */
+    int threads;
+    viv_mcmc_progress_fn progress;
+    void *progress_user;
+    char *out_path, *ckpt_path;
+    long ckpt_every;
+
+    /* run state */
+    viv_chain *chains; /* nchains, NULL before a run */
+    long done;         /* iterations done per chain */
+    char err[VIV_ERRMSG_SIZE];
+};
+
+/* prior.c */
+double viv_prior_logpdf(const viv_prior *p, double x); /* -Inf outside */
+double viv_prior_draw(const viv_prior *p, gsl_rng *rng);
+double viv_prior_width(const viv_prior *p);
+int viv_prior_check(const viv_mcmc *m, const double *theta); /* index outside, or -1 */
+
+/* likelihood.c: log-posterior at theta of chain c into *lp; counts failures. */
+void viv_mcmc_logpost(const viv_mcmc *m, viv_chain *c, int chain, const double *theta,
+                      double *lp);
+void viv_gauss_clear(viv_gauss *g);
+
+/* cholesky.c: lower factor L of the d*d matrix a + jitter diag(a) (L must
+ * not alias a); -1 when that is not positive definite (L then garbage). */
+int viv_cholesky(const double *a, int d, double jitter, double *L);
+/* The same, regularised: jitter grows from 0 until the factor exists;
+ * -1 when none helped (L unchanged; scratch has d*d values). */
+int viv_cholesky_reg(const double *a, int d, double *L, double *scratch);
+/* y = x + scale * L z */
+void viv_chol_apply(const double *L, int d, double scale, const double *x, const double *z,
+                    double *y);
+
+/* sampler.c: one iteration of chain c; the new state is stored as row `it`. */
+void viv_mcmc_step(const viv_mcmc *m, viv_chain *c, int chain, long it);
+void viv_mcmc_adapt(const viv_mcmc *m, viv_chain *c, long it);
+int viv_mcmc_adaptive(const viv_mcmc *m);
+void viv_mcmc_cov0(const viv_mcmc *m, double *cov); /* the initial proposal covariance */
+
+/* chains.c */
+viv_chain *viv_chains_alloc(const viv_mcmc *m); /* NULL: out of memory */
+void viv_chains_destroy(viv_chain *c, int n);
+void viv_chains_free(viv_mcmc *m);             /* the handle's run state */
+void viv_chains_install(viv_mcmc *m, viv_chain *c, long done);
+
+/* diagnostics.c: on the rows of nch chains of n values each, stride s. */
+double viv_diag_iact(const double *x, size_t n, size_t stride);
+double viv_diag_split_rhat(const double *const *x, int nch, size_t n, size_t stride);
+double viv_diag_geweke(const double *x, size_t n, size_t stride);
+
+/* output.c */
+int viv_output_open(viv_mcmc *m, FILE **f);
+int viv_output_rows(const viv_mcmc *m, FILE *f, long from, long to);
+int viv_write_atomic(char *err, const char *path, int (*writer)(FILE *, const void *),
+                     const void *ctx);
+
+/* checkpoint.c */
+uint64_t viv_mcmc_config_hash(const viv_mcmc *m);
+int viv_checkpoint_write(viv_mcmc *m);
+int viv_checkpoint_read(viv_mcmc *m, const char *path);
+
+/* csvread.c: a numeric CSV with the given header into *rows (ncol per row). */
+int viv_csv_read(char *err, const char *path, const char *header, int ncol, double **rows,
+                 size_t *nrows);
+
+#endif

@@ -1,0 +1,76 @@
+/* Priors: uniform, normal, log-normal.  A point outside the support has
+ * log-density -Inf, and the sampler rejects it before running the target. */
+#include <gsl/gsl_randist.h>
+
+#include "mcmc_impl.h"
+
+#define LOG_SQRT_2PI 0.91893853320467274178
+
+double viv_prior_logpdf(const viv_prior *p, double x)
+{
+    switch (p->kind) {
+    case PRIOR_UNIFORM:
+        return (x >= p->a && x <= p->b) ? -log(p->b - p->a) : -INFINITY;
+    case PRIOR_NORMAL: {
+        double z = (x - p->a) / p->b;
+        return -0.5 * z * z - log(p->b) - LOG_SQRT_2PI;
+    }
+    case PRIOR_LOGNORMAL: {
+        if (!(x > 0))
+            return -INFINITY;
+        double z = (log(x) - p->a) / p->b;
+        return -0.5 * z * z - log(p->b * x) - LOG_SQRT_2PI;
+    }
+    default:
+        return -INFINITY;
+    }
+}
+
+double viv_prior_draw(const viv_prior *p, gsl_rng *rng)
+{
+    switch (p->kind) {
+    case PRIOR_UNIFORM:
+        return p->a + (p->b - p->a) * gsl_rng_uniform(rng);
+    case PRIOR_NORMAL:
+        return p->a + p->b * gsl_ran_gaussian_ziggurat(rng, 1.0);
+    default:
+        return exp(p->a + p->b * gsl_ran_gaussian_ziggurat(rng, 1.0));
+    }
+}
+
+/* A typical width of the prior, for the default proposal. */
+double viv_prior_width(const viv_prior *p)
+{
+    switch (p->kind) {
+    case PRIOR_UNIFORM:
+        return p->b - p->a;
+    case PRIOR_NORMAL:
+        return 4 * p->b;
+    default:
+        return 4 * p->b * exp(p->a);
+    }
+}
+
+int viv_prior_check(const viv_mcmc *m, const double *theta)
+{
+    for (int i = 0; i < m->d; i++)
+        if (!viv_finite(viv_prior_logpdf(&m->prior[i], theta[i])))
+            return i;
+    return -1;
+}
+
+int viv_mcmc_prior_logpdf(const viv_mcmc *m, const double *theta, double *logp)
+{
+    if (!m || !theta || !logp)
+        return VIV_EINVAL;
+    double s = 0;
+    for (int i = 0; i < m->d; i++) {
+        if (m->prior[i].kind == PRIOR_NONE)
+            return viv_fail(((viv_mcmc *)m)->err, VIV_EINVAL, "no prior for %s", m->names[i]);
+        if (!viv_finite(theta[i]))
+            return VIV_EINVAL;
+        s += viv_prior_logpdf(&m->prior[i], theta[i]);
+    }
+    *logp = s;
+    return VIV_OK;
+}

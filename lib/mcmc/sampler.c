@@ -1,0 +1,173 @@
+/* One iteration of a chain: random-walk Metropolis with a Gaussian
+ * proposal, optionally followed by a second, shrunk, delayed-rejection
+ * stage (Tierney & Mira 1999; Mira 2001), and the adaptive-Metropolis
+ * update of the proposal covariance (Haario, Saksman & Tamminen 2001);
+ * both together are DRAM (Haario, Laine, Mira & Saksman 2006). */
+#include <string.h>
+
+#include <gsl/gsl_randist.h>
+
+#include "mcmc_impl.h"
+
+int viv_mcmc_adaptive(const viv_mcmc *m)
+{
+    return m->sampler == VIV_MCMC_AM || m->sampler == VIV_MCMC_DRAM;
+}
+
+static int delayed_rejection(const viv_mcmc *m)
+{
+    return m->sampler == VIV_MCMC_DR || m->sampler == VIV_MCMC_DRAM;
+}
+
+/* min(1, exp(x)) with exp(-Inf) = 0 and NaN treated as -Inf. */
+static double min1exp(double x) { return x >= 0 ? 1.0 : (x > -INFINITY ? exp(x) : 0.0); }
+
+/* log(1 - min(1, exp(la))): -Inf when the probability is 1. */
+static double log1m(double la) { return la >= 0 ? -INFINITY : log(-expm1(la)); }
+
+double viv_mcmc_dr_alpha2(double lp_x, double lp_y1, double lp_y2, double lq1_x_y1,
+                          double lq1_y1_x, double lq1_y2_y1, double lq1_y1_y2, double lq2_fwd,
+                          double lq2_rev)
+{
+    if (!(lp_y2 > -INFINITY))
+        return 0.0;
+    /* First-stage log acceptance ratios a1(x, y1) and a1(y2, y1); a
+     * rejected y1 outside the support (lp_y1 = -Inf) gives 0 for both. */
+    double la_x = lp_y1 > -INFINITY ? lp_y1 + lq1_y1_x - lp_x - lq1_x_y1 : -INFINITY;
+    double la_y2 = lp_y1 > -INFINITY ? lp_y1 + lq1_y1_y2 - lp_y2 - lq1_y2_y1 : -INFINITY;
+    double num = lp_y2 + lq1_y2_y1 + lq2_rev + log1m(la_y2);
+    double den = lp_x + lq1_x_y1 + lq2_fwd + log1m(la_x);
+    if (!(num > -INFINITY))
+        return 0.0;
+    if (!(den > -INFINITY))
+        return 1.0;
+    return min1exp(num - den);
+}
+
+/* -|L^-1 v|^2 / 2: the log of the Gaussian proposal density of a step v,
+ * up to the constant that cancels in every ratio. */
+static double log_q(const double *L, int d, const double *v, double *w)
+{
+    double s = 0;
+    for (int i = 0; i < d; i++) {
+        double r = v[i];
+        for (int k = 0; k < i; k++)
+            r -= L[i * d + k] * w[k];
+        w[i] = r / L[i * d + i];
+        s += w[i] * w[i];
+    }
+    return -0.5 * s;
+}
+
+static void draw_normals(gsl_rng *rng, int d, double *z)
+{
+    for (int i = 0; i < d; i++)
+        z[i] = gsl_ran_gaussian_ziggurat(rng, 1.0);
+}
+
+/* The second stage from x after y1 (value lp1) was rejected: y2 = x +
+ * scale L z.  Both proposals are symmetric, so q2's ratio is 1, and
+ * q1(x, y1) is exp(-|z1|^2 / 2). */
+static int second_stage(const viv_mcmc *m, viv_chain *c, int chain, double lp1, double lq_x_y1,
+                        double *lp2)
+{
+    int d = m->d;
+    double *y1 = c->work, *y2 = c->work + d, *z = c->work + 2 * d, *w = c->work + 3 * d;
+    draw_normals(c->rng, d, z);
+    viv_chol_apply(c->chol, d, m->dr_scale, c->x, z, y2);
+    c->s.counts[VIV_MCMC_PROPOSED2]++;
+    viv_mcmc_logpost(m, c, chain, y2, lp2);
+    if (!(*lp2 > -INFINITY))
+        return 0;
+    for (int i = 0; i < d; i++)
+        z[i] = y1[i] - y2[i];
+    double lq_y2_y1 = log_q(c->chol, d, z, w);
+    double a2 = viv_mcmc_dr_alpha2(c->s.logpost, lp1, *lp2, lq_x_y1, lq_x_y1, lq_y2_y1, lq_y2_y1,
+                                   0.0, 0.0);
+    return a2 >= 1.0 || gsl_rng_uniform(c->rng) < a2;
+}
+
+/* Welford's update of the running mean and the sums of squared deviations. */
+static void update_moments(viv_chain *c, int d)
+{
+    double n = (double)++c->s.nadapt;
+    double *dx = c->work + 3 * d;
+    for (int i = 0; i < d; i++) {
+        dx[i] = c->x[i] - c->mean[i];
+        c->mean[i] += dx[i] / n;
+    }
+    for (int i = 0; i < d; i++)
+        for (int j = 0; j <= i; j++)
+            c->cov[i * d + j] += dx[i] * (c->x[j] - c->mean[j]);
+}
+
+/* Diagonal of the initial proposal covariance, the scale of the regularisation. */
+static double cov0_diag(const viv_mcmc *m, int i)
+{
+    double w = viv_prior_width(&m->prior[i]) / 10;
+    return m->cov0 ? m->cov0[i * m->d + i] : w * w;
+}
+
+/* Haario 2001: C = 2.38^2/d (Cov(x_0 .. x_it) + eps diag(C_0)); a factor
+ * that fails even with jitter keeps the previous proposal. */
+void viv_mcmc_adapt(const viv_mcmc *m, viv_chain *c, long it)
+{
+    int d = m->d;
+    if (!viv_mcmc_adaptive(m))
+        return;
+    update_moments(c, d);
+    if (it < m->adapt_start || (it - m->adapt_start) % m->adapt_interval != 0 ||
+        c->s.nadapt < 2)
+        return;
+    double sd = 2.38 * 2.38 / d, inv = 1.0 / (double)(c->s.nadapt - 1);
+    double *a = c->work + 4 * d + m->gauss.n, *scratch = a + d * d;
+    for (int i = 0; i < d; i++)
+        for (int j = 0; j <= i; j++) {
+            double v = c->cov[i * d + j] * inv + (i == j ? m->adapt_eps * cov0_diag(m, i) : 0);
+            a[i * d + j] = a[j * d + i] = sd * v;
+        }
+    viv_cholesky_reg(a, d, c->chol, scratch);
+}
+
+/* The default initial proposal covariance diag((width/10)^2), or the user's. */
+void viv_mcmc_cov0(const viv_mcmc *m, double *cov)
+{
+    int d = m->d;
+    if (m->cov0) {
+        memcpy(cov, m->cov0, sizeof *cov * d * d);
+        return;
+    }
+    memset(cov, 0, sizeof *cov * d * d);
+    for (int i = 0; i < d; i++)
+        cov[i * d + i] = cov0_diag(m, i);
+}
+
+void viv_mcmc_step(const viv_mcmc *m, viv_chain *c, int chain, long it)
+{
+    int d = m->d;
+    double *y1 = c->work, *y2 = c->work + d, *z = c->work + 2 * d;
+    draw_normals(c->rng, d, z);
+    viv_chol_apply(c->chol, d, 1.0, c->x, z, y1);
+    c->s.counts[VIV_MCMC_PROPOSED]++;
+    double lp1, lp2;
+    viv_mcmc_logpost(m, c, chain, y1, &lp1);
+    double la = lp1 - c->s.logpost;
+    if (lp1 > -INFINITY && (la >= 0 || gsl_rng_uniform(c->rng) < exp(la))) {
+        c->s.counts[VIV_MCMC_ACCEPTED1]++;
+        memcpy(c->x, y1, sizeof *y1 * d);
+        c->s.logpost = lp1;
+    } else if (delayed_rejection(m)) {
+        double lq_x_y1 = 0;
+        for (int i = 0; i < d; i++)
+            lq_x_y1 -= 0.5 * z[i] * z[i];
+        if (second_stage(m, c, chain, lp1, lq_x_y1, &lp2)) {
+            c->s.counts[VIV_MCMC_ACCEPTED2]++;
+            memcpy(c->x, y2, sizeof *y2 * d);
+            c->s.logpost = lp2;
+        }
+    }
+    double *row = c->samples + (size_t)it * (d + 1);
+    row[0] = c->s.logpost;
+    memcpy(row + 1, c->x, sizeof *row * d);
+    viv_mcmc_adapt(m, c, it);
+}
