@@ -188,7 +188,10 @@ static int run_blocks(viv_mcmc *m, FILE *out)
 {
     int rc = VIV_OK;
     while (rc == 0 && m->done < m->nsamples) {
-        long from = m->done, to = from + m->block < m->nsamples ? from + m->block : m->nsamples;
+        /* Blocks end at multiples of the block size (iteration 0 is the start). */
+        long from = m->done, to = (from / m->block + 1) * m->block;
+        if (to > m->nsamples)
+            to = m->nsamples;
         run_block(m, from, to);
         m->done = to;
         if (out)

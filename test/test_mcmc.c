@@ -1,0 +1,672 @@
+/* viv_mcmc: samplers against posteriors known in closed form, delayed
+ * rejection against detailed balance, exact resume, bad input, and the VIV
+ * calibration at U_r = 6.4 (heavy, native tier only). */
+#include <math.h>
+#include <stdio.h>
+#include <unistd.h>
+
+#include <gsl/gsl_randist.h>
+#include <gsl/gsl_rng.h>
+
+#include "testutil.h"
+#include "viv.h"
+
+/* ------------------------------------------------------------ targets */
+
+/* A 2-D Gaussian with covariance [[1, 0.9 * 2], [0.9 * 2, 4]] (sd 1 and 2,
+ * correlation 0.9), mean (1, -2): log density up to a constant. */
+static const double CG_MEAN[2] = {1.0, -2.0}, CG_SD[2] = {1.0, 2.0}, CG_RHO = 0.9;
+
+static int correlated_gaussian(const double *th, double *logl, int chain, void *user)
+{
+    (void)chain, (void)user;
+    double u = (th[0] - CG_MEAN[0]) / CG_SD[0], v = (th[1] - CG_MEAN[1]) / CG_SD[1];
+    *logl = -(u * u - 2 * CG_RHO * u * v + v * v) / (2 * (1 - CG_RHO * CG_RHO));
+    return 0;
+}
+
+/* Haario, Saksman & Tamminen (1999, 2001) twisted Gaussian ("banana"):
+ * x ~ N(0, diag(100, 1)) mapped by y1 = x1, y2 = x2 + b (x1^2 - 100).
+ * Exactly: E y = (0, 0), var y1 = 100, var y2 = 1 + 2 b^2 100^2. */
+static const double BANANA_B = 0.03;
+
+static int banana(const double *th, double *logl, int chain, void *user)
+{
+    (void)chain, (void)user;
+    double x2 = th[1] - BANANA_B * (th[0] * th[0] - 100);
+    *logl = -th[0] * th[0] / 200 - x2 * x2 / 2;
+    return 0;
+}
+
+/* A 1-D normal N(3, 0.5^2). */
+static int normal_1d(const double *th, double *logl, int chain, void *user)
+{
+    (void)chain, (void)user;
+    double z = (th[0] - 3.0) / 0.5;
+    *logl = -0.5 * z * z;
+    return 0;
+}
+
+/* Fails (x > 1) or is not finite (x < -1) in parts of the support. */
+static int patchy(const double *th, double *logl, int chain, void *user)
+{
+    (void)chain, (void)user;
+    if (th[0] > 1)
+        return 1;
+    *logl = th[0] < -1 ? NAN : -0.5 * th[0] * th[0];
+    return 0;
+}
+
+/* ------------------------------------------------------------ helpers */
+
+/* A sampler on a user log-likelihood with uniform priors [lo, hi] in every
+ * coordinate. */
+static viv_mcmc *make_sampler(int d, viv_mcmc_loglik_fn f, double lo, double hi, int sampler,
+                              int chains, long samples, unsigned long seed)
+{
+    viv_mcmc *m = NULL;
+    assert_int_equal(viv_mcmc_new(&m, d), VIV_OK);
+    for (int i = 0; i < d; i++)
+        assert_int_equal(viv_mcmc_set_prior_uniform(m, i, lo, hi), VIV_OK);
+    assert_int_equal(viv_mcmc_set_loglik(m, f, NULL), VIV_OK);
+    assert_int_equal(viv_mcmc_set_sampler(m, sampler), VIV_OK);
+    assert_int_equal(viv_mcmc_set_chains(m, chains), VIV_OK);
+    assert_int_equal(viv_mcmc_set_samples(m, samples), VIV_OK);
+    assert_int_equal(viv_mcmc_set_seed(m, seed), VIV_OK);
+    return m;
+}
+
+/* The pooled mean of parameter i within k MCSE of the truth, and R-hat < 1.01. */
+static void assert_mean(const viv_mcmc *m, long burn, int i, double truth, double k)
+{
+    double s[VIV_MCMC_NSTATS];
+    assert_int_equal(viv_mcmc_summary(m, burn, -1, i, s), VIV_OK);
+    if (!(fabs(s[VIV_MCMC_MEAN] - truth) <= k * s[VIV_MCMC_MCSE]))
+        fail_msg("mean of %d = %g, truth %g, MCSE %g (ESS %g)", i, s[VIV_MCMC_MEAN], truth,
+                 s[VIV_MCMC_MCSE], s[VIV_MCMC_ESS]);
+    if (!(s[VIV_MCMC_RHAT] < 1.01))
+        fail_msg("R-hat of %d = %g", i, s[VIV_MCMC_RHAT]);
+}
+
+/* The pooled variance of parameter i within rel of the truth. */
+static void assert_var(const viv_mcmc *m, long burn, int i, double truth, double rel)
+{
+    double s[VIV_MCMC_NSTATS];
+    assert_int_equal(viv_mcmc_summary(m, burn, -1, i, s), VIV_OK);
+    assert_rel(s[VIV_MCMC_SD] * s[VIV_MCMC_SD], truth, rel);
+}
+
+/* -------------------------------------------- posteriors known exactly */
+
+/* Linear-Gaussian model y = th1 + th2 t, t = 0..4, sigma = 0.5, flat
+ * prior (uniform, 100 posterior sd wide each way): the posterior is
+ * N(least squares, sigma^2 (G^T G)^-1), covariance [[0.15, -0.05],
+ * [-0.05, 0.025]] (mcmc.md; G^T G = [[5, 10], [10, 30]]). */
+static int line_predict(const double *th, double *pred, int chain, void *user)
+{
+    (void)chain, (void)user;
+    for (int t = 0; t < 5; t++)
+        pred[t] = th[0] + th[1] * t;
+    return 0;
+}
+
+static void test_linear_gaussian_mean_and_covariance(void **state)
+{
+    (void)state;
+    VIV_SKIP_IN_FAST_TIER(); /* long chains */
+    double y[5], sigma = 0.5;
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 7);
+    for (int t = 0; t < 5; t++)
+        y[t] = 1.0 + 2.0 * t + gsl_ran_gaussian(rng, sigma);
+    gsl_rng_free(rng);
+    /* Least squares by the normal equations, solved by hand. */
+    double sy = 0, sty = 0;
+    for (int t = 0; t < 5; t++)
+        sy += y[t], sty += t * y[t];
+    double ls[2] = {(30 * sy - 10 * sty) / 50, (-10 * sy + 5 * sty) / 50};
+
+    viv_mcmc *m = NULL;
+    assert_int_equal(viv_mcmc_new(&m, 2), VIV_OK);
+    assert_int_equal(viv_mcmc_set_prior_uniform(m, 0, ls[0] - 40, ls[0] + 40), VIV_OK);
+    assert_int_equal(viv_mcmc_set_prior_uniform(m, 1, ls[1] - 16, ls[1] + 16), VIV_OK);
+    assert_int_equal(viv_mcmc_set_gaussian(m, line_predict, NULL, 5, y, NULL, 1, &sigma), VIV_OK);
+    assert_int_equal(viv_mcmc_set_samples(m, 40000), VIV_OK);
+    assert_int_equal(viv_mcmc_set_seed(m, 11), VIV_OK);
+    assert_int_equal(viv_mcmc_run(m), VIV_OK);
+    long burn = 5000;
+    assert_mean(m, burn, 0, ls[0], 4);
+    assert_mean(m, burn, 1, ls[1], 4);
+    assert_var(m, burn, 0, 0.15, 0.05);
+    assert_var(m, burn, 1, 0.025, 0.05);
+    double corr[4];
+    assert_int_equal(viv_mcmc_correlation(m, burn, corr), VIV_OK);
+    assert_true(fabs(corr[1] - (-0.05 / sqrt(0.15 * 0.025))) < 0.02);
+    viv_mcmc_free(m);
+}
+
+static void test_normal_1d_with_rwm(void **state)
+{
+    (void)state;
+    VIV_SKIP_IN_FAST_TIER(); /* long chains */
+    viv_mcmc *m = make_sampler(1, normal_1d, -10, 10, VIV_MCMC_RWM, 4, 20000, 3);
+    double cov = 1.0; /* proposal sd 1 = 2 posterior sd */
+    assert_int_equal(viv_mcmc_set_proposal_cov(m, &cov), VIV_OK);
+    assert_int_equal(viv_mcmc_run(m), VIV_OK);
+    assert_mean(m, 1000, 0, 3.0, 4);
+    assert_var(m, 1000, 0, 0.25, 0.05);
+    viv_mcmc_free(m);
+}
+
+/* Every sampler on the correlated Gaussian: means, variances, correlation. */
+static void test_correlated_gaussian_every_sampler(void **state)
+{
+    (void)state;
+    VIV_SKIP_IN_FAST_TIER(); /* long chains */
+    for (int s = VIV_MCMC_RWM; s <= VIV_MCMC_DRAM; s++) {
+        viv_mcmc *m = make_sampler(2, correlated_gaussian, -20, 20, s, 4, 40000, 100 + s);
+        double cov[4] = {1, 1.8, 1.8, 4}; /* the target's own, for RWM and DR */
+        assert_int_equal(viv_mcmc_set_proposal_cov(m, cov), VIV_OK);
+        assert_int_equal(viv_mcmc_run(m), VIV_OK);
+        for (int i = 0; i < 2; i++) {
+            assert_mean(m, 4000, i, CG_MEAN[i], 4);
+            assert_var(m, 4000, i, CG_SD[i] * CG_SD[i], 0.06);
+        }
+        double corr[4];
+        assert_int_equal(viv_mcmc_correlation(m, 4000, corr), VIV_OK);
+        assert_true(fabs(corr[1] - CG_RHO) < 0.01);
+        viv_mcmc_free(m);
+    }
+}
+
+/* The adaptive samplers on the banana from a poor initial proposal: means
+ * within a few MCSE; the variances live in the tails (loose, 25 %). */
+static void test_banana_adaptive_samplers(void **state)
+{
+    (void)state;
+    VIV_SKIP_IN_FAST_TIER(); /* long chains */
+    int samplers[2] = {VIV_MCMC_AM, VIV_MCMC_DRAM};
+    for (int j = 0; j < 2; j++) {
+        viv_mcmc *m = make_sampler(2, banana, -60, 60, samplers[j], 4, 60000, 200 + j);
+        double cov[4] = {1, 0, 0, 1};
+        assert_int_equal(viv_mcmc_set_proposal_cov(m, cov), VIV_OK);
+        assert_int_equal(viv_mcmc_run(m), VIV_OK);
+        assert_mean(m, 10000, 0, 0.0, 5);
+        assert_mean(m, 10000, 1, 0.0, 5);
+        assert_var(m, 10000, 0, 100, 0.25);
+        assert_var(m, 10000, 1, 1 + 2 * BANANA_B * BANANA_B * 1e4, 0.25);
+        viv_mcmc_free(m);
+    }
+}
+
+/* ----------------------------------------- delayed rejection, exactly */
+
+/* On 4 states with an arbitrary target pi, first-stage proposal q1(x, y)
+ * and second-stage q2(x, y1, y2) (neither symmetric), build the complete
+ * delayed-rejection kernel P(x, z) = q1 a1 + sum_y1 q1 (1 - a1) q2 a2 with
+ * a2 from viv_mcmc_dr_alpha2 and check detailed balance
+ * pi(x) P(x, z) = pi(z) P(z, x) (Mira 2001, Lemma 1). */
+enum { S = 4 };
+
+static double alpha1(const double *pi, double q1[S][S], int x, int y)
+{
+    double r = pi[y] * q1[y][x] / (pi[x] * q1[x][y]);
+    return r < 1 ? r : 1;
+}
+
+static void test_dr_acceptance_satisfies_detailed_balance(void **state)
+{
+    (void)state;
+    double pi[S] = {0.1, 0.2, 0.3, 0.4}, q1[S][S], q2[S][S][S], P[S][S] = {{0}};
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 5);
+    for (int x = 0; x < S; x++) {
+        double s = 0;
+        for (int y = 0; y < S; y++)
+            s += q1[x][y] = 0.1 + gsl_rng_uniform(rng);
+        for (int y = 0; y < S; y++)
+            q1[x][y] /= s;
+        for (int y1 = 0; y1 < S; y1++) {
+            double s2 = 0;
+            for (int y2 = 0; y2 < S; y2++)
+                s2 += q2[x][y1][y2] = 0.1 + gsl_rng_uniform(rng);
+            for (int y2 = 0; y2 < S; y2++)
+                q2[x][y1][y2] /= s2;
+        }
+    }
+    gsl_rng_free(rng);
+    for (int x = 0; x < S; x++)
+        for (int z = 0; z < S; z++) {
+            if (z == x)
+                continue;
+            P[x][z] = q1[x][z] * alpha1(pi, q1, x, z);
+            for (int y1 = 0; y1 < S; y1++) {
+                double a2 = viv_mcmc_dr_alpha2(log(pi[x]), log(pi[y1]), log(pi[z]),
+                                               log(q1[x][y1]), log(q1[y1][x]), log(q1[z][y1]),
+                                               log(q1[y1][z]), log(q2[x][y1][z]),
+                                               log(q2[z][y1][x]));
+                assert_true(a2 >= 0 && a2 <= 1);
+                P[x][z] += q1[x][y1] * (1 - alpha1(pi, q1, x, y1)) * q2[x][y1][z] * a2;
+            }
+        }
+    int nontrivial = 0;
+    for (int x = 0; x < S; x++)
+        for (int z = x + 1; z < S; z++) {
+            assert_rel(pi[x] * P[x][z], pi[z] * P[z][x], 1e-12);
+            nontrivial += P[x][z] > 1.01 * q1[x][z] * alpha1(pi, q1, x, z);
+        }
+    assert_true(nontrivial > 0); /* the second stage carried probability */
+}
+
+/* The second stage with an impossible y2 or a sure first stage. */
+static void test_dr_alpha2_edge_cases(void **state)
+{
+    (void)state;
+    assert_true(viv_mcmc_dr_alpha2(0, -1, -INFINITY, 0, 0, 0, 0, 0, 0) == 0.0);
+    /* y1 outside the support: a2 = min(1, pi(y2) q1(y2,y1) / (pi(x) q1(x,y1))). */
+    double a = viv_mcmc_dr_alpha2(0, -INFINITY, -1, -0.5, -0.5, -0.2, -0.2, 0, 0);
+    assert_rel(a, exp(-1 - 0.2 + 0.5), 1e-15);
+}
+
+/* ------------------------------------------------ threads and resume */
+
+static viv_mcmc *make_resumable(const char *ckpt)
+{
+    viv_mcmc *m = make_sampler(2, banana, -60, 60, VIV_MCMC_DRAM, 3, 3000, 42);
+    assert_int_equal(viv_mcmc_set_adaptation(m, 200, 50, 1e-8), VIV_OK);
+    assert_int_equal(viv_mcmc_set_block(m, 100), VIV_OK);
+    if (ckpt)
+        assert_int_equal(viv_mcmc_set_checkpoint(m, ckpt, 1000), VIV_OK);
+    return m;
+}
+
+/* Every sample, logpost first, and the counters of every chain. */
+static double *all_samples(const viv_mcmc *m, long counts[][VIV_MCMC_NCOUNTS])
+{
+    long n = viv_mcmc_iterations(m);
+    int nch = viv_mcmc_chains(m);
+    double *out = malloc(sizeof *out * 3 * n * nch);
+    for (int k = 0; k < nch; k++) {
+        assert_int_equal(viv_mcmc_get_chain(m, k, out + 3 * n * k + n, out + 3 * n * k), VIV_OK);
+        assert_int_equal(viv_mcmc_get_counts(m, k, counts[k]), VIV_OK);
+    }
+    return out;
+}
+
+static void test_results_do_not_depend_on_threads(void **state)
+{
+    (void)state;
+    long c1[3][VIV_MCMC_NCOUNTS], c2[3][VIV_MCMC_NCOUNTS];
+    viv_mcmc *a = make_resumable(NULL), *b = make_resumable(NULL);
+    assert_int_equal(viv_mcmc_set_threads(a, 1), VIV_OK);
+    assert_int_equal(viv_mcmc_set_threads(b, 3), VIV_OK);
+    assert_int_equal(viv_mcmc_run(a), VIV_OK);
+    assert_int_equal(viv_mcmc_run(b), VIV_OK);
+    double *sa = all_samples(a, c1), *sb = all_samples(b, c2);
+    assert_memory_equal(sa, sb, sizeof *sa * 3 * 3000 * 3);
+    assert_memory_equal(c1, c2, sizeof c1);
+    free(sa);
+    free(sb);
+    viv_mcmc_free(a);
+    viv_mcmc_free(b);
+}
+
+static int stop_at_1500(long done, long total, void *user)
+{
+    (void)total, (void)user;
+    return done >= 1500;
+}
+
+static void test_resume_is_bit_for_bit_identical(void **state)
+{
+    (void)state;
+    const char *ckpt = "test_mcmc_resume.ckpt";
+    long c1[3][VIV_MCMC_NCOUNTS], c2[3][VIV_MCMC_NCOUNTS];
+    viv_mcmc *full = make_resumable(NULL), *cut = make_resumable(ckpt);
+    assert_int_equal(viv_mcmc_run(full), VIV_OK);
+    assert_int_equal(viv_mcmc_set_progress(cut, stop_at_1500, NULL), VIV_OK);
+    assert_int_equal(viv_mcmc_run(cut), VIV_MCMC_STOPPED);
+    assert_int_equal(viv_mcmc_iterations(cut), 1500);
+    viv_mcmc_free(cut);
+
+    viv_mcmc *resumed = make_resumable(ckpt);
+    assert_int_equal(viv_mcmc_resume(resumed, ckpt), VIV_OK);
+    assert_int_equal(viv_mcmc_iterations(resumed), 3000);
+    double *sa = all_samples(full, c1), *sb = all_samples(resumed, c2);
+    assert_memory_equal(sa, sb, sizeof *sa * 3 * 3000 * 3);
+    assert_memory_equal(c1, c2, sizeof c1);
+    free(sa);
+    free(sb);
+    viv_mcmc_free(full);
+    viv_mcmc_free(resumed);
+    remove(ckpt);
+}
+
+static void test_checkpoint_of_another_configuration_is_refused(void **state)
+{
+    (void)state;
+    const char *ckpt = "test_mcmc_other.ckpt";
+    viv_mcmc *a = make_resumable(ckpt);
+    assert_int_equal(viv_mcmc_set_samples(a, 1000), VIV_OK);
+    assert_int_equal(viv_mcmc_run(a), VIV_OK);
+    viv_mcmc_free(a);
+    viv_mcmc *b = make_resumable(NULL);
+    assert_int_equal(viv_mcmc_set_samples(b, 1000), VIV_OK);
+    assert_int_equal(viv_mcmc_set_seed(b, 43), VIV_OK);
+    assert_int_equal(viv_mcmc_resume(b, ckpt), VIV_EINVAL);
+    assert_non_null(strstr(viv_mcmc_errmsg(b), "different configuration"));
+    assert_int_equal(viv_mcmc_iterations(b), 0);
+    viv_mcmc_free(b);
+    remove(ckpt);
+}
+
+static void test_truncated_checkpoint_is_refused(void **state)
+{
+    (void)state;
+    const char *ckpt = "test_mcmc_trunc.ckpt";
+    viv_mcmc *a = make_resumable(ckpt);
+    assert_int_equal(viv_mcmc_set_samples(a, 1000), VIV_OK);
+    assert_int_equal(viv_mcmc_run(a), VIV_OK);
+    FILE *f = fopen(ckpt, "rb");
+    assert_non_null(f);
+    fseek(f, 0, SEEK_END);
+    long len = ftell(f);
+    fclose(f);
+    assert_int_equal(truncate(ckpt, len - 100), 0);
+    assert_int_equal(viv_mcmc_resume(a, ckpt), VIV_EFORMAT);
+    assert_non_null(strstr(viv_mcmc_errmsg(a), "truncated"));
+    assert_int_equal(viv_mcmc_iterations(a), 1000); /* the previous results are kept */
+    assert_int_equal(viv_mcmc_resume(a, "no/such/file.ckpt"), VIV_EIO);
+    viv_mcmc_free(a);
+    remove(ckpt);
+}
+
+/* The stream holds every finished block: header + chains * iterations rows. */
+static long count_lines(const char *path)
+{
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
+    long n = 0;
+    int c;
+    while ((c = fgetc(f)) != EOF)
+        n += c == '\n';
+    fclose(f);
+    return n;
+}
+
+static void test_samples_are_streamed_block_by_block(void **state)
+{
+    (void)state;
+    const char *out = "test_mcmc_stream.csv";
+    viv_mcmc *m = make_resumable(NULL);
+    assert_int_equal(viv_mcmc_set_output(m, out), VIV_OK);
+    assert_int_equal(viv_mcmc_set_progress(m, stop_at_1500, NULL), VIV_OK);
+    assert_int_equal(viv_mcmc_run(m), VIV_MCMC_STOPPED);
+    assert_int_equal(count_lines(out), 1 + 3 * 1500);
+    FILE *f = fopen(out, "r");
+    char line[256];
+    assert_non_null(fgets(line, sizeof line, f));
+    assert_string_equal(line, "chain,iter,logpost,p0,p1\n");
+    fclose(f);
+    viv_mcmc_free(m);
+    remove(out);
+}
+
+/* --------------------------------------------------- failures and input */
+
+static void test_failed_runs_and_nonfinite_values_are_counted_rejections(void **state)
+{
+    (void)state;
+    viv_mcmc *m = make_sampler(1, patchy, -3, 3, VIV_MCMC_DRAM, 2, 2000, 9);
+    double start[1] = {0};
+    assert_int_equal(viv_mcmc_set_start(m, 0, start), VIV_OK);
+    assert_int_equal(viv_mcmc_set_start(m, 1, start), VIV_OK);
+    assert_int_equal(viv_mcmc_run(m), VIV_OK);
+    long c[VIV_MCMC_NCOUNTS];
+    assert_int_equal(viv_mcmc_get_counts(m, 0, c), VIV_OK);
+    assert_true(c[VIV_MCMC_FAILED] > 0);
+    assert_true(c[VIV_MCMC_NONFINITE] > 0);
+    double th[2000];
+    assert_int_equal(viv_mcmc_get_chain(m, 0, th, NULL), VIV_OK);
+    for (int i = 0; i < 2000; i++)
+        assert_true(th[i] >= -1 && th[i] <= 1);
+    viv_mcmc_free(m);
+}
+
+static void test_proposals_outside_the_prior_do_not_run_the_target(void **state)
+{
+    (void)state;
+    /* Uniform [0, 1] prior with a proposal sd of 3: most proposals fall outside. */
+    viv_mcmc *m = make_sampler(1, normal_1d, 0, 1, VIV_MCMC_RWM, 1, 1000, 2);
+    double cov = 9;
+    assert_int_equal(viv_mcmc_set_proposal_cov(m, &cov), VIV_OK);
+    assert_int_equal(viv_mcmc_run(m), VIV_OK);
+    long c[VIV_MCMC_NCOUNTS];
+    assert_int_equal(viv_mcmc_get_counts(m, 0, c), VIV_OK);
+    assert_true(c[VIV_MCMC_OUTSIDE] > 500);
+    viv_mcmc_free(m);
+}
+
+static void test_bad_settings_are_rejected_with_a_message(void **state)
+{
+    (void)state;
+    viv_mcmc *m = NULL;
+    assert_int_equal(viv_mcmc_new(&m, 0), VIV_EINVAL);
+    assert_int_equal(viv_mcmc_new(NULL, 2), VIV_EINVAL);
+    assert_int_equal(viv_mcmc_new(&m, 2), VIV_OK);
+    assert_int_equal(viv_mcmc_set_prior_uniform(m, 0, 1, 1), VIV_EINVAL);
+    assert_non_null(strstr(viv_mcmc_errmsg(m), "lo = 1"));
+    assert_int_equal(viv_mcmc_set_prior_uniform(m, 0, 2, 1), VIV_EINVAL);
+    assert_int_equal(viv_mcmc_set_prior_uniform(m, 0, NAN, 1), VIV_EINVAL);
+    assert_int_equal(viv_mcmc_set_prior_uniform(m, 2, 0, 1), VIV_EINVAL);
+    assert_int_equal(viv_mcmc_set_prior_normal(m, 0, 0, 0), VIV_EINVAL);
+    assert_int_equal(viv_mcmc_set_prior_lognormal(m, 0, 0, -1), VIV_EINVAL);
+    assert_int_equal(viv_mcmc_set_samples(m, 0), VIV_EINVAL);
+    assert_int_equal(viv_mcmc_set_chains(m, 0), VIV_EINVAL);
+    assert_non_null(strstr(viv_mcmc_errmsg(m), "chains = 0"));
+    assert_int_equal(viv_mcmc_set_sampler(m, 7), VIV_EINVAL);
+    assert_int_equal(viv_mcmc_set_dr_scale(m, 1.5), VIV_EINVAL);
+    assert_int_equal(viv_mcmc_set_adaptation(m, 0, 10, 0), VIV_EINVAL);
+    double notpd[4] = {1, 2, 2, 1}, asym[4] = {1, 0.5, 0, 1};
+    assert_int_equal(viv_mcmc_set_proposal_cov(m, notpd), VIV_EINVAL);
+    assert_int_equal(viv_mcmc_set_proposal_cov(m, asym), VIV_EINVAL);
+    double sigma0 = 0, obs[2] = {1, 2};
+    assert_int_equal(viv_mcmc_set_gaussian(m, line_predict, NULL, 2, obs, NULL, 1, &sigma0),
+                     VIV_EINVAL);
+    assert_non_null(strstr(viv_mcmc_errmsg(m), "sigma"));
+    assert_int_equal(viv_mcmc_set_param_name(m, 0, "a,b"), VIV_EINVAL);
+    int sampler;
+    assert_int_equal(viv_mcmc_sampler_from_name("dram", &sampler), VIV_OK);
+    assert_int_equal(sampler, VIV_MCMC_DRAM);
+    assert_int_equal(viv_mcmc_sampler_from_name("gibbs", &sampler), VIV_EINVAL);
+    /* Nothing to run yet: no prior, no target. */
+    assert_int_equal(viv_mcmc_run(m), VIV_ESTATE);
+    double s[VIV_MCMC_NSTATS];
+    assert_int_equal(viv_mcmc_summary(m, 0, -1, 0, s), VIV_ESTATE);
+    viv_mcmc_free(m);
+    viv_mcmc_free(NULL);
+}
+
+static void test_start_outside_the_prior_is_rejected(void **state)
+{
+    (void)state;
+    viv_mcmc *m = make_sampler(1, normal_1d, 0, 1, VIV_MCMC_DRAM, 2, 100, 1);
+    double out[1] = {2}, in[1] = {0.5};
+    assert_int_equal(viv_mcmc_set_start(m, 0, out), VIV_EINVAL);
+    assert_non_null(strstr(viv_mcmc_errmsg(m), "outside the prior"));
+    assert_int_equal(viv_mcmc_set_start(m, 2, in), VIV_EINVAL);
+    /* A start that a later prior excludes is caught when the run starts. */
+    assert_int_equal(viv_mcmc_set_start(m, 1, in), VIV_OK);
+    assert_int_equal(viv_mcmc_set_prior_uniform(m, 0, 0.6, 1), VIV_OK);
+    assert_int_equal(viv_mcmc_run(m), VIV_EINVAL);
+    assert_non_null(strstr(viv_mcmc_errmsg(m), "chain 1"));
+    assert_int_equal(viv_mcmc_iterations(m), 0);
+    viv_mcmc_free(m);
+}
+
+/* ------------------------------------------------------- data files */
+
+static void write_file(const char *path, const char *text)
+{
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fputs(text, f);
+    fclose(f);
+}
+
+static viv_mcmc_obs *make_obs(void)
+{
+    viv_model *model = NULL;
+    viv_mcmc_obs *o = NULL;
+    assert_int_equal(viv_model_new(&model), VIV_OK);
+    assert_int_equal(viv_mcmc_obs_new(&o, model), VIV_OK);
+    viv_model_free(model);
+    return o;
+}
+
+static void test_malformed_data_files_name_the_line(void **state)
+{
+    (void)state;
+    static const struct {
+        const char *text, *where;
+    } cases[] = {
+        {"", "empty"},
+        {"t,x_d,y_d\n", "no data"},
+        {"t,x,y\n0,1,2\n", ":1:"},
+        {"t,x_d,y_d\n0,1,2\n0.1,1\n", ":3:"},
+        {"t,x_d,y_d\n0,1,2\n0.1,1,2,3\n", ":3:"},
+        {"t,x_d,y_d\n0,1,2\n0.1,abc,2\n", ":3:"},
+        {"t,x_d,y_d\n0,1,2\n0.1,1,2\n0.2,nan,1\n", ":4:"},
+        {"t,x_d,y_d\n0,1,inf\n", ":2:"},
+    };
+    const char *path = "test_mcmc_data.csv";
+    viv_mcmc_obs *o = make_obs();
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        write_file(path, cases[i].text);
+        assert_int_equal(viv_mcmc_obs_read(o, path, VIV_MCMC_OBS_SERIES), VIV_EFORMAT);
+        if (!strstr(viv_mcmc_obs_errmsg(o), cases[i].where))
+            fail_msg("case %zu: \"%s\" lacks \"%s\"", i, viv_mcmc_obs_errmsg(o), cases[i].where);
+        assert_int_equal(viv_mcmc_obs_size(o), 0);
+    }
+    write_file(path, "t,x_d,y_d\n0,0.5,1\n0.02,0.25,-1\n\n");
+    assert_int_equal(viv_mcmc_obs_read(o, path, VIV_MCMC_OBS_SERIES), VIV_OK);
+    assert_int_equal(viv_mcmc_obs_size(o), 2);
+    write_file(path, "ur,ax_d,ay_d,fy_fn\n6.4,0.1,0.9,1.0\n");
+    assert_int_equal(viv_mcmc_obs_read(o, path, VIV_MCMC_OBS_MEASURES), VIV_OK);
+    assert_int_equal(viv_mcmc_obs_observe(o), VIV_MCMC_OBS_MEASURES);
+    assert_int_equal(viv_mcmc_obs_read(o, "no/such/file.csv", VIV_MCMC_OBS_SERIES), VIV_EIO);
+    viv_mcmc_obs_free(o);
+    remove(path);
+}
+
+static void test_observation_model_bad_input(void **state)
+{
+    (void)state;
+    viv_mcmc_obs *o = make_obs();
+    const char *bad[1] = {"nosuch"}, *good[2] = {"CD0", "CL0"};
+    assert_int_equal(viv_mcmc_obs_set_params(o, bad, 1), VIV_EINVAL);
+    assert_non_null(strstr(viv_mcmc_obs_errmsg(o), "nosuch"));
+    assert_int_equal(viv_mcmc_obs_set_params(o, good, 2), VIV_OK);
+    double t[3] = {0, 0.2, 0.1}, x[3] = {0, 0, 0};
+    assert_int_equal(viv_mcmc_obs_set_series(o, t, x, x, 3), VIV_EINVAL);
+    assert_int_equal(viv_mcmc_obs_set_series(o, t, x, x, 0), VIV_EINVAL);
+    assert_int_equal(viv_mcmc_obs_set_tolerances(o, 0, 1e-10), VIV_EINVAL);
+    assert_int_equal(viv_mcmc_obs_synth(o, t, 2, -1, 1, x, x), VIV_EINVAL);
+    viv_mcmc *m = NULL;
+    assert_int_equal(viv_mcmc_new(&m, 2), VIV_OK);
+    double sigma[2] = {0.05, 0.05};
+    assert_int_equal(viv_mcmc_obs_attach(o, m, sigma), VIV_ESTATE); /* no data yet */
+    t[2] = 0.3;
+    assert_int_equal(viv_mcmc_obs_set_series(o, t, x, x, 3), VIV_OK);
+    sigma[1] = 0;
+    assert_int_equal(viv_mcmc_obs_attach(o, m, sigma), VIV_EINVAL);
+    viv_mcmc_free(m);
+    viv_mcmc_obs_free(o);
+}
+
+/* ------------------------------------------------ the VIV calibration */
+
+/* study.md: the true parameters at U_r, g = exp(-((U_r - 6.5)/1.5)^2). */
+static void truth(double ur, double *cd0, double *cl0)
+{
+    double g = exp(-pow((ur - 6.5) / 1.5, 2));
+    *cd0 = 0.12 * (1 + 0.3 * g);
+    *cl0 = 0.30 * (1 + 0.6 * g);
+}
+
+/* Synthetic data at U_r = 6.4 (50 Hz on [0, 10] s, sigma = 0.05) and a
+ * DRAM calibration of CD0, CL0 on it: the truth lies inside the 95 %
+ * intervals.  Likelihood tolerance rtol = 1e-6, atol = 1e-9: tightening
+ * to 1e-10 changes no predicted x/D, y/D sample by more than ~1e-5 of
+ * the data, far below sigma / 100 = 5e-4 (measured in bench_mcmc). */
+static void test_viv_calibration_recovers_the_truth(void **state)
+{
+    (void)state;
+    VIV_SKIP_IN_FAST_TIER();
+    double ur = 6.4, cd0, cl0, sigma[2] = {0.05, 0.05};
+    truth(ur, &cd0, &cl0);
+    viv_model *model = NULL;
+    viv_mcmc_obs *o = NULL;
+    assert_int_equal(viv_model_new(&model), VIV_OK);
+    assert_int_equal(viv_model_set_ur(model, ur), VIV_OK);
+    assert_int_equal(viv_model_set(model, "CD0", cd0), VIV_OK);
+    assert_int_equal(viv_model_set(model, "CL0", cl0), VIV_OK);
+    assert_int_equal(viv_mcmc_obs_new(&o, model), VIV_OK);
+    viv_model_free(model);
+    enum { N = 501 };
+    double t[N], x[N], y[N];
+    for (int k = 0; k < N; k++)
+        t[k] = k / 50.0;
+    assert_int_equal(viv_mcmc_obs_set_tolerances(o, 1e-6, 1e-9), VIV_OK);
+    assert_int_equal(viv_mcmc_obs_synth(o, t, N, 0.05, 2026, x, y), VIV_OK);
+    const char *names[2] = {"CD0", "CL0"};
+    assert_int_equal(viv_mcmc_obs_set_params(o, names, 2), VIV_OK);
+    assert_int_equal(viv_mcmc_obs_set_series(o, t, x, y, N), VIV_OK);
+
+    viv_mcmc *m = NULL;
+    assert_int_equal(viv_mcmc_new(&m, 2), VIV_OK);
+    assert_int_equal(viv_mcmc_set_prior_uniform(m, 0, 0.06, 0.24), VIV_OK);
+    assert_int_equal(viv_mcmc_set_prior_uniform(m, 1, 0.15, 0.60), VIV_OK);
+    assert_int_equal(viv_mcmc_set_chains(m, 2), VIV_OK);
+    assert_int_equal(viv_mcmc_set_samples(m, 3000), VIV_OK);
+    assert_int_equal(viv_mcmc_set_seed(m, 64), VIV_OK);
+    assert_int_equal(viv_mcmc_obs_attach(o, m, sigma), VIV_OK);
+    assert_int_equal(viv_mcmc_run(m), VIV_OK);
+    double tv[2] = {cd0, cl0};
+    for (int i = 0; i < 2; i++) {
+        double s[VIV_MCMC_NSTATS];
+        assert_int_equal(viv_mcmc_summary(m, 1500, -1, i, s), VIV_OK);
+        print_message("%s: mean %.6g sd %.3g 95%% [%.6g, %.6g] ESS %.0f R-hat %.4f truth %.6g\n",
+                      names[i], s[VIV_MCMC_MEAN], s[VIV_MCMC_SD], s[VIV_MCMC_Q025],
+                      s[VIV_MCMC_Q975], s[VIV_MCMC_ESS], s[VIV_MCMC_RHAT], tv[i]);
+        assert_true(s[VIV_MCMC_Q025] <= tv[i] && tv[i] <= s[VIV_MCMC_Q975]);
+        assert_true(s[VIV_MCMC_RHAT] < 1.05);
+    }
+    viv_mcmc_free(m);
+    viv_mcmc_obs_free(o);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_linear_gaussian_mean_and_covariance),
+        cmocka_unit_test(test_normal_1d_with_rwm),
+        cmocka_unit_test(test_correlated_gaussian_every_sampler),
+        cmocka_unit_test(test_banana_adaptive_samplers),
+        cmocka_unit_test(test_dr_acceptance_satisfies_detailed_balance),
+        cmocka_unit_test(test_dr_alpha2_edge_cases),
+        cmocka_unit_test(test_results_do_not_depend_on_threads),
+        cmocka_unit_test(test_resume_is_bit_for_bit_identical),
+        cmocka_unit_test(test_checkpoint_of_another_configuration_is_refused),
+        cmocka_unit_test(test_truncated_checkpoint_is_refused),
+        cmocka_unit_test(test_samples_are_streamed_block_by_block),
+        cmocka_unit_test(test_failed_runs_and_nonfinite_values_are_counted_rejections),
+        cmocka_unit_test(test_proposals_outside_the_prior_do_not_run_the_target),
+        cmocka_unit_test(test_bad_settings_are_rejected_with_a_message),
+        cmocka_unit_test(test_start_outside_the_prior_is_rejected),
+        cmocka_unit_test(test_malformed_data_files_name_the_line),
+        cmocka_unit_test(test_observation_model_bad_input),
+        cmocka_unit_test(test_viv_calibration_recovers_the_truth),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
