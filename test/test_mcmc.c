@@ -596,9 +596,9 @@ static void truth(double ur, double *cd0, double *cl0)
 
 /* Synthetic data at U_r = 6.4 (50 Hz on [0, 10] s, sigma = 0.05) and a
  * DRAM calibration of CD0, CL0 on it: the truth lies inside the 95 %
- * intervals.  Likelihood tolerance rtol = 1e-6, atol = 1e-9: tightening
- * to 1e-10 changes no predicted x/D, y/D sample by more than ~1e-5 of
- * the data, far below sigma / 100 = 5e-4 (measured in bench_mcmc). */
+ * intervals.  Likelihood tolerance rtol = 1e-5, atol = 1e-8: against a
+ * 1e-12 reference no predicted x/D, y/D sample is off by more than
+ * 2e-6 = 4e-5 sigma, far below sigma / 100 (measured in bench_mcmc). */
 static void test_viv_calibration_recovers_the_truth(void **state)
 {
     (void)state;
@@ -617,7 +617,7 @@ static void test_viv_calibration_recovers_the_truth(void **state)
     double t[N], x[N], y[N];
     for (int k = 0; k < N; k++)
         t[k] = k / 50.0;
-    assert_int_equal(viv_mcmc_obs_set_tolerances(o, 1e-6, 1e-9), VIV_OK);
+    assert_int_equal(viv_mcmc_obs_set_tolerances(o, 1e-5, 1e-8), VIV_OK);
     assert_int_equal(viv_mcmc_obs_synth(o, t, N, 0.05, 2026, x, y), VIV_OK);
     const char *names[2] = {"CD0", "CL0"};
     assert_int_equal(viv_mcmc_obs_set_params(o, names, 2), VIV_OK);

@@ -106,7 +106,7 @@ static int set_prior(viv_mcmc *m, int i, int kind, double a, double b, const cha
     if (kind != PRIOR_UNIFORM && !(b > 0))
         return viv_fail(m->err, VIV_EINVAL, "%s prior of %s: scale %g must be > 0", what,
                         m->names[i], b);
-    m->prior[i] = (viv_prior){kind, a, b};
+    m->prior[i] = viv_prior_make(kind, a, b);
     return VIV_OK;
 }
 

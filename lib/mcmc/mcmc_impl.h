@@ -17,6 +17,7 @@ enum prior_kind { PRIOR_NONE = 0, PRIOR_UNIFORM, PRIOR_NORMAL, PRIOR_LOGNORMAL }
 typedef struct {
     int kind;
     double a, b; /* lo/hi, mean/sd, mu/sigma */
+    double c;    /* the log normalising constant: -log(hi - lo), -log(sd sqrt(2 pi)), ... */
 } viv_prior;
 
 enum target_kind { TARGET_NONE = 0, TARGET_LOGLIK, TARGET_GAUSSIAN };
@@ -83,6 +84,7 @@ struct viv_mcmc {
 };
 
 /* prior.c */
+viv_prior viv_prior_make(int kind, double a, double b);
 double viv_prior_logpdf(const viv_prior *p, double x); /* -Inf outside */
 double viv_prior_draw(const viv_prior *p, gsl_rng *rng);
 double viv_prior_width(const viv_prior *p);

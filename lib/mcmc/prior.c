@@ -10,20 +10,26 @@ double viv_prior_logpdf(const viv_prior *p, double x)
 {
     switch (p->kind) {
     case PRIOR_UNIFORM:
-        return (x >= p->a && x <= p->b) ? -log(p->b - p->a) : -INFINITY;
+        return (x >= p->a && x <= p->b) ? p->c : -INFINITY;
     case PRIOR_NORMAL: {
         double z = (x - p->a) / p->b;
-        return -0.5 * z * z - log(p->b) - LOG_SQRT_2PI;
+        return p->c - 0.5 * z * z;
     }
     case PRIOR_LOGNORMAL: {
         if (!(x > 0))
             return -INFINITY;
-        double z = (log(x) - p->a) / p->b;
-        return -0.5 * z * z - log(p->b * x) - LOG_SQRT_2PI;
+        double lx = log(x), z = (lx - p->a) / p->b;
+        return p->c - 0.5 * z * z - lx;
     }
     default:
         return -INFINITY;
     }
+}
+
+viv_prior viv_prior_make(int kind, double a, double b)
+{
+    viv_prior p = {kind, a, b, kind == PRIOR_UNIFORM ? -log(b - a) : -log(b) - LOG_SQRT_2PI};
+    return p;
 }
 
 double viv_prior_draw(const viv_prior *p, gsl_rng *rng)

@@ -59,6 +59,13 @@ static double log_q(const double *L, int d, const double *v, double *w)
     return -0.5 * s;
 }
 
+/* d is small: a loop beats a call to memcpy. */
+static void copy(double *dst, const double *src, int d)
+{
+    for (int i = 0; i < d; i++)
+        dst[i] = src[i];
+}
+
 static void draw_normals(gsl_rng *rng, int d, double *z)
 {
     for (int i = 0; i < d; i++)
@@ -154,7 +161,7 @@ void viv_mcmc_step(const viv_mcmc *m, viv_chain *c, int chain, long it)
     double la = lp1 - c->s.logpost;
     if (lp1 > -INFINITY && (la >= 0 || gsl_rng_uniform(c->rng) < exp(la))) {
         c->s.counts[VIV_MCMC_ACCEPTED1]++;
-        memcpy(c->x, y1, sizeof *y1 * d);
+        copy(c->x, y1, d);
         c->s.logpost = lp1;
     } else if (delayed_rejection(m)) {
         double lq_x_y1 = 0;
@@ -162,12 +169,12 @@ void viv_mcmc_step(const viv_mcmc *m, viv_chain *c, int chain, long it)
             lq_x_y1 -= 0.5 * z[i] * z[i];
         if (second_stage(m, c, chain, lp1, lq_x_y1, &lp2)) {
             c->s.counts[VIV_MCMC_ACCEPTED2]++;
-            memcpy(c->x, y2, sizeof *y2 * d);
+            copy(c->x, y2, d);
             c->s.logpost = lp2;
         }
     }
     double *row = c->samples + (size_t)it * (d + 1);
     row[0] = c->s.logpost;
-    memcpy(row + 1, c->x, sizeof *row * d);
+    copy(row + 1, c->x, d);
     viv_mcmc_adapt(m, c, it);
 }
