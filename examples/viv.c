@@ -12,6 +12,8 @@ static const viv_cli_command *const commands[] = {
     &viv_cmd_sweep,
     &viv_cmd_simulate,
     &viv_cmd_params,
+    &viv_cmd_synth,
+    &viv_cmd_calibrate,
     &viv_cmd_study,
 };
 #define NCOMMANDS (sizeof commands / sizeof commands[0])

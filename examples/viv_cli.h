@@ -37,6 +37,8 @@ typedef struct viv_cli_command {
 extern const viv_cli_command viv_cmd_sweep;    /* viv_sweep.c */
 extern const viv_cli_command viv_cmd_simulate; /* viv_simulate.c */
 extern const viv_cli_command viv_cmd_params;   /* viv_params.c */
+extern const viv_cli_command viv_cmd_synth;    /* viv_mcmc.c */
+extern const viv_cli_command viv_cmd_calibrate; /* viv_mcmc.c */
 extern const viv_cli_command viv_cmd_study;    /* viv_study.c */
 
 /* ---------------------------------------------------------------- options */

@@ -1,0 +1,386 @@
+/* viv synth and viv calibrate: synthetic noisy data, and Bayesian
+ * calibration of model parameters by MCMC (mcmc.md, cli.md). */
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "viv_cli.h"
+
+/* More samples than this is surely a typo in --rate. */
+#define MAX_SAMPLES 10000000.0
+/* Calibrated parameters at most. */
+#define MAX_PARAMS 16
+
+/* ------------------------------------------------------------------ synth */
+
+/* The sample times k / rate, k = 0 ... floor(t_end rate). */
+static int sample_times(const char *cmd, double t_end, double rate, double **t, size_t *n)
+{
+    double k = floor(t_end * rate + 1e-9);
+    if (!(k < MAX_SAMPLES))
+        return viv_cli_usage_error(cmd, "--t-end %g --rate %g give more than %.0f samples", t_end,
+                                   rate, MAX_SAMPLES);
+    *n = (size_t)k + 1;
+    if (!(*t = malloc(*n * sizeof **t)))
+        return viv_cli_fail(cmd, "out of memory for %zu samples", *n);
+    for (size_t i = 0; i < *n; i++)
+        (*t)[i] = (double)i / rate;
+    return VIV_CLI_OK;
+}
+
+/* An observation model on the command's model at its first --ur (when given). */
+static int make_obs(const char *cmd, viv_cli_model *m, viv_mcmc_obs **obs)
+{
+    if (m->nur && viv_model_set_ur(m->model, m->ur[0]))
+        return viv_cli_usage_error(cmd, "--ur: %s", viv_model_errmsg(m->model));
+    if (viv_mcmc_obs_new(obs, m->model))
+        return viv_cli_fail(cmd, "out of memory creating the observation model");
+    if (viv_mcmc_obs_set_tolerances(*obs, m->rtol, m->atol) ||
+        viv_mcmc_obs_set_times(*obs, m->t_end, m->window))
+        return viv_cli_usage_error(cmd, "%s", viv_mcmc_obs_errmsg(*obs));
+    return VIV_CLI_OK;
+}
+
+static int write_synth(const char *cmd, viv_cli_model *m, double rate, double sigma,
+                       unsigned long seed, viv_cli_output *o)
+{
+    double *t = NULL, *x = NULL, *y = NULL;
+    size_t n = 0;
+    viv_mcmc_obs *obs = NULL;
+    int rc = sample_times(cmd, m->t_end, rate, &t, &n);
+    if (rc == VIV_CLI_OK && (!(x = malloc(n * sizeof *x)) || !(y = malloc(n * sizeof *y))))
+        rc = viv_cli_fail(cmd, "out of memory for %zu samples", n);
+    if (rc == VIV_CLI_OK)
+        rc = make_obs(cmd, m, &obs);
+    if (rc == VIV_CLI_OK && viv_mcmc_obs_synth(obs, t, n, sigma, seed, x, y))
+        rc = viv_cli_fail(cmd, "at ur = %.17g: %s", m->ur[0], viv_mcmc_obs_errmsg(obs));
+    if (rc == VIV_CLI_OK)
+        rc = viv_cli_output_open(cmd, o);
+    if (rc == VIV_CLI_OK) {
+        fputs("t,x_d,y_d\n", o->fp);
+        for (size_t i = 0; i < n; i++) {
+            double row[3] = {t[i], x[i], y[i]};
+            viv_cli_csv_row(o->fp, row, 3);
+        }
+    }
+    viv_mcmc_obs_free(obs);
+    free(t);
+    free(x);
+    free(y);
+    return rc;
+}
+
+static int synth(const viv_cli_command *cmd, int argc, char **argv)
+{
+    viv_cli_model m;
+    viv_cli_output o;
+    double rate = 50, sigma = 0.05;
+    long seed = 1;
+    const viv_cli_option own[] = {
+        {"--rate", VIV_CLI_DOUBLE, &rate, "HZ", "samples per second (default 50)", NULL, NULL},
+        {"--sigma", VIV_CLI_DOUBLE, &sigma, "S", "noise standard deviation (default 0.05)", NULL,
+         NULL},
+        {"--seed", VIV_CLI_LONG, &seed, "N", "seed of the noise (default 1)", NULL, NULL},
+        {NULL, 0, NULL, NULL, NULL, NULL, NULL},
+    };
+    viv_cli_model_init(&m);
+    m.t_end = 10; /* synth's own default (cli.md) */
+    viv_cli_output_init(&o, NULL);
+    const viv_cli_option *const tables[] = {m.options, own, o.options, NULL};
+    int rc = viv_cli_parse(cmd, argc, argv, tables, 0, NULL);
+    if (rc == 0)
+        rc = viv_cli_model_need_ur(cmd->name, &m, 1);
+    if (rc == 0 && !(rate > 0))
+        rc = viv_cli_usage_error(cmd->name, "--rate %g: must be > 0", rate);
+    if (rc == 0 && !(sigma >= 0))
+        rc = viv_cli_usage_error(cmd->name, "--sigma %g: must be >= 0", sigma);
+    if (rc == 0 && seed < 0)
+        rc = viv_cli_usage_error(cmd->name, "--seed %ld: must be >= 0", seed);
+    if (rc == 0 && !(m.t_end > 0))
+        rc = viv_cli_usage_error(cmd->name, "--t-end %g: must be > 0", m.t_end);
+    if (rc == 0 && m.window > m.t_end) /* the window is not used here */
+        m.window = m.t_end;
+    if (rc == 0)
+        rc = viv_cli_model_setup(cmd->name, &m);
+    if (rc == 0)
+        rc = viv_cli_output_close(cmd->name, &o,
+                                  write_synth(cmd->name, &m, rate, sigma, (unsigned long)seed, &o));
+    viv_cli_model_free(&m);
+    return rc < 0 ? VIV_CLI_OK : rc;
+}
+
+const viv_cli_command viv_cmd_synth = {
+    "synth", "synthetic noisy data t,x_d,y_d from the initial state at one U_r",
+    "--ur VALUE [--t-end 10] [--rate 50] [--sigma 0.05] [--seed N] [options]", synth};
+
+/* -------------------------------------------------------------- calibrate */
+
+/* The --param options: NAME:LO:HI, uniform priors. */
+typedef struct {
+    int n;
+    char names[MAX_PARAMS][64];
+    double lo[MAX_PARAMS], hi[MAX_PARAMS];
+} param_list;
+
+static int parse_param(void *target, const char *cmd, const char *option, const char *value)
+{
+    param_list *p = target;
+    const char *c1 = strchr(value, ':'), *c2 = c1 ? strchr(c1 + 1, ':') : NULL;
+    if (p->n >= MAX_PARAMS)
+        return viv_cli_usage_error(cmd, "%s: at most %d parameters", option, MAX_PARAMS);
+    size_t len = c1 ? (size_t)(c1 - value) : 0;
+    char lo[64], hi[64];
+    if (!c2 || len == 0 || len >= sizeof p->names[0] || (size_t)(c2 - c1 - 1) >= sizeof lo ||
+        strlen(c2 + 1) >= sizeof hi)
+        return viv_cli_usage_error(cmd, "%s '%s' is not NAME:LO:HI", option, value);
+    memcpy(p->names[p->n], value, len);
+    p->names[p->n][len] = '\0';
+    memcpy(lo, c1 + 1, (size_t)(c2 - c1 - 1));
+    lo[c2 - c1 - 1] = '\0';
+    strcpy(hi, c2 + 1);
+    if (viv_cli_to_double(lo, &p->lo[p->n]) || viv_cli_to_double(hi, &p->hi[p->n]) ||
+        !(p->lo[p->n] < p->hi[p->n]))
+        return viv_cli_usage_error(cmd, "%s '%s': LO and HI must be numbers with LO < HI", option,
+                                   value);
+    p->n++;
+    return 0;
+}
+
+/* Everything calibrate was asked for. */
+typedef struct {
+    const char *data, *out, *checkpoint, *resume;
+    param_list params;
+    double sigma;
+    long samples, burn, chains, seed;
+    int sampler, observe;
+    viv_cli_model model;
+    viv_cli_output output;
+} calib_args;
+
+static const char *const sampler_choices[] = {"rwm", "am", "dr", "dram", NULL};
+static const char *const observe_choices[] = {"series", "measures", NULL};
+
+/* DIR/name into buf. */
+static int dir_file(const char *cmd, const char *dir, const char *name, char *buf, size_t size)
+{
+    if (snprintf(buf, size, "%s/%s", dir, name) >= (int)size)
+        return viv_cli_fail(cmd, "--out '%s': path too long", dir);
+    return VIV_CLI_OK;
+}
+
+static int progress_cb(long done, long total, void *user)
+{
+    (void)total;
+    viv_cli_progress *bar = user;
+    viv_cli_progress_add(bar, (size_t)done - bar->done);
+    return 0;
+}
+
+/* The sampler, its priors and settings, and the observation model attached. */
+static int setup_sampler(const char *cmd, calib_args *a, viv_mcmc_obs *obs, viv_mcmc **mp)
+{
+    const char *names[MAX_PARAMS];
+    for (int i = 0; i < a->params.n; i++)
+        names[i] = a->params.names[i];
+    if (viv_mcmc_obs_set_params(obs, names, a->params.n))
+        return viv_cli_usage_error(cmd, "--param: %s", viv_mcmc_obs_errmsg(obs));
+    if (viv_mcmc_obs_read(obs, a->data, a->observe))
+        return viv_cli_fail(cmd, "--data: %s", viv_mcmc_obs_errmsg(obs));
+    viv_mcmc *m = NULL;
+    if (viv_mcmc_new(&m, a->params.n))
+        return viv_cli_fail(cmd, "out of memory creating the sampler");
+    *mp = m;
+    int bad = viv_mcmc_set_sampler(m, a->sampler) || viv_mcmc_set_chains(m, (int)a->chains) ||
+              viv_mcmc_set_samples(m, a->samples) ||
+              viv_mcmc_set_seed(m, (unsigned long)a->seed);
+    for (int i = 0; i < a->params.n && !bad; i++)
+        bad = viv_mcmc_set_prior_uniform(m, i, a->params.lo[i], a->params.hi[i]);
+    if (bad)
+        return viv_cli_usage_error(cmd, "%s", viv_mcmc_errmsg(m));
+    double sigma[3] = {a->sigma, a->sigma, a->sigma};
+    if (viv_mcmc_obs_attach(obs, m, sigma))
+        return viv_cli_usage_error(cmd, "%s", viv_mcmc_obs_errmsg(obs));
+    const char *ckpt = a->checkpoint ? a->checkpoint : a->resume;
+    long every = a->samples / 10 > 100 ? a->samples / 10 : 100;
+    if (ckpt && viv_mcmc_set_checkpoint(m, ckpt, every))
+        return viv_cli_usage_error(cmd, "--checkpoint: %s", viv_mcmc_errmsg(m));
+    return VIV_CLI_OK;
+}
+
+static int write_summary(const viv_mcmc *m, long burn, FILE *fp)
+{
+    fputs("param,mean,sd,q025,q500,q975,ess,rhat\n", fp);
+    static const int cols[] = {VIV_MCMC_MEAN, VIV_MCMC_SD,  VIV_MCMC_Q025, VIV_MCMC_Q500,
+                               VIV_MCMC_Q975, VIV_MCMC_ESS, VIV_MCMC_RHAT};
+    for (int i = 0; i < viv_mcmc_dim(m); i++) {
+        double s[VIV_MCMC_NSTATS], row[7];
+        if (viv_mcmc_summary(m, burn, -1, i, s))
+            return -1;
+        for (int j = 0; j < 7; j++)
+            row[j] = s[cols[j]];
+        fprintf(fp, "%s,", viv_mcmc_param_name(m, i));
+        viv_cli_csv_row(fp, row, 7);
+    }
+    return 0;
+}
+
+static int write_diagnostics(const viv_mcmc *m, FILE *fp)
+{
+    fputs("chain,accept,accept_stage2,failed_runs\n", fp);
+    for (int k = 0; k < viv_mcmc_chains(m); k++) {
+        long c[VIV_MCMC_NCOUNTS];
+        if (viv_mcmc_get_counts(m, k, c))
+            return -1;
+        double row[4] = {k,
+                         (double)(c[VIV_MCMC_ACCEPTED1] + c[VIV_MCMC_ACCEPTED2]) /
+                             (double)c[VIV_MCMC_PROPOSED],
+                         c[VIV_MCMC_PROPOSED2] ? (double)c[VIV_MCMC_ACCEPTED2] /
+                                                      (double)c[VIV_MCMC_PROPOSED2]
+                                                : NAN,
+                         (double)(c[VIV_MCMC_FAILED] + c[VIV_MCMC_NONFINITE])};
+        viv_cli_csv_row(fp, row, 4);
+    }
+    return 0;
+}
+
+/* DIR/name through a temporary name, written by `writer`. */
+static int write_table(const char *cmd, const char *dir, const char *name, const viv_mcmc *m,
+                       long burn, int (*writer)(const viv_mcmc *, long, FILE *))
+{
+    char path[4096];
+    int rc = dir_file(cmd, dir, name, path, sizeof path);
+    viv_cli_output o;
+    viv_cli_output_init(&o, path);
+    if (rc == VIV_CLI_OK)
+        rc = viv_cli_output_open(cmd, &o);
+    if (rc == VIV_CLI_OK && writer(m, burn, o.fp))
+        rc = viv_cli_fail(cmd, "%s: %s", name, viv_mcmc_errmsg(m));
+    return rc == VIV_CLI_OK ? viv_cli_output_close(cmd, &o, rc) : rc;
+}
+
+static int diagnostics_writer(const viv_mcmc *m, long burn, FILE *fp)
+{
+    (void)burn;
+    return write_diagnostics(m, fp);
+}
+
+/* Run (or resume), then write chains.csv, summary.csv and diagnostics.csv. */
+static int run_calibration(const char *cmd, calib_args *a, viv_mcmc *m)
+{
+    char stream[4096], chains[4096];
+    int rc = dir_file(cmd, a->out, "chains.partial.csv", stream, sizeof stream);
+    if (rc == VIV_CLI_OK)
+        rc = dir_file(cmd, a->out, "chains.csv", chains, sizeof chains);
+    if (rc == VIV_CLI_OK && viv_mcmc_set_output(m, stream))
+        rc = viv_cli_fail(cmd, "%s", viv_mcmc_errmsg(m));
+    if (rc != VIV_CLI_OK)
+        return rc;
+    viv_cli_progress bar;
+    viv_cli_progress_start(&bar, &a->output, "calibrate", (size_t)a->samples);
+    viv_mcmc_set_progress(m, progress_cb, &bar);
+    int st = a->resume ? viv_mcmc_resume(m, a->resume) : viv_mcmc_run(m);
+    viv_cli_progress_end(&bar);
+    if (st != 0)
+        return viv_cli_fail(cmd, "%s: %s", a->resume ? "resume" : "run", viv_mcmc_errmsg(m));
+    if (viv_mcmc_write_chains(m, chains))
+        return viv_cli_fail(cmd, "%s", viv_mcmc_errmsg(m));
+    remove(stream);
+    rc = write_table(cmd, a->out, "summary.csv", m, a->burn, write_summary);
+    if (rc == VIV_CLI_OK)
+        rc = write_table(cmd, a->out, "diagnostics.csv", m, a->burn, diagnostics_writer);
+    return rc;
+}
+
+static int check_args(const char *cmd, calib_args *a)
+{
+    if (!a->data)
+        return viv_cli_usage_error(cmd, "--data FILE is required");
+    if (a->params.n == 0)
+        return viv_cli_usage_error(cmd, "at least one --param NAME:LO:HI is required");
+    if (a->observe == VIV_MCMC_OBS_SERIES && a->model.nur != 1)
+        return viv_cli_usage_error(cmd, "--ur VALUE (exactly one) is required for series data");
+    if (a->observe == VIV_MCMC_OBS_MEASURES && a->model.nur != 0)
+        return viv_cli_usage_error(cmd, "--ur: measures data carry their own U_r in each row");
+    if (!(a->sigma > 0))
+        return viv_cli_usage_error(cmd, "--sigma %g: must be > 0", a->sigma);
+    if (a->samples < 2 || a->chains < 1 || a->chains > 4096 || a->seed < 0)
+        return viv_cli_usage_error(cmd, "--samples %ld >= 2, --chains %ld in 1..4096 and "
+                                        "--seed %ld >= 0 required",
+                                   a->samples, a->chains, a->seed);
+    if (a->burn < 0)
+        a->burn = a->samples / 2;
+    if (a->samples - a->burn < 4)
+        return viv_cli_usage_error(cmd, "--burn %ld leaves fewer than 4 of --samples %ld",
+                                   a->burn, a->samples);
+    if (mkdir(a->out, 0777) != 0 && errno != EEXIST)
+        return viv_cli_fail(cmd, "cannot create --out '%s': %s", a->out, strerror(errno));
+    return VIV_CLI_OK;
+}
+
+static int calibrate(const viv_cli_command *cmd, int argc, char **argv)
+{
+    calib_args a;
+    memset(&a, 0, sizeof a);
+    a.out = "calibration";
+    a.sigma = 0.05;
+    a.samples = 10000;
+    a.burn = -1; /* N/2 */
+    a.chains = 4;
+    a.seed = 1;
+    a.sampler = VIV_MCMC_DRAM;
+    a.observe = VIV_MCMC_OBS_SERIES;
+    const viv_cli_option own[] = {
+        {"--data", VIV_CLI_STRING, &a.data, "FILE", "observations (t,x_d,y_d or ur,ax_d,ay_d,fy_fn)",
+         NULL, NULL},
+        {"--observe", VIV_CLI_CHOICE, &a.observe, NULL,
+         "observation model: time series (default) or steady-state measures", observe_choices,
+         NULL},
+        {"--param", VIV_CLI_CALL, &a.params, "NAME:LO:HI",
+         "a calibrated parameter, uniform prior (repeatable)", NULL, parse_param},
+        {"--sigma", VIV_CLI_DOUBLE, &a.sigma, "S", "noise standard deviation (default 0.05)", NULL,
+         NULL},
+        {"--samples", VIV_CLI_LONG, &a.samples, "N", "iterations per chain (default 10000)", NULL,
+         NULL},
+        {"--burn", VIV_CLI_LONG, &a.burn, "B", "burn-in iterations (default N/2)", NULL, NULL},
+        {"--chains", VIV_CLI_LONG, &a.chains, "C", "chains (default 4)", NULL, NULL},
+        {"--sampler", VIV_CLI_CHOICE, &a.sampler, NULL, "sampler (default dram)", sampler_choices,
+         NULL},
+        {"--seed", VIV_CLI_LONG, &a.seed, "N", "seed of the random streams (default 1)", NULL, NULL},
+        {"--checkpoint", VIV_CLI_STRING, &a.checkpoint, "FILE", "checkpoint every N/10 iterations",
+         NULL, NULL},
+        {"--resume", VIV_CLI_STRING, &a.resume, "FILE", "continue from a checkpoint", NULL, NULL},
+        {"--out", VIV_CLI_STRING, &a.out, "DIR", "output directory (default calibration)", NULL,
+         NULL},
+        {NULL, 0, NULL, NULL, NULL, NULL, NULL},
+    };
+    viv_cli_model_init(&a.model);
+    viv_cli_output_init(&a.output, NULL);
+    /* Output goes to DIR: no -o, only --quiet and --progress. */
+    const viv_cli_option *const tables[] = {a.model.options, own, a.output.options + 1, NULL};
+    viv_mcmc_obs *obs = NULL;
+    viv_mcmc *m = NULL;
+    int rc = viv_cli_parse(cmd, argc, argv, tables, 0, NULL);
+    if (rc == 0)
+        rc = check_args(cmd->name, &a);
+    if (rc == 0)
+        rc = viv_cli_model_setup(cmd->name, &a.model);
+    if (rc == 0)
+        rc = make_obs(cmd->name, &a.model, &obs);
+    if (rc == 0)
+        rc = setup_sampler(cmd->name, &a, obs, &m);
+    if (rc == 0)
+        rc = run_calibration(cmd->name, &a, m);
+    viv_mcmc_free(m);
+    viv_mcmc_obs_free(obs);
+    viv_cli_model_free(&a.model);
+    return rc < 0 ? VIV_CLI_OK : rc;
+}
+
+const viv_cli_command viv_cmd_calibrate = {
+    "calibrate", "Bayesian calibration of model parameters by MCMC (DRAM) on observed data",
+    "--data FILE [--ur VALUE] --param NAME:LO:HI ... [--observe series|measures] [--sigma S] "
+    "[--samples N] [--burn B] [--chains C] [--sampler dram|am|dr|rwm] [--seed N] "
+    "[--checkpoint FILE] [--resume FILE] [--out DIR] [options]",
+    calibrate};
