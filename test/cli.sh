@@ -46,7 +46,7 @@ grep -q sweep "$T/out" && grep -q simulate "$T/out" && grep -q params "$T/out" |
 expect_exit 0 "" help
 expect_exit 0 "" help sweep
 grep -q -- '--continuation' "$T/out" || fail "viv help sweep does not show --continuation"
-for cmd in sweep simulate params study; do
+for cmd in sweep simulate params synth calibrate study; do
     expect_exit 0 "" "$cmd" --help
     grep -q "^usage: viv $cmd" "$T/out" || fail "viv $cmd --help has no usage line"
 done
@@ -186,6 +186,35 @@ expect_exit 1 "" simulate --ur 6.4 --rtol 1e-300 --atol 0 --t-end 1 -o "$T/keep.
 expect_eq "-o keeps the old file after a failed run" "$(cat "$T/keep.csv")" "$(cat "$T/ok.csv")"
 expect_exit 1 "cannot create '$T/no/such/dir.csv'" params -o "$T/no/such/dir.csv"
 expect_eq "no temporary files left" "$(find "$T" -name '*.csv.*' | wc -l | tr -d ' ')" 0
+
+# ------------------------------------------------------- synth, calibrate
+expect_exit 0 "" synth --ur 6.4 --rtol 1e-5 --atol 1e-8 --seed 3 -o "$T/synth.csv"
+expect_eq "synth header" "$(head -n 1 "$T/synth.csv")" "t,x_d,y_d"
+expect_eq "synth rows (50 Hz on [0, 10] s)" "$(sed 1d "$T/synth.csv" | wc -l | tr -d ' ')" 501
+expect_eq "synth columns" "$(columns "$T/synth.csv")" 3
+expect_eq "synth is seeded" "$("$VIV" synth --ur 6.4 --rtol 1e-5 --atol 1e-8 --seed 3)" "$(cat "$T/synth.csv")"
+expect_exit 2 "--ur" synth --t-end 1
+expect_exit 2 "--rate" synth --ur 6.4 --rate 0
+expect_exit 2 "--sigma" synth --ur 6.4 --sigma -1
+CAL="--data $T/synth.csv --ur 6.4 --param CD0:0.06:0.24 --param CL0:0.15:0.60 --rtol 1e-5 --atol 1e-8 --quiet"
+expect_exit 0 "" calibrate $CAL --samples 200 --chains 2 --out "$T/cal" --checkpoint "$T/cal.ckpt"
+expect_eq "chains.csv header" "$(head -n 1 "$T/cal/chains.csv")" "chain,iter,logpost,CD0,CL0"
+expect_eq "chains.csv rows" "$(sed 1d "$T/cal/chains.csv" | wc -l | tr -d ' ')" 400
+expect_eq "chains.csv order" "$(sed 1d "$T/cal/chains.csv" | cut -d, -f1 | uniq | tr '\n' ' ')" "0 1 "
+expect_eq "summary.csv header" "$(head -n 1 "$T/cal/summary.csv")" "param,mean,sd,q025,q500,q975,ess,rhat"
+expect_eq "summary.csv params" "$(sed 1d "$T/cal/summary.csv" | cut -d, -f1 | tr '\n' ' ')" "CD0 CL0 "
+expect_eq "diagnostics.csv header" "$(head -n 1 "$T/cal/diagnostics.csv")" "chain,accept,accept_stage2,failed_runs"
+[ ! -e "$T/cal/chains.partial.csv" ] || fail "calibrate left its sample stream behind"
+cp "$T/cal/chains.csv" "$T/chains_full.csv"
+expect_exit 0 "" calibrate $CAL --samples 200 --chains 2 --out "$T/cal" --resume "$T/cal.ckpt"
+expect_eq "resume from a finished checkpoint" "$(cat "$T/cal/chains.csv")" "$(cat "$T/chains_full.csv")"
+expect_exit 1 "different configuration" calibrate $CAL --samples 200 --chains 2 --seed 9 --out "$T/cal" --resume "$T/cal.ckpt"
+expect_exit 2 "--data" calibrate --ur 6.4 --param CD0:0.06:0.24
+expect_exit 2 "LO < HI" calibrate $CAL --param CD0:0.3:0.1
+expect_exit 2 "unknown model parameter" calibrate $CAL --param XX:0:1 --out "$T/cal"
+expect_exit 2 "dram" calibrate $CAL --sampler gibbs
+printf 't,x_d,y_d\n0,1,2\n0.02,1\n' >"$T/ragged.csv"
+expect_exit 1 "ragged.csv:3" calibrate --data "$T/ragged.csv" --ur 6.4 --param CD0:0.06:0.24 --out "$T/cal"
 
 # ------------------------------------------------------------------- study
 expect_exit 0 "" study --quick --quiet --out "$T/study"
