@@ -12,6 +12,8 @@
 static const viv_study_part *const parts[] = {
     &viv_study_fig2,
     &viv_study_fig3,
+    &viv_study_fig5,
+    &viv_study_fig6,
 };
 #define NPARTS (sizeof parts / sizeof parts[0])
 

@@ -34,6 +34,8 @@ typedef struct viv_study_part {
 /* The parts (one file each); viv_study.c lists them in its table. */
 extern const viv_study_part viv_study_fig2; /* viv_study_fig2.c */
 extern const viv_study_part viv_study_fig3; /* viv_study_fig3.c */
+extern const viv_study_part viv_study_fig5; /* viv_study_fig5.c */
+extern const viv_study_part viv_study_fig6; /* viv_study_fig6.c: figures 6 and 7 */
 
 /**
  * Open DIR/<file>.csv for writing (a temporary name, renamed on close).
@@ -65,5 +67,50 @@ int viv_study_plot(const viv_study *st, const char *file, const char *script);
  * coupling, t_end 200 s, window 50 s).  Returns VIV_CLI_OK or VIV_CLI_FAIL.
  */
 int viv_study_model(viv_model **model, viv_response **response);
+
+/* ------------------------------------------- calibration (viv_study_calib.c) */
+
+/**
+ * Integration tolerances inside the likelihood: against a 1e-12 reference
+ * the predicted x/D, y/D at U_r = 6.4 are off by at most 2e-6 (4e-5 sigma,
+ * far below sigma / 100; bench_mcmc prints the table).
+ */
+#define VIV_STUDY_RTOL 1e-5
+#define VIV_STUDY_ATOL 1e-8
+
+/** The true parameters of the synthetic experiment at `ur` (study.md). */
+void viv_study_truth(double ur, double *cd0, double *cl0);
+
+/** A time series: `n` samples of t, x/D, y/D (one allocation, owned by `t`). */
+typedef struct viv_study_series {
+    size_t n;
+    double *t, *x, *y;
+} viv_study_series;
+
+/**
+ * The synthetic data at `ur`: the true model sampled at 50 Hz on [0, 10] s
+ * plus Gaussian noise `sigma` (0: the noise-free response) from the
+ * point's fixed seed.  Returns a VIV_CLI_* code (message printed).
+ */
+int viv_study_data(double ur, double sigma, viv_study_series *s);
+void viv_study_series_free(viv_study_series *s);
+
+/** One calibration point's settings. */
+typedef struct viv_study_calib {
+    double ur;
+    int chains;
+    long samples;
+    double rtol, atol;
+} viv_study_calib;
+
+/** study.md's settings at `ur` (4 chains x 10000, or 2 x 1000 with --quick). */
+void viv_study_calib_default(viv_study_calib *c, const viv_study *st, double ur);
+
+/**
+ * Calibrate CD0 in [0.06, 0.24], CL0 in [0.15, 0.60] (uniform priors) on
+ * the synthetic data at `c->ur` with DRAM from starts drawn from the prior;
+ * `*out` gets the sampler with its samples (the caller frees it).
+ */
+int viv_study_calibrate(const viv_study *st, const viv_study_calib *c, viv_mcmc **out);
 
 #endif /* VIV_STUDY_H */

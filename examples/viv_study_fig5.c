@@ -1,0 +1,49 @@
+/* Figure 5: the synthetic data at U_r = 6.4 (time series and trajectory),
+ * with the noise-free response of the true model. */
+#include "viv_study.h"
+
+#define UR 6.4
+
+static const char plot[] =
+    "set terminal pngcairo size 1800,600 font ',14' linewidth 2\n"
+    "set multiplot layout 1,3 title 'Synthetic data at U_r = 6.4: true model + noise (sigma = 0.05)'\n"
+    "set xlabel 't [s]'\n"
+    "set ylabel 'x/D [-]'\n"
+    "plot csv using 1:2 with points pt 7 ps 0.4 title 'data', '' using 1:4 with lines title 'true'\n"
+    "set ylabel 'y/D [-]'\n"
+    "plot csv using 1:3 with points pt 7 ps 0.4 title 'data', '' using 1:5 with lines title 'true'\n"
+    "set xlabel 'x/D [-]'\n"
+    "plot csv using 2:3 with points pt 7 ps 0.4 title 'data', '' using 4:5 with lines title 'true'\n"
+    "unset multiplot\n";
+
+static int run(const viv_study *st, const viv_study_part *part)
+{
+    viv_study_series data, clean;
+    int rc = viv_study_data(UR, 0.05, &data);
+    if (rc != VIV_CLI_OK)
+        return rc;
+    if ((rc = viv_study_data(UR, 0.0, &clean)) != VIV_CLI_OK) {
+        viv_study_series_free(&data);
+        return rc;
+    }
+    viv_cli_output o;
+    if ((rc = viv_study_open(st, part->file, &o)) == VIV_CLI_OK) {
+        fputs("t,x_d,y_d,x_d_true,y_d_true\n", o.fp);
+        for (size_t k = 0; k < data.n; k++) {
+            double row[5] = {data.t[k], data.x[k], data.y[k], clean.x[k], clean.y[k]};
+            viv_cli_csv_row(o.fp, row, 5);
+        }
+        rc = viv_study_close(&o, VIV_CLI_OK);
+    }
+    if (rc == VIV_CLI_OK)
+        rc = viv_study_plot(st, part->file, plot);
+    viv_study_series_free(&data);
+    viv_study_series_free(&clean);
+    return rc;
+}
+
+const viv_study_part viv_study_fig5 = {
+    "5", "fig5_data",
+    "synthetic data at U_r = 6.4: x/D, y/D at 50 Hz on [0, 10] s from the true CD0, CL0 plus "
+    "Gaussian noise (sigma = 0.05), with the noise-free response",
+    run};

@@ -1,0 +1,203 @@
+/* Figures 6 and 7 at U_r = 6.4: one DRAM calibration of CD0, CL0 on the
+ * data of figure 5 (study.md), then
+ *  - fig6_posterior: kernel densities of the pooled chains after burn-in,
+ *    truth marked; fig6_summary: the per-point report of study.md; and
+ *    (full run only) fig6_tolerance: the posterior means again with the
+ *    likelihood's integration tolerances tightened tenfold;
+ *  - fig7_chains: each chain's running relative error |mean_k - truth| /
+ *    truth against the iteration k, and the samples (the scatter). */
+#include <math.h>
+#include <stdlib.h>
+
+#include "viv_study.h"
+
+#define UR 6.4
+#define NGRID 200
+static const char *const names[2] = {"CD0", "CL0"};
+
+/* Gnuplot for figure 6, with the true values filled in. */
+static const char plot6[] =
+    "set terminal pngcairo size 1600,650 font ',14' linewidth 2\n"
+    "set multiplot layout 1,2 title 'Posterior densities at U_r = 6.4 (DRAM, pooled chains)'\n"
+    "set ylabel 'density'\n"
+    "set xlabel 'C_{D0} [-]'\n"
+    "set arrow 1 from %.17g, graph 0 to %.17g, graph 1 nohead lc rgb 'red' dt 2\n"
+    "plot csv using ($1 == 0 ? $2 : 1/0):3 with lines title 'posterior', "
+    "NaN with lines lc rgb 'red' dt 2 title 'truth'\n"
+    "set xlabel 'C_{L0} [-]'\n"
+    "set arrow 1 from %.17g, graph 0 to %.17g, graph 1 nohead lc rgb 'red' dt 2\n"
+    "plot csv using ($1 == 1 ? $2 : 1/0):3 with lines title 'posterior', "
+    "NaN with lines lc rgb 'red' dt 2 title 'truth'\n"
+    "unset multiplot\n";
+
+static const char plot7[] =
+    "set terminal pngcairo size 1800,650 font ',14' linewidth 2\n"
+    "set multiplot layout 1,3 title 'Chains at U_r = 6.4: running relative error of the mean, "
+    "and the samples'\n"
+    "set logscale y\n"
+    "set xlabel 'iteration k'\n"
+    "set ylabel '|mean_k - truth| / truth'\n"
+    "set key top right\n"
+    "plot for [c=0:%d] csv using ($1 == c ? $2 : 1/0):6 every 10 with lines title sprintf('C_{D0} chain %%d', c)\n"
+    "plot for [c=0:%d] csv using ($1 == c ? $2 : 1/0):7 every 10 with lines title sprintf('C_{L0} chain %%d', c)\n"
+    "unset logscale y\n"
+    "set xlabel 'C_{D0} [-]'\n"
+    "set ylabel 'C_{L0} [-]'\n"
+    "plot csv using ($2 >= %ld ? $4 : 1/0):5 every 5 with points pt 7 ps 0.3 title 'samples after burn-in', "
+    "'+' using (%.17g):(%.17g) every ::0::0 with points pt 3 ps 4 lc rgb 'red' title 'truth'\n"
+    "unset multiplot\n";
+
+/* Densities on mean +- 5 sd, param by param. */
+static int write_fig6(const viv_study *st, const viv_mcmc *m, long burn, const double *truth)
+{
+    viv_cli_output o;
+    int rc = viv_study_open(st, "fig6_posterior", &o);
+    if (rc != VIV_CLI_OK)
+        return rc;
+    fputs("param,theta,density\n", o.fp);
+    for (int i = 0; i < 2 && rc == VIV_CLI_OK; i++) {
+        double s[VIV_MCMC_NSTATS], x[NGRID], dens[NGRID];
+        if (viv_mcmc_summary(m, burn, -1, i, s)) {
+            rc = viv_cli_fail("study", "figure 6: %s", viv_mcmc_errmsg(m));
+            break;
+        }
+        double lo = fmin(s[VIV_MCMC_MEAN] - 5 * s[VIV_MCMC_SD], truth[i]);
+        double hi = fmax(s[VIV_MCMC_MEAN] + 5 * s[VIV_MCMC_SD], truth[i]);
+        for (int k = 0; k < NGRID; k++)
+            x[k] = lo + (hi - lo) * k / (NGRID - 1);
+        if (viv_mcmc_kde(m, burn, i, x, NGRID, dens))
+            rc = viv_cli_fail("study", "figure 6: %s", viv_mcmc_errmsg(m));
+        for (int k = 0; k < NGRID && rc == VIV_CLI_OK; k++) {
+            double row[3] = {i, x[k], dens[k]};
+            viv_cli_csv_row(o.fp, row, 3);
+        }
+    }
+    rc = viv_study_close(&o, rc);
+    char script[sizeof plot6 + 200];
+    snprintf(script, sizeof script, plot6, truth[0], truth[0], truth[1], truth[1]);
+    return rc == VIV_CLI_OK ? viv_study_plot(st, "fig6_posterior", script) : rc;
+}
+
+/* study.md's report for the point: mean, sd, 95 %, ESS, R-hat, acceptance, truth inside. */
+static int write_summary(const viv_study *st, const viv_mcmc *m, long burn, const double *truth)
+{
+    long acc = 0, prop = 0;
+    for (int k = 0; k < viv_mcmc_chains(m); k++) {
+        long c[VIV_MCMC_NCOUNTS];
+        viv_mcmc_get_counts(m, k, c);
+        acc += c[VIV_MCMC_ACCEPTED1] + c[VIV_MCMC_ACCEPTED2];
+        prop += c[VIV_MCMC_PROPOSED];
+    }
+    viv_cli_output o;
+    int rc = viv_study_open(st, "fig6_summary", &o);
+    if (rc != VIV_CLI_OK)
+        return rc;
+    fputs("ur,param,truth,mean,sd,q025,q975,ess,rhat,accept,truth_inside\n", o.fp);
+    for (int i = 0; i < 2; i++) {
+        double s[VIV_MCMC_NSTATS];
+        viv_mcmc_summary(m, burn, -1, i, s);
+        int inside = s[VIV_MCMC_Q025] <= truth[i] && truth[i] <= s[VIV_MCMC_Q975];
+        fprintf(o.fp, "%.17g,%s,", UR, names[i]);
+        double row[9] = {truth[i], s[VIV_MCMC_MEAN], s[VIV_MCMC_SD], s[VIV_MCMC_Q025],
+                         s[VIV_MCMC_Q975], s[VIV_MCMC_ESS], s[VIV_MCMC_RHAT],
+                         (double)acc / (double)prop, inside};
+        viv_cli_csv_row(o.fp, row, 9);
+        printf("  U_r = %g %s: mean %.5g sd %.3g 95%% [%.5g, %.5g] ESS %.0f R-hat %.4f truth %.5g "
+               "(%s)\n",
+               UR, names[i], s[VIV_MCMC_MEAN], s[VIV_MCMC_SD], s[VIV_MCMC_Q025], s[VIV_MCMC_Q975],
+               s[VIV_MCMC_ESS], s[VIV_MCMC_RHAT], truth[i], inside ? "inside" : "OUTSIDE");
+    }
+    return viv_study_close(&o, VIV_CLI_OK);
+}
+
+/* Running relative error of each chain's mean and the samples. */
+static int write_fig7(const viv_study *st, const viv_mcmc *m, long burn, const double *truth)
+{
+    long n = viv_mcmc_iterations(m);
+    int nch = viv_mcmc_chains(m);
+    double *theta = malloc(2 * (size_t)n * sizeof *theta), *run = malloc(2 * (size_t)n * sizeof *run);
+    viv_cli_output o;
+    int rc = theta && run ? viv_study_open(st, "fig7_chains", &o) : viv_cli_fail("study", "out of memory");
+    if (rc == VIV_CLI_OK) {
+        fputs("chain,iter,logpost,CD0,CL0,relerr_CD0,relerr_CL0\n", o.fp);
+        for (int k = 0; k < nch && rc == VIV_CLI_OK; k++) {
+            double *lp = malloc((size_t)n * sizeof *lp);
+            if (!lp || viv_mcmc_get_chain(m, k, theta, lp) || viv_mcmc_running_mean(m, k, 0, run) ||
+                viv_mcmc_running_mean(m, k, 1, run + n))
+                rc = viv_cli_fail("study", "figure 7: %s", viv_mcmc_errmsg(m));
+            for (long t = 0; t < n && rc == VIV_CLI_OK; t++) {
+                double row[7] = {k, t, lp[t], theta[2 * t], theta[2 * t + 1],
+                                 fabs(run[t] - truth[0]) / truth[0],
+                                 fabs(run[n + t] - truth[1]) / truth[1]};
+                viv_cli_csv_row(o.fp, row, 7);
+            }
+            free(lp);
+        }
+        rc = viv_study_close(&o, rc);
+    }
+    free(theta);
+    free(run);
+    char script[sizeof plot7 + 200];
+    snprintf(script, sizeof script, plot7, nch - 1, nch - 1, burn, truth[0], truth[1]);
+    return rc == VIV_CLI_OK ? viv_study_plot(st, "fig7_chains", script) : rc;
+}
+
+/* study.md: tightening the tolerances tenfold moves the posterior means by
+ * less than a tenth of a posterior sd. */
+static int tolerance_check(const viv_study *st, const viv_mcmc *m, long burn)
+{
+    viv_study_calib c;
+    viv_study_calib_default(&c, st, UR);
+    c.rtol /= 10;
+    c.atol /= 10;
+    viv_mcmc *tight = NULL;
+    int rc = viv_study_calibrate(st, &c, &tight);
+    viv_cli_output o;
+    if (rc == VIV_CLI_OK && (rc = viv_study_open(st, "fig6_tolerance", &o)) == VIV_CLI_OK) {
+        fputs("param,rtol,mean,rtol_tight,mean_tight,sd,shift_in_sd\n", o.fp);
+        for (int i = 0; i < 2; i++) {
+            double a[VIV_MCMC_NSTATS], b[VIV_MCMC_NSTATS];
+            viv_mcmc_summary(m, burn, -1, i, a);
+            viv_mcmc_summary(tight, burn, -1, i, b);
+            double shift = fabs(b[VIV_MCMC_MEAN] - a[VIV_MCMC_MEAN]) / a[VIV_MCMC_SD];
+            fprintf(o.fp, "%s,", names[i]);
+            double row[6] = {VIV_STUDY_RTOL, a[VIV_MCMC_MEAN], c.rtol, b[VIV_MCMC_MEAN],
+                             a[VIV_MCMC_SD], shift};
+            viv_cli_csv_row(o.fp, row, 6);
+            printf("  tolerance check %s: rtol %g -> %g moves the mean by %.3f sd (%s 0.1)\n",
+                   names[i], VIV_STUDY_RTOL, c.rtol, shift, shift < 0.1 ? "<" : "NOT <");
+        }
+        rc = viv_study_close(&o, VIV_CLI_OK);
+    }
+    viv_mcmc_free(tight);
+    return rc;
+}
+
+static int run(const viv_study *st, const viv_study_part *part)
+{
+    (void)part;
+    viv_study_calib c;
+    viv_study_calib_default(&c, st, UR);
+    double truth[2];
+    viv_study_truth(UR, &truth[0], &truth[1]);
+    viv_mcmc *m = NULL;
+    long burn = c.samples / 2;
+    int rc = viv_study_calibrate(st, &c, &m);
+    if (rc == VIV_CLI_OK)
+        rc = write_fig6(st, m, burn, truth);
+    if (rc == VIV_CLI_OK)
+        rc = write_summary(st, m, burn, truth);
+    if (rc == VIV_CLI_OK)
+        rc = write_fig7(st, m, burn, truth);
+    if (rc == VIV_CLI_OK && !st->quick)
+        rc = tolerance_check(st, m, burn);
+    viv_mcmc_free(m);
+    return rc;
+}
+
+const viv_study_part viv_study_fig6 = {
+    "6, 7", "fig6_posterior",
+    "calibration of CD0, CL0 at U_r = 6.4 (DRAM, 4 x 10000, half burn-in): posterior densities "
+    "with the truth (fig6_posterior; per-point report fig6_summary.csv, tolerance check "
+    "fig6_tolerance.csv) and, in fig7_chains, each chain's running relative error and the scatter",
+    run};
