@@ -71,9 +71,12 @@ int viv_study_model(viv_model **model, viv_response **response);
 /* ------------------------------------------- calibration (viv_study_calib.c) */
 
 /**
- * Integration tolerances inside the likelihood: against a 1e-12 reference
- * the predicted x/D, y/D at U_r = 6.4 are off by at most 2e-6 (4e-5 sigma,
- * far below sigma / 100; bench_mcmc prints the table).
+ * Integration tolerances inside the likelihood, chosen against sigma =
+ * 0.05: against a 1e-12 reference no predicted x/D, y/D is off by more
+ * than 8.8e-5 = sigma / 570 over U_r = 1, 3, ..., 12, 6.4 and the corners
+ * of the prior box (worst at U_r = 3); rtol 1e-4 would give sigma / 50
+ * there.  bench_mcmc prints the table; figure 6 checks that tightening
+ * tenfold moves the posterior means by less than 0.1 sd.
  */
 #define VIV_STUDY_RTOL 1e-5
 #define VIV_STUDY_ATOL 1e-8

@@ -598,7 +598,8 @@ static void truth(double ur, double *cd0, double *cl0)
  * DRAM calibration of CD0, CL0 on it: the truth lies inside the 95 %
  * intervals.  Likelihood tolerance rtol = 1e-5, atol = 1e-8: against a
  * 1e-12 reference no predicted x/D, y/D sample is off by more than
- * 2e-6 = 4e-5 sigma, far below sigma / 100 (measured in bench_mcmc). */
+ * 2e-6 = sigma / 25000 here, and 8.8e-5 = sigma / 570 in the worst case
+ * over U_r and the prior box -- far below sigma / 100 (bench_mcmc). */
 static void test_viv_calibration_recovers_the_truth(void **state)
 {
     (void)state;

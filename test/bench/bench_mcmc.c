@@ -142,48 +142,74 @@ static void ess_per_eval(const char *name, viv_mcmc_loglik_fn f, double box, con
     printf("\n");
 }
 
-/* 10 s of the model at U_r = 6.4 with the study's true parameters. */
-static void viv_likelihood_cost(void)
+/* An observation model of the time series (10 s at 50 Hz) at U_r with CD0, CL0 calibrated. */
+enum { NT = 501 };
+static viv_mcmc_obs *series_obs(double ur, double *t)
 {
     viv_model *model = NULL;
     viv_mcmc_obs *o = NULL;
-    viv_model_new(&model);
-    viv_model_set_ur(model, 6.4);
-    double g = exp(-pow((6.4 - 6.5) / 1.5, 2)), th[2] = {0.12 * (1 + 0.3 * g), 0.3 * (1 + 0.6 * g)};
-    viv_model_set(model, "CD0", th[0]);
-    viv_model_set(model, "CL0", th[1]);
-    viv_mcmc_obs_new(&o, model);
-    viv_model_free(model);
-    enum { N = 501 };
-    static double t[N], ref[2 * N], pred[2 * N];
-    for (int k = 0; k < N; k++)
-        t[k] = k / 50.0;
+    static double zero[NT];
     const char *names[2] = {"CD0", "CL0"};
-    viv_mcmc_obs_set_params(o, names, 2);
-    viv_mcmc_obs_set_series(o, t, ref, ref + N, N);
+    for (int k = 0; k < NT; k++)
+        t[k] = k / 50.0;
+    if (viv_model_new(&model) || viv_model_set_ur(model, ur) || viv_mcmc_obs_new(&o, model) ||
+        viv_mcmc_obs_set_params(o, names, 2) || viv_mcmc_obs_set_series(o, t, zero, zero, NT))
+        exit(1);
+    viv_model_free(model);
+    return o;
+}
+
+/* max |prediction - reference (rtol 1e-12)| at theta. */
+static double prediction_error(viv_mcmc_obs *o, const double *th, double rtol, double atol)
+{
+    static double ref[2 * NT], pred[2 * NT];
     viv_mcmc_obs_set_tolerances(o, 1e-12, 1e-14);
     viv_mcmc_obs_predict(o, th, ref);
-    printf("VIV likelihood, time series at U_r = 6.4, 10 s simulated, 2 x 501 samples "
-           "(CPU time, best of %d)\n", REPS);
-    printf("  %-8s %-8s %10s %10s %16s\n", "rtol", "atol", "ms/eval", "vs 0.2 ms",
-           "max err / sigma");
+    viv_mcmc_obs_set_tolerances(o, rtol, atol);
+    viv_mcmc_obs_predict(o, th, pred);
+    double err = 0;
+    for (int k = 0; k < 2 * NT; k++)
+        err = fmax(err, fabs(pred[k] - ref[k]));
+    return err;
+}
+
+/* The cost of one likelihood evaluation at U_r = 6.4 (true parameters),
+ * and the integration error of the predictions, worst over U_r = 1, 3,
+ * ..., 12 and 6.4 and the four corners of the study's prior box. */
+static void viv_likelihood_cost(void)
+{
     static const double tol[][2] = {{1e-4, 1e-7}, {1e-5, 1e-8}, {1e-6, 1e-9}, {1e-8, 1e-10}};
+    static const double urs[] = {1, 3, 5, 6.4, 8, 10, 12};
+    static const double box[4][2] = {{0.06, 0.15}, {0.06, 0.60}, {0.24, 0.15}, {0.24, 0.60}};
+    double t[NT], g = exp(-pow((6.4 - 6.5) / 1.5, 2));
+    double th[2] = {0.12 * (1 + 0.3 * g), 0.3 * (1 + 0.6 * g)};
+    static double pred[2 * NT];
+    printf("VIV likelihood: time series, 10 s simulated, 2 x 501 samples (CPU time, best of %d);\n"
+           "  error = max |x/D, y/D - reference at rtol 1e-12|, worst over U_r in {1,3,5,6.4,8,"
+           "10,12} x prior corners\n",
+           REPS);
+    printf("  %-8s %-8s %10s %10s %14s %12s\n", "rtol", "atol", "ms/eval", "vs 0.2 ms",
+           "worst err", "sigma/err");
     for (size_t i = 0; i < sizeof tol / sizeof tol[0]; i++) {
+        viv_mcmc_obs *o = series_obs(6.4, t);
         viv_mcmc_obs_set_tolerances(o, tol[i][0], tol[i][1]);
-        int reps = 100;
-        double dt = INFINITY, err = 0;
+        double dt = INFINITY, worst = 0;
         for (int r = 0; r < REPS; r++) {
             double t0 = cpu_now();
-            for (int k = 0; k < reps; k++)
+            for (int k = 0; k < 100; k++)
                 viv_mcmc_obs_predict(o, th, pred);
-            dt = fmin(dt, (cpu_now() - t0) / reps);
+            dt = fmin(dt, (cpu_now() - t0) / 100);
         }
-        for (int k = 0; k < 2 * N; k++)
-            err = fmax(err, fabs(pred[k] - ref[k]));
-        printf("  %-8g %-8g %10.3f %10.2f %16.2e%s\n", tol[i][0], tol[i][1], dt * 1e3,
-               dt / 2e-4, err / 0.05, i == 1 ? "   <- used in calibration" : "");
+        viv_mcmc_obs_free(o);
+        for (size_t u = 0; u < sizeof urs / sizeof urs[0]; u++) {
+            o = series_obs(urs[u], t);
+            for (int c = 0; c < 4; c++)
+                worst = fmax(worst, prediction_error(o, box[c], tol[i][0], tol[i][1]));
+            viv_mcmc_obs_free(o);
+        }
+        printf("  %-8g %-8g %10.3f %10.2f %14.2e %12.0f%s\n", tol[i][0], tol[i][1], dt * 1e3,
+               dt / 2e-4, worst, 0.05 / worst, i == 1 ? "   <- used in calibration" : "");
     }
-    viv_mcmc_obs_free(o);
 }
 
 int main(void)
