@@ -193,8 +193,7 @@ static int setup_sampler(const char *cmd, calib_args *a, viv_mcmc_obs *obs, viv_
         return viv_cli_fail(cmd, "out of memory creating the sampler");
     *mp = m;
     int bad = viv_mcmc_set_sampler(m, a->sampler) || viv_mcmc_set_chains(m, (int)a->chains) ||
-              viv_mcmc_set_samples(m, a->samples) ||
-              viv_mcmc_set_seed(m, (unsigned long)a->seed);
+              viv_mcmc_set_samples(m, a->samples) || viv_mcmc_set_seed(m, (unsigned long)a->seed);
     for (int i = 0; i < a->params.n && !bad; i++)
         bad = viv_mcmc_set_prior_uniform(m, i, a->params.lo[i], a->params.hi[i]);
     if (bad)
@@ -233,13 +232,12 @@ static int write_diagnostics(const viv_mcmc *m, FILE *fp)
         long c[VIV_MCMC_NCOUNTS];
         if (viv_mcmc_get_counts(m, k, c))
             return -1;
-        double row[4] = {k,
-                         (double)(c[VIV_MCMC_ACCEPTED1] + c[VIV_MCMC_ACCEPTED2]) /
-                             (double)c[VIV_MCMC_PROPOSED],
-                         c[VIV_MCMC_PROPOSED2] ? (double)c[VIV_MCMC_ACCEPTED2] /
-                                                      (double)c[VIV_MCMC_PROPOSED2]
-                                                : NAN,
-                         (double)(c[VIV_MCMC_FAILED] + c[VIV_MCMC_NONFINITE])};
+        double row[4] = {
+            k,
+            (double)(c[VIV_MCMC_ACCEPTED1] + c[VIV_MCMC_ACCEPTED2]) / (double)c[VIV_MCMC_PROPOSED],
+            c[VIV_MCMC_PROPOSED2] ? (double)c[VIV_MCMC_ACCEPTED2] / (double)c[VIV_MCMC_PROPOSED2]
+                                  : NAN,
+            (double)(c[VIV_MCMC_FAILED] + c[VIV_MCMC_NONFINITE])};
         viv_cli_csv_row(fp, row, 4);
     }
     return 0;
@@ -306,14 +304,15 @@ static int check_args(const char *cmd, calib_args *a)
     if (!(a->sigma > 0))
         return viv_cli_usage_error(cmd, "--sigma %g: must be > 0", a->sigma);
     if (a->samples < 2 || a->chains < 1 || a->chains > 4096 || a->seed < 0)
-        return viv_cli_usage_error(cmd, "--samples %ld >= 2, --chains %ld in 1..4096 and "
-                                        "--seed %ld >= 0 required",
+        return viv_cli_usage_error(cmd,
+                                   "--samples %ld >= 2, --chains %ld in 1..4096 and "
+                                   "--seed %ld >= 0 required",
                                    a->samples, a->chains, a->seed);
     if (a->burn < 0)
         a->burn = a->samples / 2;
     if (a->samples - a->burn < 4)
-        return viv_cli_usage_error(cmd, "--burn %ld leaves fewer than 4 of --samples %ld",
-                                   a->burn, a->samples);
+        return viv_cli_usage_error(cmd, "--burn %ld leaves fewer than 4 of --samples %ld", a->burn,
+                                   a->samples);
     if (mkdir(a->out, 0777) != 0 && errno != EEXIST)
         return viv_cli_fail(cmd, "cannot create --out '%s': %s", a->out, strerror(errno));
     return VIV_CLI_OK;
@@ -332,8 +331,8 @@ static int calibrate(const viv_cli_command *cmd, int argc, char **argv)
     a.sampler = VIV_MCMC_DRAM;
     a.observe = VIV_MCMC_OBS_SERIES;
     const viv_cli_option own[] = {
-        {"--data", VIV_CLI_STRING, &a.data, "FILE", "observations (t,x_d,y_d or ur,ax_d,ay_d,fy_fn)",
-         NULL, NULL},
+        {"--data", VIV_CLI_STRING, &a.data, "FILE",
+         "observations (t,x_d,y_d or ur,ax_d,ay_d,fy_fn)", NULL, NULL},
         {"--observe", VIV_CLI_CHOICE, &a.observe, NULL,
          "observation model: time series (default) or steady-state measures", observe_choices,
          NULL},
@@ -347,7 +346,8 @@ static int calibrate(const viv_cli_command *cmd, int argc, char **argv)
         {"--chains", VIV_CLI_LONG, &a.chains, "C", "chains (default 4)", NULL, NULL},
         {"--sampler", VIV_CLI_CHOICE, &a.sampler, NULL, "sampler (default dram)", sampler_choices,
          NULL},
-        {"--seed", VIV_CLI_LONG, &a.seed, "N", "seed of the random streams (default 1)", NULL, NULL},
+        {"--seed", VIV_CLI_LONG, &a.seed, "N", "seed of the random streams (default 1)", NULL,
+         NULL},
         {"--checkpoint", VIV_CLI_STRING, &a.checkpoint, "FILE", "checkpoint every N/10 iterations",
          NULL, NULL},
         {"--resume", VIV_CLI_STRING, &a.resume, "FILE", "continue from a checkpoint", NULL, NULL},

@@ -30,8 +30,7 @@ static int truth_obs(double ur, viv_mcmc_obs **obs)
               viv_model_set(m, "CL0", cl0) || viv_mcmc_obs_new(obs, m) ||
               viv_mcmc_obs_set_tolerances(*obs, VIV_STUDY_RTOL, VIV_STUDY_ATOL);
     viv_model_free(m);
-    return bad ? viv_cli_fail("study", "cannot set up the true model at U_r = %g", ur)
-               : VIV_CLI_OK;
+    return bad ? viv_cli_fail("study", "cannot set up the true model at U_r = %g", ur) : VIV_CLI_OK;
 }
 
 int viv_study_data(double ur, double sigma, viv_study_series *s)
@@ -47,8 +46,7 @@ int viv_study_data(double ur, double sigma, viv_study_series *s)
     viv_mcmc_obs *obs = NULL;
     int rc = truth_obs(ur, &obs);
     if (rc == VIV_CLI_OK && viv_mcmc_obs_synth(obs, s->t, s->n, sigma, data_seed(ur), s->x, s->y))
-        rc = viv_cli_fail("study", "synthetic data at U_r = %g: %s", ur,
-                          viv_mcmc_obs_errmsg(obs));
+        rc = viv_cli_fail("study", "synthetic data at U_r = %g: %s", ur, viv_mcmc_obs_errmsg(obs));
     viv_mcmc_obs_free(obs);
     if (rc != VIV_CLI_OK)
         viv_study_series_free(s);

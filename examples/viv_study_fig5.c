@@ -4,17 +4,20 @@
 
 #define UR 6.4
 
-static const char plot[] =
-    "set terminal pngcairo size 1800,600 font ',14' linewidth 2\n"
-    "set multiplot layout 1,3 title 'Synthetic data at U_r = 6.4: true model + noise (sigma = 0.05)'\n"
-    "set xlabel 't [s]'\n"
-    "set ylabel 'x/D [-]'\n"
-    "plot csv using 1:2 with points pt 7 ps 0.4 title 'data', '' using 1:4 with lines title 'true'\n"
-    "set ylabel 'y/D [-]'\n"
-    "plot csv using 1:3 with points pt 7 ps 0.4 title 'data', '' using 1:5 with lines title 'true'\n"
-    "set xlabel 'x/D [-]'\n"
-    "plot csv using 2:3 with points pt 7 ps 0.4 title 'data', '' using 4:5 with lines title 'true'\n"
-    "unset multiplot\n";
+static const char plot[] = "set terminal pngcairo size 1800,600 font ',14' linewidth 2\n"
+                           "set multiplot layout 1,3 title 'Synthetic data at U_r = 6.4: true "
+                           "model + noise (sigma = 0.05)'\n"
+                           "set xlabel 't [s]'\n"
+                           "set ylabel 'x/D [-]'\n"
+                           "plot csv using 1:2 with points pt 7 ps 0.4 title 'data', '' using 1:4 "
+                           "with lines title 'true'\n"
+                           "set ylabel 'y/D [-]'\n"
+                           "plot csv using 1:3 with points pt 7 ps 0.4 title 'data', '' using 1:5 "
+                           "with lines title 'true'\n"
+                           "set xlabel 'x/D [-]'\n"
+                           "plot csv using 2:3 with points pt 7 ps 0.4 title 'data', '' using 4:5 "
+                           "with lines title 'true'\n"
+                           "unset multiplot\n";
 
 static int run(const viv_study *st, const viv_study_part *part)
 {

@@ -38,12 +38,15 @@ static const char plot7[] =
     "set xlabel 'iteration k'\n"
     "set ylabel '|mean_k - truth| / truth'\n"
     "set key top right\n"
-    "plot for [c=0:%d] csv using ($1 == c ? $2 : 1/0):6 every 10 with lines title sprintf('C_{D0} chain %%d', c)\n"
-    "plot for [c=0:%d] csv using ($1 == c ? $2 : 1/0):7 every 10 with lines title sprintf('C_{L0} chain %%d', c)\n"
+    "plot for [c=0:%d] csv using ($1 == c ? $2 : 1/0):6 every 10 with lines title sprintf('C_{D0} "
+    "chain %%d', c)\n"
+    "plot for [c=0:%d] csv using ($1 == c ? $2 : 1/0):7 every 10 with lines title sprintf('C_{L0} "
+    "chain %%d', c)\n"
     "unset logscale y\n"
     "set xlabel 'C_{D0} [-]'\n"
     "set ylabel 'C_{L0} [-]'\n"
-    "plot csv using ($2 >= %ld ? $4 : 1/0):5 every 5 with points pt 7 ps 0.3 title 'samples after burn-in', "
+    "plot csv using ($2 >= %ld ? $4 : 1/0):5 every 5 with points pt 7 ps 0.3 title 'samples after "
+    "burn-in', "
     "'+' using (%.17g):(%.17g) every ::0::0 with points pt 3 ps 4 lc rgb 'red' title 'truth'\n"
     "unset multiplot\n";
 
@@ -98,9 +101,9 @@ static int write_summary(const viv_study *st, const viv_mcmc *m, long burn, cons
         viv_mcmc_summary(m, burn, -1, i, s);
         int inside = s[VIV_MCMC_Q025] <= truth[i] && truth[i] <= s[VIV_MCMC_Q975];
         fprintf(o.fp, "%.17g,%s,", UR, names[i]);
-        double row[9] = {truth[i], s[VIV_MCMC_MEAN], s[VIV_MCMC_SD], s[VIV_MCMC_Q025],
-                         s[VIV_MCMC_Q975], s[VIV_MCMC_ESS], s[VIV_MCMC_RHAT],
-                         (double)acc / (double)prop, inside};
+        double row[9] = {truth[i],         s[VIV_MCMC_MEAN],           s[VIV_MCMC_SD],
+                         s[VIV_MCMC_Q025], s[VIV_MCMC_Q975],           s[VIV_MCMC_ESS],
+                         s[VIV_MCMC_RHAT], (double)acc / (double)prop, inside};
         viv_cli_csv_row(o.fp, row, 9);
         printf("  U_r = %g %s: mean %.5g sd %.3g 95%% [%.5g, %.5g] ESS %.0f R-hat %.4f truth %.5g "
                "(%s)\n",
@@ -115,9 +118,11 @@ static int write_fig7(const viv_study *st, const viv_mcmc *m, long burn, const d
 {
     long n = viv_mcmc_iterations(m);
     int nch = viv_mcmc_chains(m);
-    double *theta = malloc(2 * (size_t)n * sizeof *theta), *run = malloc(2 * (size_t)n * sizeof *run);
+    double *theta = malloc(2 * (size_t)n * sizeof *theta),
+           *run = malloc(2 * (size_t)n * sizeof *run);
     viv_cli_output o;
-    int rc = theta && run ? viv_study_open(st, "fig7_chains", &o) : viv_cli_fail("study", "out of memory");
+    int rc = theta && run ? viv_study_open(st, "fig7_chains", &o)
+                          : viv_cli_fail("study", "out of memory");
     if (rc == VIV_CLI_OK) {
         fputs("chain,iter,logpost,CD0,CL0,relerr_CD0,relerr_CL0\n", o.fp);
         for (int k = 0; k < nch && rc == VIV_CLI_OK; k++) {
@@ -126,7 +131,11 @@ static int write_fig7(const viv_study *st, const viv_mcmc *m, long burn, const d
                 viv_mcmc_running_mean(m, k, 1, run + n))
                 rc = viv_cli_fail("study", "figure 7: %s", viv_mcmc_errmsg(m));
             for (long t = 0; t < n && rc == VIV_CLI_OK; t++) {
-                double row[7] = {k, t, lp[t], theta[2 * t], theta[2 * t + 1],
+                double row[7] = {k,
+                                 t,
+                                 lp[t],
+                                 theta[2 * t],
+                                 theta[2 * t + 1],
                                  fabs(run[t] - truth[0]) / truth[0],
                                  fabs(run[n + t] - truth[1]) / truth[1]};
                 viv_cli_csv_row(o.fp, row, 7);
@@ -161,8 +170,8 @@ static int tolerance_check(const viv_study *st, const viv_mcmc *m, long burn)
             viv_mcmc_summary(tight, burn, -1, i, b);
             double shift = fabs(b[VIV_MCMC_MEAN] - a[VIV_MCMC_MEAN]) / a[VIV_MCMC_SD];
             fprintf(o.fp, "%s,", names[i]);
-            double row[6] = {VIV_STUDY_RTOL, a[VIV_MCMC_MEAN], c.rtol, b[VIV_MCMC_MEAN],
-                             a[VIV_MCMC_SD], shift};
+            double row[6] = {VIV_STUDY_RTOL,   a[VIV_MCMC_MEAN], c.rtol,
+                             b[VIV_MCMC_MEAN], a[VIV_MCMC_SD],   shift};
             viv_cli_csv_row(o.fp, row, 6);
             printf("  tolerance check %s: rtol %g -> %g moves the mean by %.3f sd (%s 0.1)\n",
                    names[i], VIV_STUDY_RTOL, c.rtol, shift, shift < 0.1 ? "<" : "NOT <");

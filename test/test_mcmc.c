@@ -241,10 +241,9 @@ static void test_dr_acceptance_satisfies_detailed_balance(void **state)
                 continue;
             P[x][z] = q1[x][z] * alpha1(pi, q1, x, z);
             for (int y1 = 0; y1 < S; y1++) {
-                double a2 = viv_mcmc_dr_alpha2(log(pi[x]), log(pi[y1]), log(pi[z]),
-                                               log(q1[x][y1]), log(q1[y1][x]), log(q1[z][y1]),
-                                               log(q1[y1][z]), log(q2[x][y1][z]),
-                                               log(q2[z][y1][x]));
+                double a2 = viv_mcmc_dr_alpha2(log(pi[x]), log(pi[y1]), log(pi[z]), log(q1[x][y1]),
+                                               log(q1[y1][x]), log(q1[z][y1]), log(q1[y1][z]),
+                                               log(q2[x][y1][z]), log(q2[z][y1][x]));
                 assert_true(a2 >= 0 && a2 <= 1);
                 P[x][z] += q1[x][y1] * (1 - alpha1(pi, q1, x, y1)) * q2[x][y1][z] * a2;
             }

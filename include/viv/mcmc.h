@@ -96,7 +96,7 @@ typedef int (*viv_mcmc_progress_fn)(long done, long total, void *user);
  * @return 0, VIV_EINVAL (NULL `out`, `d < 1`), VIV_ENOMEM.
  */
 VIV_API int viv_mcmc_new(viv_mcmc **out, int d);
-/** Free a sampler (and close its output file).  NULL is allowed. */
+/** Free a sampler and its samples.  NULL is allowed. */
 VIV_API void viv_mcmc_free(viv_mcmc *m);
 /** The message of the last error on this handle ("" if none).  Never NULL. */
 VIV_API const char *viv_mcmc_errmsg(const viv_mcmc *m);
@@ -164,7 +164,10 @@ VIV_API int viv_mcmc_set_adaptation(viv_mcmc *m, long start, long interval, doub
  * scaled by `scale` in standard deviation, `0 < scale < 1` (default 1/3).
  */
 VIV_API int viv_mcmc_set_dr_scale(viv_mcmc *m, double scale);
-/** Number of chains (`>= 1`); clears starting points set before. */
+/**
+ * Number of chains (`>= 1`); clears the starting points set before and the
+ * results of a previous run.
+ */
 VIV_API int viv_mcmc_set_chains(viv_mcmc *m, int chains);
 /** Number of chains (VIV_EINVAL for NULL). */
 VIV_API int viv_mcmc_chains(const viv_mcmc *m);
@@ -260,16 +263,18 @@ VIV_API int viv_mcmc_get_counts(const viv_mcmc *m, int chain, long counts[VIV_MC
 
 /** Statistics of one parameter, read with viv_mcmc_summary(). */
 enum viv_mcmc_stat {
-    VIV_MCMC_MEAN = 0,   /**< sample mean */
-    VIV_MCMC_SD = 1,     /**< sample standard deviation */
-    VIV_MCMC_Q025 = 2,   /**< 2.5 % quantile */
-    VIV_MCMC_Q500 = 3,   /**< median */
-    VIV_MCMC_Q975 = 4,   /**< 97.5 % quantile */
-    VIV_MCMC_IACT = 5,   /**< integrated autocorrelation time (mean over chains) */
-    VIV_MCMC_ESS = 6,    /**< effective sample size (sum over chains of n / IACT) */
-    VIV_MCMC_MCSE = 7,   /**< Monte Carlo standard error of the mean, sd / sqrt(ESS) */
-    VIV_MCMC_RHAT = 8,   /**< split-R-hat (Gelman et al., BDA3 11.4) */
-    VIV_MCMC_GEWEKE = 9  /**< Geweke z, first 10 % vs last 50 % (of the largest magnitude over chains) */
+    VIV_MCMC_MEAN = 0, /**< sample mean */
+    VIV_MCMC_SD = 1,   /**< sample standard deviation */
+    VIV_MCMC_Q025 = 2, /**< 2.5 % quantile */
+    VIV_MCMC_Q500 = 3, /**< median */
+    VIV_MCMC_Q975 = 4, /**< 97.5 % quantile */
+    VIV_MCMC_IACT = 5, /**< integrated autocorrelation time (mean over chains) */
+    VIV_MCMC_ESS = 6,  /**< effective sample size (sum over chains of n / IACT) */
+    VIV_MCMC_MCSE = 7, /**< Monte Carlo standard error of the mean, sd / sqrt(ESS) */
+    VIV_MCMC_RHAT = 8, /**< split-R-hat (Gelman et al., BDA3 11.4) */
+    /** Geweke z, first 10 % against last 50 % (the largest magnitude over the
+     *  chains; NaN for fewer than 20 iterations) */
+    VIV_MCMC_GEWEKE = 9
 };
 /** Number of statistics. */
 #define VIV_MCMC_NSTATS 10

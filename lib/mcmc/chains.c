@@ -66,8 +66,7 @@ viv_chain *viv_chains_alloc(const viv_mcmc *m)
         ck->work = calloc(work_size(m), sizeof(double));
         ck->samples = malloc(sizeof(double) * (d + 1) * (size_t)m->nsamples);
         ck->rng = gsl_rng_alloc(gsl_rng_mt19937);
-        if (!ck->x || !ck->mean || !ck->cov || !ck->chol || !ck->work || !ck->samples ||
-            !ck->rng) {
+        if (!ck->x || !ck->mean || !ck->cov || !ck->chol || !ck->work || !ck->samples || !ck->rng) {
             viv_chains_destroy(c, m->nchains);
             return NULL;
         }
@@ -128,8 +127,8 @@ static int check_config(viv_mcmc *m)
     for (int k = 0; k < m->nchains; k++) {
         int i = m->start_set[k] ? viv_prior_check(m, m->starts + (size_t)k * m->d) : -1;
         if (i >= 0)
-            return viv_fail(m->err, VIV_EINVAL, "start of chain %d: %s = %g outside the prior",
-                            k, m->names[i], m->starts[(size_t)k * m->d + i]);
+            return viv_fail(m->err, VIV_EINVAL, "start of chain %d: %s = %g outside the prior", k,
+                            m->names[i], m->starts[(size_t)k * m->d + i]);
     }
     return VIV_OK;
 }

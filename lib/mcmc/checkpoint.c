@@ -159,8 +159,8 @@ static int take_chains(const viv_mcmc *m, source *s, viv_chain *c, long done)
     return s->left == sizeof(uint64_t) ? 0 : -1;
 }
 
-static int parse(viv_mcmc *m, const char *path, const unsigned char *buf, size_t len,
-                 viv_chain *c, long *done)
+static int parse(viv_mcmc *m, const char *path, const unsigned char *buf, size_t len, viv_chain *c,
+                 long *done)
 {
     source s = {buf, len};
     char magic[sizeof MAGIC];

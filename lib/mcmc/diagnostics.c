@@ -72,6 +72,8 @@ static double mean_var(const double *x, size_t n, size_t stride, double *mean)
 double viv_diag_geweke(const double *x, size_t n, size_t stride)
 {
     size_t na = n / 10, nb = n / 2;
+    if (na < 2)
+        return NAN; /* too short to compare a first tenth with anything */
     double ma, mb;
     double va = mean_var(x, na, stride, &ma);
     double vb = mean_var(x + (n - nb) * stride, nb, stride, &mb);

@@ -80,8 +80,8 @@ int viv_mcmc_set_param_name(viv_mcmc *m, int i, const char *name)
         return bad_index(m, i);
     if (!name || !*name || strlen(name) >= VIV_MCMC_NAME_SIZE || strpbrk(name, ",\"\n\r"))
         return viv_fail(m->err, VIV_EINVAL,
-                        "parameter %d: name must be 1 to %d characters without comma or quote",
-                        i, VIV_MCMC_NAME_SIZE - 1);
+                        "parameter %d: name must be 1 to %d characters without comma or quote", i,
+                        VIV_MCMC_NAME_SIZE - 1);
     strcpy(m->names[i], name);
     return VIV_OK;
 }
@@ -98,8 +98,8 @@ static int set_prior(viv_mcmc *m, int i, int kind, double a, double b, const cha
     if (i < 0 || i >= m->d)
         return bad_index(m, i);
     if (!viv_finite(a) || !viv_finite(b))
-        return viv_fail(m->err, VIV_EINVAL, "%s prior of %s: values must be finite (%g, %g)",
-                        what, m->names[i], a, b);
+        return viv_fail(m->err, VIV_EINVAL, "%s prior of %s: values must be finite (%g, %g)", what,
+                        m->names[i], a, b);
     if (kind == PRIOR_UNIFORM && !(a < b))
         return viv_fail(m->err, VIV_EINVAL, "uniform prior of %s: lo = %g must be < hi = %g",
                         m->names[i], a, b);
@@ -144,8 +144,7 @@ int viv_mcmc_set_sampler(viv_mcmc *m, int sampler)
 {
     CHECK_HANDLE(m);
     if (sampler < 0 || sampler >= NSAMPLERS)
-        return viv_fail(m->err, VIV_EINVAL, "sampler %d is not one of rwm, am, dr, dram",
-                        sampler);
+        return viv_fail(m->err, VIV_EINVAL, "sampler %d is not one of rwm, am, dr, dram", sampler);
     m->sampler = sampler;
     return VIV_OK;
 }

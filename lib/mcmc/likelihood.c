@@ -23,7 +23,8 @@ int viv_mcmc_set_gaussian(viv_mcmc *m, viv_mcmc_predict_fn f, void *user, size_t
     if (!f || !obs || !sigma || n < 1 || ngroups < 1)
         return viv_fail(m->err, VIV_EINVAL,
                         "Gaussian likelihood: callback, data (n = %zu >= 1) and sigma "
-                        "(groups = %d >= 1) are required", n, ngroups);
+                        "(groups = %d >= 1) are required",
+                        n, ngroups);
     for (int g = 0; g < ngroups; g++)
         if (!(sigma[g] > 0) || !viv_finite(sigma[g]))
             return viv_fail(m->err, VIV_EINVAL, "Gaussian likelihood: sigma[%d] = %g must be > 0",
@@ -37,8 +38,14 @@ int viv_mcmc_set_gaussian(viv_mcmc *m, viv_mcmc_predict_fn f, void *user, size_t
                             "Gaussian likelihood: group[%zu] = %d outside 0..%d", i, group[i],
                             ngroups - 1);
     }
-    viv_gauss g = {f, user, n, malloc(sizeof(double) * n), malloc(sizeof(int) * n), ngroups,
-                   malloc(sizeof(double) * ngroups), 0.0};
+    viv_gauss g = {f,
+                   user,
+                   n,
+                   malloc(sizeof(double) * n),
+                   malloc(sizeof(int) * n),
+                   ngroups,
+                   malloc(sizeof(double) * ngroups),
+                   0.0};
     if (!g.obs || !g.group || !g.inv2s2) {
         viv_gauss_clear(&g);
         return VIV_ENOMEM;
@@ -72,8 +79,7 @@ static int gauss_loglik(const viv_gauss *g, const double *theta, double *pred, i
     return 0;
 }
 
-void viv_mcmc_logpost(const viv_mcmc *m, viv_chain *c, int chain, const double *theta,
-                      double *lp)
+void viv_mcmc_logpost(const viv_mcmc *m, viv_chain *c, int chain, const double *theta, double *lp)
 {
     double prior = 0;
     for (int i = 0; i < m->d; i++)

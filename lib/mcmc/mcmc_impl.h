@@ -44,11 +44,11 @@ typedef struct {
 
 typedef struct {
     viv_chain_scalars s;
-    double *x;     /* d: current position */
-    double *mean;  /* d: running mean of the chain (AM) */
-    double *cov;   /* d*d: running sum of squared deviations (Welford) */
-    double *chol;  /* d*d: lower Cholesky factor of the first-stage proposal */
-    double *work;  /* 4d + pred: y1, y2, z, scratch, then the prediction */
+    double *x;       /* d: current position */
+    double *mean;    /* d: running mean of the chain (AM) */
+    double *cov;     /* d*d: running sum of squared deviations (Welford) */
+    double *chol;    /* d*d: lower Cholesky factor of the first-stage proposal */
+    double *work;    /* 4d + pred: y1, y2, z, scratch, then the prediction */
     double *samples; /* samples * (d + 1): logpost, theta */
     gsl_rng *rng;
 } viv_chain;
@@ -63,7 +63,7 @@ struct viv_mcmc {
     viv_gauss gauss;
 
     int sampler;
-    double *cov0;    /* d*d, NULL: default from the priors */
+    double *cov0; /* d*d, NULL: default from the priors */
     long adapt_start, adapt_interval;
     double adapt_eps, dr_scale;
     int nchains;
@@ -91,8 +91,7 @@ double viv_prior_width(const viv_prior *p);
 int viv_prior_check(const viv_mcmc *m, const double *theta); /* index outside, or -1 */
 
 /* likelihood.c: log-posterior at theta of chain c into *lp; counts failures. */
-void viv_mcmc_logpost(const viv_mcmc *m, viv_chain *c, int chain, const double *theta,
-                      double *lp);
+void viv_mcmc_logpost(const viv_mcmc *m, viv_chain *c, int chain, const double *theta, double *lp);
 void viv_gauss_clear(viv_gauss *g);
 
 /* cholesky.c: lower factor L of the d*d matrix a + jitter diag(a) (L must
@@ -114,7 +113,7 @@ void viv_mcmc_cov0(const viv_mcmc *m, double *cov); /* the initial proposal cova
 /* chains.c */
 viv_chain *viv_chains_alloc(const viv_mcmc *m); /* NULL: out of memory */
 void viv_chains_destroy(viv_chain *c, int n);
-void viv_chains_free(viv_mcmc *m);             /* the handle's run state */
+void viv_chains_free(viv_mcmc *m); /* the handle's run state */
 void viv_chains_install(viv_mcmc *m, viv_chain *c, long done);
 
 /* diagnostics.c: on the rows of nch chains of n values each, stride s. */

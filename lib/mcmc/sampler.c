@@ -25,9 +25,8 @@ static double min1exp(double x) { return x >= 0 ? 1.0 : (x > -INFINITY ? exp(x) 
 /* log(1 - min(1, exp(la))): -Inf when the probability is 1. */
 static double log1m(double la) { return la >= 0 ? -INFINITY : log(-expm1(la)); }
 
-double viv_mcmc_dr_alpha2(double lp_x, double lp_y1, double lp_y2, double lq1_x_y1,
-                          double lq1_y1_x, double lq1_y2_y1, double lq1_y1_y2, double lq2_fwd,
-                          double lq2_rev)
+double viv_mcmc_dr_alpha2(double lp_x, double lp_y1, double lp_y2, double lq1_x_y1, double lq1_y1_x,
+                          double lq1_y2_y1, double lq1_y1_y2, double lq2_fwd, double lq2_rev)
 {
     if (!(lp_y2 > -INFINITY))
         return 0.0;
@@ -89,8 +88,8 @@ static int second_stage(const viv_mcmc *m, viv_chain *c, int chain, double lp1, 
     for (int i = 0; i < d; i++)
         z[i] = y1[i] - y2[i];
     double lq_y2_y1 = log_q(c->chol, d, z, w);
-    double a2 = viv_mcmc_dr_alpha2(c->s.logpost, lp1, *lp2, lq_x_y1, lq_x_y1, lq_y2_y1, lq_y2_y1,
-                                   0.0, 0.0);
+    double a2 =
+        viv_mcmc_dr_alpha2(c->s.logpost, lp1, *lp2, lq_x_y1, lq_x_y1, lq_y2_y1, lq_y2_y1, 0.0, 0.0);
     return a2 >= 1.0 || gsl_rng_uniform(c->rng) < a2;
 }
 
@@ -123,8 +122,7 @@ void viv_mcmc_adapt(const viv_mcmc *m, viv_chain *c, long it)
     if (!viv_mcmc_adaptive(m))
         return;
     update_moments(c, d);
-    if (it < m->adapt_start || (it - m->adapt_start) % m->adapt_interval != 0 ||
-        c->s.nadapt < 2)
+    if (it < m->adapt_start || (it - m->adapt_start) % m->adapt_interval != 0 || c->s.nadapt < 2)
         return;
     double sd = 2.38 * 2.38 / d, inv = 1.0 / (double)(c->s.nadapt - 1);
     double *a = c->work + 4 * d + m->gauss.n, *scratch = a + d * d;

@@ -5,8 +5,8 @@
 
 #include "mcmc_impl.h"
 
-static const char *const stat_names[VIV_MCMC_NSTATS] = {
-    "mean", "sd", "q025", "q500", "q975", "iact", "ess", "mcse", "rhat", "geweke"};
+static const char *const stat_names[VIV_MCMC_NSTATS] = {"mean", "sd",  "q025", "q500", "q975",
+                                                        "iact", "ess", "mcse", "rhat", "geweke"};
 
 const char *viv_mcmc_stat_name(int stat)
 {
@@ -22,9 +22,8 @@ static int check_results(const viv_mcmc *m, long burn, int param, long min_after
     if (param < 0 || param >= m->d)
         return viv_fail(err, VIV_EINVAL, "parameter %d outside 0..%d", param, m->d - 1);
     if (burn < 0 || m->done - burn < min_after)
-        return viv_fail(err, VIV_EINVAL,
-                        "burn-in %ld leaves fewer than %ld of %ld iterations", burn, min_after,
-                        m->done);
+        return viv_fail(err, VIV_EINVAL, "burn-in %ld leaves fewer than %ld of %ld iterations",
+                        burn, min_after, m->done);
     return VIV_OK;
 }
 

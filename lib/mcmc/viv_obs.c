@@ -142,7 +142,7 @@ int viv_mcmc_obs_set_params(viv_mcmc_obs *o, const char *const *names, int n)
             return viv_fail(o->err, VIV_EINVAL, "unknown model parameter \"%s\"",
                             names[i] ? names[i] : "(null)");
     }
-    char (*p)[VIV_MCMC_NAME_SIZE] = calloc((size_t)n, sizeof *p);
+    char(*p)[VIV_MCMC_NAME_SIZE] = calloc((size_t)n, sizeof *p);
     if (!p)
         return VIV_ENOMEM;
     for (int i = 0; i < n; i++)
@@ -185,8 +185,8 @@ int viv_mcmc_obs_set_times(viv_mcmc_obs *o, double t_end, double window)
     if (!o)
         return VIV_EINVAL;
     if (!(window > 0 && window <= t_end) || !viv_finite(t_end))
-        return viv_fail(o->err, VIV_EINVAL, "times: 0 < window = %g <= t_end = %g required",
-                        window, t_end);
+        return viv_fail(o->err, VIV_EINVAL, "times: 0 < window = %g <= t_end = %g required", window,
+                        t_end);
     double old[4] = {o->rtol, o->atol, o->t_end, o->window};
     o->t_end = t_end;
     o->window = window;
@@ -240,8 +240,8 @@ static int check_data(viv_mcmc_obs *o, const char *xname, const double *x,
     return VIV_OK;
 }
 
-int viv_mcmc_obs_set_series(viv_mcmc_obs *o, const double *t, const double *x_d,
-                            const double *y_d, size_t n)
+int viv_mcmc_obs_set_series(viv_mcmc_obs *o, const double *t, const double *x_d, const double *y_d,
+                            size_t n)
 {
     if (!o)
         return VIV_EINVAL;
@@ -347,8 +347,8 @@ int viv_mcmc_obs_predict(viv_mcmc_obs *o, const double *theta, double *pred)
     return VIV_OK;
 }
 
-int viv_mcmc_obs_synth(viv_mcmc_obs *o, const double *t, size_t n, double sigma,
-                       unsigned long seed, double *x_d, double *y_d)
+int viv_mcmc_obs_synth(viv_mcmc_obs *o, const double *t, size_t n, double sigma, unsigned long seed,
+                       double *x_d, double *y_d)
 {
     if (!o)
         return VIV_EINVAL;

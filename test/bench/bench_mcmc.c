@@ -97,10 +97,11 @@ static void per_iteration_cost(void)
     for (int r = 0; r < REPS; r++)
         ref = fmin(ref, minimal_rwm(n, &sink));
     printf("sampler cost per iteration, trivial 2-D target, %ld iterations, 1 thread, "
-           "CPU time, best of %d\n", n, REPS);
+           "CPU time, best of %d\n",
+           n, REPS);
     printf("  %-6s %10s %12s\n", "", "us/iter", "vs minimal");
-    printf("  %-6s %10.3f %12.2f   (hand-written loop, same RNG; sink %g)\n", "ref", ref * 1e6,
-           1.0, sink);
+    printf("  %-6s %10.3f %12.2f   (hand-written loop, same RNG; sink %g)\n", "ref", ref * 1e6, 1.0,
+           sink);
     for (int kind = VIV_MCMC_RWM; kind <= VIV_MCMC_DRAM; kind++) {
         viv_mcmc *m = sampler(std_normal, 50, kind, 1, n, eye);
         double dt = INFINITY;
@@ -188,8 +189,8 @@ static void viv_likelihood_cost(void)
            "  error = max |x/D, y/D - reference at rtol 1e-12|, worst over U_r in {1,3,5,6.4,8,"
            "10,12} x prior corners\n",
            REPS);
-    printf("  %-8s %-8s %10s %10s %14s %12s\n", "rtol", "atol", "ms/eval", "vs 0.2 ms",
-           "worst err", "sigma/err");
+    printf("  %-8s %-8s %10s %10s %14s %12s\n", "rtol", "atol", "ms/eval", "vs 0.2 ms", "worst err",
+           "sigma/err");
     for (size_t i = 0; i < sizeof tol / sizeof tol[0]; i++) {
         viv_mcmc_obs *o = series_obs(6.4, t);
         viv_mcmc_obs_set_tolerances(o, tol[i][0], tol[i][1]);
