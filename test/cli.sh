@@ -213,6 +213,13 @@ expect_exit 2 "--data" calibrate --ur 6.4 --param CD0:0.06:0.24
 expect_exit 2 "LO < HI" calibrate $CAL --param CD0:0.3:0.1
 expect_exit 2 "unknown model parameter" calibrate $CAL --param XX:0:1 --out "$T/cal"
 expect_exit 2 "dram" calibrate $CAL --sampler gibbs
+# Observation model (b): the measures of a sweep with the default CL0 = 0.3 give it back.
+"$VIV" sweep --ur 6:7:0.5 $FAST --rtol 1e-6 --atol 1e-9 | cut -d, -f1-4 >"$T/measures.csv"
+expect_exit 0 "" calibrate --observe measures --data "$T/measures.csv" --param CL0:0.15:0.6 \
+    --samples 60 --chains 2 $FAST --rtol 1e-6 --atol 1e-9 --sigma 0.01 --quiet --out "$T/calm"
+cl0=$(sed -n 2p "$T/calm/summary.csv" | cut -d, -f2)
+awk -v m="$cl0" 'BEGIN { exit !(m > 0.28 && m < 0.32) }' || fail "measures calibration: CL0 mean $cl0, expected 0.3"
+expect_exit 2 "own U_r" calibrate --observe measures --data "$T/measures.csv" --ur 6 --param CL0:0.15:0.6
 printf 't,x_d,y_d\n0,1,2\n0.02,1\n' >"$T/ragged.csv"
 expect_exit 1 "ragged.csv:3" calibrate --data "$T/ragged.csv" --ur 6.4 --param CD0:0.06:0.24 --out "$T/cal"
 

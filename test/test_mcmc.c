@@ -583,6 +583,48 @@ static void test_observation_model_bad_input(void **state)
     viv_mcmc_obs_free(o);
 }
 
+/* The observation models predict what the response module computes on
+ * its own: (a) x/D, y/D of viv_response_sample, (b) the measures of
+ * viv_response_compute, with the calibrated parameters set (short runs). */
+static void test_observation_models_predict_the_response(void **state)
+{
+    (void)state;
+    viv_model *model = NULL;
+    viv_response *r = NULL;
+    viv_mcmc_obs *o = NULL;
+    assert_int_equal(viv_model_new(&model), VIV_OK);
+    assert_int_equal(viv_response_new(&r), VIV_OK);
+    assert_int_equal(viv_mcmc_obs_new(&o, model), VIV_OK);
+    const char *names[2] = {"CD0", "CL0"};
+    double th[2] = {0.15, 0.45}, D, t[3] = {0.5, 1.0, 2.0}, zero[3] = {0}, pred[6], states[24];
+    assert_int_equal(viv_mcmc_obs_set_params(o, names, 2), VIV_OK);
+    assert_int_equal(viv_mcmc_obs_set_series(o, t, zero, zero, 3), VIV_OK);
+    assert_int_equal(viv_model_set_ur(model, 0), VIV_OK); /* the obs model kept its own copy */
+    assert_int_equal(viv_model_set(model, "CD0", th[0]), VIV_OK);
+    assert_int_equal(viv_model_set(model, "CL0", th[1]), VIV_OK);
+    assert_int_equal(viv_model_get(model, "D", &D), VIV_OK);
+    assert_int_equal(viv_mcmc_obs_predict(o, th, pred), VIV_OK);
+    assert_int_equal(viv_response_sample(r, model, t, 3, states), VIV_OK);
+    for (int k = 0; k < 3; k++) {
+        assert_true(pred[k] == states[8 * k] / D);
+        assert_true(pred[3 + k] == states[8 * k + 2] / D);
+    }
+    double ur = 6.4, ax = 0, meas[VIV_NMEASURES], pm[3];
+    assert_int_equal(viv_mcmc_obs_set_times(o, 20, 10), VIV_OK);
+    assert_int_equal(viv_response_set_times(r, 20, 10), VIV_OK);
+    assert_int_equal(viv_mcmc_obs_set_measures(o, &ur, &ax, &ax, &ax, 1), VIV_OK);
+    assert_int_equal(viv_model_set_ur(model, ur), VIV_OK);
+    assert_int_equal(viv_mcmc_obs_predict(o, th, pm), VIV_OK);
+    assert_int_equal(viv_response_compute(r, model, meas, NULL), VIV_OK);
+    assert_true(pm[0] == meas[VIV_AX_D] && pm[1] == meas[VIV_AY_D] && pm[2] == meas[VIV_FY_FN]);
+    assert_true(pm[1] > 0.1); /* lock-in: a real response, not zeros */
+    double bad[2] = {-1, 0.45};
+    assert_int_equal(viv_mcmc_obs_predict(o, bad, pm), VIV_EINVAL);
+    viv_mcmc_obs_free(o);
+    viv_response_free(r);
+    viv_model_free(model);
+}
+
 /* ------------------------------------------------ the VIV calibration */
 
 /* study.md: the true parameters at U_r, g = exp(-((U_r - 6.5)/1.5)^2). */
@@ -666,6 +708,7 @@ int main(void)
         cmocka_unit_test(test_start_outside_the_prior_is_rejected),
         cmocka_unit_test(test_malformed_data_files_name_the_line),
         cmocka_unit_test(test_observation_model_bad_input),
+        cmocka_unit_test(test_observation_models_predict_the_response),
         cmocka_unit_test(test_viv_calibration_recovers_the_truth),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
