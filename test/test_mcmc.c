@@ -199,6 +199,104 @@ static void test_banana_adaptive_samplers(void **state)
     }
 }
 
+/* --------------------------------------------- diagnostics, in closed form */
+
+/* AR(1) x_t = phi x_{t-1} + e_t, started stationary: rho(t) = phi^t, so
+ * tau = (1 + phi) / (1 - phi) (e.g. Sokal 1997, eq. 2.19 ff.). */
+static double *ar1(size_t n, double phi, unsigned long seed)
+{
+    double *x = malloc(n * sizeof *x);
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, seed);
+    x[0] = gsl_ran_gaussian(rng, 1 / sqrt(1 - phi * phi));
+    for (size_t t = 1; t < n; t++)
+        x[t] = phi * x[t - 1] + gsl_ran_gaussian(rng, 1.0);
+    gsl_rng_free(rng);
+    return x;
+}
+
+static void test_iact_of_ar1_is_its_closed_form(void **state)
+{
+    (void)state;
+    static const double phis[3] = {0.0, 0.5, 0.9};
+    for (int i = 0; i < 3; i++) {
+        double *x = ar1(200000, phis[i], 10 + i), tau;
+        assert_int_equal(viv_mcmc_iact(x, 200000, &tau), VIV_OK);
+        /* the estimate's relative sd is sqrt(2 (2M + 1) / n) < 3 % here */
+        assert_rel(tau, (1 + phis[i]) / (1 - phis[i]), 0.08);
+        free(x);
+    }
+}
+
+/* Two chains of iid N(0, 1), the second shifted by delta: the four halves
+ * have means 0, 0, delta, delta, so B/L -> delta^2 / 3, W -> 1 and
+ * R-hat -> sqrt((L-1)/L + delta^2 / 3); delta = 0 gives 1. */
+static void test_split_rhat_of_shifted_chains_is_its_closed_form(void **state)
+{
+    (void)state;
+    enum { N = 100000 };
+    double *a = ar1(N, 0, 21), *b = ar1(N, 0, 22), rhat;
+    const double *chains[2] = {a, b};
+    assert_int_equal(viv_mcmc_split_rhat(chains, 2, N, &rhat), VIV_OK);
+    assert_true(rhat < 1.001);
+    for (size_t i = 0; i < N; i++)
+        b[i] += 1.0;
+    assert_int_equal(viv_mcmc_split_rhat(chains, 2, N, &rhat), VIV_OK);
+    assert_rel(rhat, sqrt((N / 2 - 1.0) / (N / 2) + 1.0 / 3), 0.01);
+    free(a);
+    free(b);
+}
+
+/* iid N(0, 1) with the first 10 % shifted by delta: z = delta /
+ * sqrt(1/n_a + 1/n_b); stationary: |z| small. */
+static void test_geweke_detects_a_shifted_start(void **state)
+{
+    (void)state;
+    enum { N = 10000 };
+    double *x = ar1(N, 0, 31), z;
+    assert_int_equal(viv_mcmc_geweke(x, N, &z), VIV_OK);
+    assert_true(fabs(z) < 3);
+    for (size_t i = 0; i < N / 10; i++)
+        x[i] += 1.0;
+    assert_int_equal(viv_mcmc_geweke(x, N, &z), VIV_OK);
+    assert_rel(z, 1.0 / sqrt(10.0 / N + 2.0 / N), 0.1);
+    assert_int_equal(viv_mcmc_geweke(x, 19, &z), VIV_EINVAL);
+    assert_int_equal(viv_mcmc_iact(x, 3, &z), VIV_EINVAL);
+    free(x);
+}
+
+/* The KDE of N(3, 0.5^2) samples is, in expectation, the density of
+ * N(3, 0.5^2 + h^2) (Gaussian kernel of bandwidth h); the running mean's
+ * last value is the chain's mean. */
+static void test_kde_and_running_mean_of_a_normal_posterior(void **state)
+{
+    (void)state;
+    VIV_SKIP_IN_FAST_TIER(); /* long chains */
+    viv_mcmc *m = make_sampler(1, normal_1d, -10, 10, VIV_MCMC_DRAM, 2, 40000, 4);
+    assert_int_equal(viv_mcmc_run(m), VIV_OK);
+    long burn = 2000;
+    double n = 2.0 * (40000 - burn), h = 0.9 * 0.5 * pow(n, -0.2), s2 = 0.25 + h * h;
+    double x[3] = {3.0, 3.5, 2.0}, dens[3], st[VIV_MCMC_NSTATS];
+    assert_int_equal(viv_mcmc_kde(m, burn, 0, x, 3, dens), VIV_OK);
+    assert_int_equal(viv_mcmc_summary(m, burn, -1, 0, st), VIV_OK);
+    for (int i = 0; i < 3; i++) {
+        double f = exp(-pow(x[i] - 3, 2) / (2 * s2)) / sqrt(2 * 3.14159265358979323846 * s2);
+        /* var f^ = f R(K) / (ESS h), R(K) = 1 / (2 sqrt(pi)) (Silverman 1986, 3.3): 4 sd */
+        double rel = 4 * sqrt(1 / (2 * sqrt(3.14159265358979323846)) / (f * st[VIV_MCMC_ESS] * h));
+        assert_rel(dens[i], f, rel);
+    }
+    double *th = malloc(40000 * sizeof *th), *run = malloc(40000 * sizeof *run), sum = 0;
+    assert_int_equal(viv_mcmc_get_chain(m, 1, th, NULL), VIV_OK);
+    assert_int_equal(viv_mcmc_running_mean(m, 1, 0, run), VIV_OK);
+    for (int i = 0; i < 40000; i++)
+        sum += th[i];
+    assert_rel(run[39999], sum / 40000, 1e-12);
+    assert_true(run[0] == th[0]);
+    free(th);
+    free(run);
+    viv_mcmc_free(m);
+}
+
 /* ----------------------------------------- delayed rejection, exactly */
 
 /* On 4 states with an arbitrary target pi, first-stage proposal q1(x, y)
@@ -695,6 +793,10 @@ int main(void)
         cmocka_unit_test(test_normal_1d_with_rwm),
         cmocka_unit_test(test_correlated_gaussian_every_sampler),
         cmocka_unit_test(test_banana_adaptive_samplers),
+        cmocka_unit_test(test_iact_of_ar1_is_its_closed_form),
+        cmocka_unit_test(test_split_rhat_of_shifted_chains_is_its_closed_form),
+        cmocka_unit_test(test_geweke_detects_a_shifted_start),
+        cmocka_unit_test(test_kde_and_running_mean_of_a_normal_posterior),
         cmocka_unit_test(test_dr_acceptance_satisfies_detailed_balance),
         cmocka_unit_test(test_dr_alpha2_edge_cases),
         cmocka_unit_test(test_results_do_not_depend_on_threads),

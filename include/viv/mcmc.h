@@ -311,6 +311,31 @@ VIV_API int viv_mcmc_running_mean(const viv_mcmc *m, int chain, int param, doubl
 VIV_API int viv_mcmc_write_chains(const viv_mcmc *m, const char *path);
 /**@}*/
 
+/** @name Diagnostics of any chain (the ones viv_mcmc_summary uses) */
+/**@{*/
+/**
+ * Integrated autocorrelation time `tau = 1 + 2 sum_t rho(t)` of the `n >= 4`
+ * values `x`, summed over Sokal's adaptive window (the smallest `M >=
+ * 5 tau(M)`, at most `n/2`); `n / tau` is the effective sample size.  A
+ * constant series gives `tau = n`.
+ */
+VIV_API int viv_mcmc_iact(const double *x, size_t n, double *tau);
+/**
+ * Split-R-hat (Gelman et al., Bayesian Data Analysis, 3rd ed., 11.4) of
+ * `nchains >= 1` chains of `n >= 4` values each (`chains[k]` points at chain
+ * `k`): each chain is cut in halves, then
+ * `sqrt(((L-1)/L W + B/L) / W)` from the within- and between-half variances.
+ */
+VIV_API int viv_mcmc_split_rhat(const double *const *chains, int nchains, size_t n,
+                                double *rhat);
+/**
+ * Geweke's z of `n >= 20` values: the mean of the first 10 % minus that of
+ * the last 50 %, over the standard error of the difference, each segment's
+ * variance of the mean from its autocorrelation time.
+ */
+VIV_API int viv_mcmc_geweke(const double *x, size_t n, double *z);
+/**@}*/
+
 /**
  * The second-stage acceptance probability of delayed rejection (Mira
  * 2001, eq. 2), the one the samplers use; exported so that it can be

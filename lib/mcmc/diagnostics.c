@@ -81,3 +81,32 @@ double viv_diag_geweke(const double *x, size_t n, size_t stride)
         return 0.0;
     return (ma - mb) / sqrt(va + vb);
 }
+
+/* ------------------------------------------------------ public wrappers */
+
+int viv_mcmc_iact(const double *x, size_t n, double *tau)
+{
+    if (!x || !tau || n < 4 || !viv_all_finite(x, n))
+        return VIV_EINVAL;
+    *tau = viv_diag_iact(x, n, 1);
+    return VIV_OK;
+}
+
+int viv_mcmc_split_rhat(const double *const *chains, int nchains, size_t n, double *rhat)
+{
+    if (!chains || !rhat || nchains < 1 || n < 4)
+        return VIV_EINVAL;
+    for (int k = 0; k < nchains; k++)
+        if (!chains[k] || !viv_all_finite(chains[k], n))
+            return VIV_EINVAL;
+    *rhat = viv_diag_split_rhat(chains, nchains, n, 1);
+    return VIV_OK;
+}
+
+int viv_mcmc_geweke(const double *x, size_t n, double *z)
+{
+    if (!x || !z || n < 20 || !viv_all_finite(x, n))
+        return VIV_EINVAL;
+    *z = viv_diag_geweke(x, n, 1);
+    return VIV_OK;
+}
