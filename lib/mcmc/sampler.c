@@ -22,25 +22,23 @@ static int delayed_rejection(const viv_mcmc *m)
 /* min(1, exp(x)) with exp(-Inf) = 0 and NaN treated as -Inf. */
 static double min1exp(double x) { return x >= 0 ? 1.0 : (x > -INFINITY ? exp(x) : 0.0); }
 
-/* log(1 - min(1, exp(la))): -Inf when the probability is 1. */
-static double log1m(double la) { return la >= 0 ? -INFINITY : log(-expm1(la)); }
-
 double viv_mcmc_dr_alpha2(double lp_x, double lp_y1, double lp_y2, double lq1_x_y1, double lq1_y1_x,
                           double lq1_y2_y1, double lq1_y1_y2, double lq2_fwd, double lq2_rev)
 {
     if (!(lp_y2 > -INFINITY))
         return 0.0;
-    /* First-stage log acceptance ratios a1(x, y1) and a1(y2, y1); a
+    /* First-stage acceptance probabilities a1(x, y1) and a1(y2, y1); a
      * rejected y1 outside the support (lp_y1 = -Inf) gives 0 for both. */
-    double la_x = lp_y1 > -INFINITY ? lp_y1 + lq1_y1_x - lp_x - lq1_x_y1 : -INFINITY;
-    double la_y2 = lp_y1 > -INFINITY ? lp_y1 + lq1_y1_y2 - lp_y2 - lq1_y2_y1 : -INFINITY;
-    double num = lp_y2 + lq1_y2_y1 + lq2_rev + log1m(la_y2);
-    double den = lp_x + lq1_x_y1 + lq2_fwd + log1m(la_x);
-    if (!(num > -INFINITY))
-        return 0.0;
-    if (!(den > -INFINITY))
-        return 1.0;
-    return min1exp(num - den);
+    double a_x = lp_y1 > -INFINITY ? min1exp(lp_y1 + lq1_y1_x - lp_x - lq1_x_y1) : 0.0;
+    double a_y2 = lp_y1 > -INFINITY ? min1exp(lp_y1 + lq1_y1_y2 - lp_y2 - lq1_y2_y1) : 0.0;
+    if (a_y2 >= 1.0)
+        return 0.0; /* the reverse path would have stopped at y1 */
+    if (a_x >= 1.0)
+        return 1.0; /* not reached from x: any value keeps the balance */
+    /* In linear space: three exp calls, no log (this is the sampler's inner loop). */
+    double r = exp(lp_y2 + lq1_y2_y1 + lq2_rev - lp_x - lq1_x_y1 - lq2_fwd) * (1.0 - a_y2) /
+               (1.0 - a_x);
+    return r < 1.0 ? r : 1.0;
 }
 
 /* -|L^-1 v|^2 / 2: the log of the Gaussian proposal density of a step v,
