@@ -235,10 +235,15 @@ expect_eq "fig3 U_r values" "$(sed 1d "$T/study/fig3_trajectories.csv" | cut -d,
     "3 5 6.4000000000000004 8 10 "
 # The last 10 s of the 200 s run.
 expect_eq "fig3 time span" "$(sed -n 2p "$T/study/fig3_trajectories.csv" | cut -d, -f2),$(tail -n 1 "$T/study/fig3_trajectories.csv" | cut -d, -f2)" "190,200"
+expect_eq "fig5 header" "$(head -n 1 "$T/study/fig5_data.csv")" "t,x_d,y_d,x_d_true,y_d_true"
+expect_eq "fig5 rows" "$(sed 1d "$T/study/fig5_data.csv" | wc -l | tr -d ' ')" 501
+expect_eq "fig6 header" "$(head -n 1 "$T/study/fig6_posterior.csv")" "param,theta,density"
+expect_eq "fig6 summary params" "$(sed 1d "$T/study/fig6_summary.csv" | cut -d, -f2 | tr '\n' ' ')" "CD0 CL0 "
+expect_eq "fig7 header" "$(head -n 1 "$T/study/fig7_chains.csv")" "chain,iter,logpost,CD0,CL0,relerr_CD0,relerr_CL0"
 grep -q fig2_amplitude "$T/study/index.md" && grep -q fig3_trajectories "$T/study/index.md" ||
     fail "index.md does not list the figures"
 if command -v gnuplot >/dev/null 2>&1; then
-    for f in fig2_amplitude.png fig3_trajectories.png; do
+    for f in fig2_amplitude.png fig3_trajectories.png fig5_data.png fig6_posterior.png fig7_chains.png; do
         [ -s "$T/study/$f" ] || fail "study did not draw $f although gnuplot is installed"
     done
 else
