@@ -199,6 +199,58 @@ static void test_banana_adaptive_samplers(void **state)
     }
 }
 
+/* ------------------------------------------------------------------ priors */
+
+static int flat(const double *th, double *logl, int chain, void *user)
+{
+    (void)th, (void)chain, (void)user;
+    *logl = 0;
+    return 0;
+}
+
+/* The log prior densities against GSL's pdfs (an independent implementation). */
+static void test_prior_densities_match_gsl(void **state)
+{
+    (void)state;
+    viv_mcmc *m = NULL;
+    assert_int_equal(viv_mcmc_new(&m, 3), VIV_OK);
+    assert_int_equal(viv_mcmc_set_prior_uniform(m, 0, -1, 3), VIV_OK);
+    assert_int_equal(viv_mcmc_set_prior_normal(m, 1, 2, 0.5), VIV_OK);
+    assert_int_equal(viv_mcmc_set_prior_lognormal(m, 2, -1, 0.3), VIV_OK);
+    double th[3] = {0.5, 2.7, 0.4}, lp;
+    assert_int_equal(viv_mcmc_prior_logpdf(m, th, &lp), VIV_OK);
+    double want = log(gsl_ran_flat_pdf(0.5, -1, 3)) + log(gsl_ran_gaussian_pdf(0.7, 0.5)) +
+                  log(gsl_ran_lognormal_pdf(0.4, -1, 0.3));
+    assert_rel(lp, want, 1e-13);
+    double outside[3][3] = {{3.5, 2, 0.4}, {0, 2, 0.0}, {0, 2, -1}};
+    for (int i = 0; i < 3; i++) {
+        assert_int_equal(viv_mcmc_prior_logpdf(m, outside[i], &lp), VIV_OK);
+        assert_true(lp == -INFINITY);
+    }
+    viv_mcmc_free(m);
+}
+
+/* With a flat likelihood the posterior is the prior: normal N(2, 0.5^2),
+ * log-normal with log theta ~ N(-1, 0.3^2), so E theta = exp(-1 + 0.045). */
+static void test_sampling_the_prior_alone_recovers_it(void **state)
+{
+    (void)state;
+    VIV_SKIP_IN_FAST_TIER(); /* long chains */
+    viv_mcmc *m = NULL;
+    assert_int_equal(viv_mcmc_new(&m, 2), VIV_OK);
+    assert_int_equal(viv_mcmc_set_prior_normal(m, 0, 2, 0.5), VIV_OK);
+    assert_int_equal(viv_mcmc_set_prior_lognormal(m, 1, -1, 0.3), VIV_OK);
+    assert_int_equal(viv_mcmc_set_loglik(m, flat, NULL), VIV_OK);
+    assert_int_equal(viv_mcmc_set_samples(m, 40000), VIV_OK);
+    assert_int_equal(viv_mcmc_run(m), VIV_OK);
+    assert_mean(m, 4000, 0, 2.0, 4);
+    assert_var(m, 4000, 0, 0.25, 0.06);
+    double mean = exp(-1 + 0.045), var = (exp(0.09) - 1) * exp(-2 + 0.09);
+    assert_mean(m, 4000, 1, mean, 4);
+    assert_var(m, 4000, 1, var, 0.08);
+    viv_mcmc_free(m);
+}
+
 /* --------------------------------------------- diagnostics, in closed form */
 
 /* AR(1) x_t = phi x_{t-1} + e_t, started stationary: rho(t) = phi^t, so
@@ -723,6 +775,52 @@ static void test_observation_models_predict_the_response(void **state)
     viv_model_free(model);
 }
 
+/* Per-chain workspaces: the VIV likelihood gives the same chains for any
+ * number of threads (short runs: 3 samples up to 2 s). */
+static viv_mcmc *short_viv_run(int threads, viv_mcmc_obs **obs)
+{
+    viv_model *model = NULL;
+    assert_int_equal(viv_model_new(&model), VIV_OK);
+    assert_int_equal(viv_model_set_ur(model, 6.4), VIV_OK);
+    assert_int_equal(viv_mcmc_obs_new(obs, model), VIV_OK);
+    viv_model_free(model);
+    const char *names[2] = {"CD0", "CL0"};
+    double t[3] = {0.5, 1, 2}, x[3] = {0.1, 0.3, 0.4}, y[3] = {0.05, -0.1, 0.1},
+           sigma[2] = {0.05, 0.05};
+    assert_int_equal(viv_mcmc_obs_set_params(*obs, names, 2), VIV_OK);
+    assert_int_equal(viv_mcmc_obs_set_series(*obs, t, x, y, 3), VIV_OK);
+    assert_int_equal(viv_mcmc_obs_set_tolerances(*obs, 1e-6, 1e-9), VIV_OK);
+    viv_mcmc *m = NULL;
+    assert_int_equal(viv_mcmc_new(&m, 2), VIV_OK);
+    assert_int_equal(viv_mcmc_set_prior_uniform(m, 0, 0.06, 0.24), VIV_OK);
+    assert_int_equal(viv_mcmc_set_prior_uniform(m, 1, 0.15, 0.60), VIV_OK);
+    assert_int_equal(viv_mcmc_set_chains(m, 3), VIV_OK);
+    assert_int_equal(viv_mcmc_set_samples(m, 40), VIV_OK);
+    assert_int_equal(viv_mcmc_set_block(m, 7), VIV_OK);
+    assert_int_equal(viv_mcmc_set_threads(m, threads), VIV_OK);
+    assert_int_equal(viv_mcmc_obs_attach(*obs, m, sigma), VIV_OK);
+    assert_int_equal(viv_mcmc_run(m), VIV_OK);
+    return m;
+}
+
+static void test_viv_likelihood_results_do_not_depend_on_threads(void **state)
+{
+    (void)state;
+    viv_mcmc_obs *o1, *o2;
+    viv_mcmc *a = short_viv_run(1, &o1), *b = short_viv_run(3, &o2);
+    long c1[3][VIV_MCMC_NCOUNTS], c2[3][VIV_MCMC_NCOUNTS];
+    double *sa = all_samples(a, c1), *sb = all_samples(b, c2);
+    assert_memory_equal(sa, sb, sizeof *sa * 3 * 40 * 3);
+    assert_memory_equal(c1, c2, sizeof c1);
+    assert_true(c1[0][VIV_MCMC_ACCEPTED1] + c1[0][VIV_MCMC_ACCEPTED2] > 0);
+    free(sa);
+    free(sb);
+    viv_mcmc_free(a);
+    viv_mcmc_free(b);
+    viv_mcmc_obs_free(o1);
+    viv_mcmc_obs_free(o2);
+}
+
 /* ------------------------------------------------ the VIV calibration */
 
 /* study.md: the true parameters at U_r, g = exp(-((U_r - 6.5)/1.5)^2). */
@@ -793,6 +891,8 @@ int main(void)
         cmocka_unit_test(test_normal_1d_with_rwm),
         cmocka_unit_test(test_correlated_gaussian_every_sampler),
         cmocka_unit_test(test_banana_adaptive_samplers),
+        cmocka_unit_test(test_prior_densities_match_gsl),
+        cmocka_unit_test(test_sampling_the_prior_alone_recovers_it),
         cmocka_unit_test(test_iact_of_ar1_is_its_closed_form),
         cmocka_unit_test(test_split_rhat_of_shifted_chains_is_its_closed_form),
         cmocka_unit_test(test_geweke_detects_a_shifted_start),
@@ -811,6 +911,7 @@ int main(void)
         cmocka_unit_test(test_malformed_data_files_name_the_line),
         cmocka_unit_test(test_observation_model_bad_input),
         cmocka_unit_test(test_observation_models_predict_the_response),
+        cmocka_unit_test(test_viv_likelihood_results_do_not_depend_on_threads),
         cmocka_unit_test(test_viv_calibration_recovers_the_truth),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
