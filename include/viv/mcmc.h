@@ -371,7 +371,9 @@ enum viv_mcmc_observe {
  * measures, no data, no calibrated parameters.
  */
 VIV_API int viv_mcmc_obs_new(viv_mcmc_obs **out, const viv_model *model);
+/** Free an observation model and its workspaces.  NULL is allowed. */
 VIV_API void viv_mcmc_obs_free(viv_mcmc_obs *obs);
+/** The message of the last error on this handle ("" if none).  Never NULL. */
 VIV_API const char *viv_mcmc_obs_errmsg(const viv_mcmc_obs *obs);
 
 /** Which model parameters `theta` holds, by name (viv_model_set names), `n >= 1`. */
