@@ -153,18 +153,25 @@ int viv_mcmc_obs_set_params(viv_mcmc_obs *o, const char *const *names, int n)
     return VIV_OK;
 }
 
-/* Apply the options to every workspace; on failure restore the old ones. */
-static int reconfigure(viv_mcmc_obs *o, const double old[4])
+/* Apply the options to every workspace. */
+static int configure_all(viv_mcmc_obs *o)
 {
     int rc = ws_configure(o, &o->main);
     for (int k = 0; k < o->nws && rc == 0; k++)
         rc = ws_configure(o, &o->ws[k]);
+    return rc;
+}
+
+/* Apply the new options; on failure restore the old ones (valid before). */
+static int reconfigure(viv_mcmc_obs *o, const double old[4])
+{
+    int rc = configure_all(o);
     if (rc != 0) {
+        viv_fail(o->err, rc, "%s", viv_response_errmsg(o->main.resp));
         o->rtol = old[0], o->atol = old[1], o->t_end = old[2], o->window = old[3];
-        reconfigure(o, old);
-        return viv_fail(o->err, rc, "%s", viv_response_errmsg(o->main.resp));
+        configure_all(o);
     }
-    return VIV_OK;
+    return rc;
 }
 
 int viv_mcmc_obs_set_tolerances(viv_mcmc_obs *o, double rtol, double atol)
