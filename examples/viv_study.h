@@ -116,4 +116,12 @@ void viv_study_calib_default(viv_study_calib *c, const viv_study *st, double ur)
  */
 int viv_study_calibrate(const viv_study *st, const viv_study_calib *c, viv_mcmc **out);
 
+/**
+ * The Gaussian log-likelihood (up to its constant) of the synthetic data at
+ * `ur` at the `n` points `theta` (CD0, CL0 pairs), integrated with `rtol`,
+ * `atol`, into `logl`.  Returns a VIV_CLI_* code (message printed).
+ */
+int viv_study_loglik(double ur, double rtol, double atol, const double *theta, size_t n,
+                     double *logl);
+
 #endif /* VIV_STUDY_H */

@@ -115,6 +115,39 @@ int viv_study_calibrate(const viv_study *st, const viv_study_calib *c, viv_mcmc 
     return VIV_CLI_OK;
 }
 
+int viv_study_loglik(double ur, double rtol, double atol, const double *theta, size_t n,
+                     double *logl)
+{
+    static const char *const names[2] = {"CD0", "CL0"};
+    viv_study_series s;
+    viv_mcmc_obs *obs = NULL;
+    int rc = viv_study_data(ur, SIGMA, &s);
+    if (rc != VIV_CLI_OK)
+        return rc;
+    double *pred = malloc(2 * s.n * sizeof *pred);
+    rc = pred ? truth_obs(ur, &obs) : viv_cli_fail("study", "out of memory");
+    if (rc == VIV_CLI_OK &&
+        (viv_mcmc_obs_set_tolerances(obs, rtol, atol) || viv_mcmc_obs_set_params(obs, names, 2) ||
+         viv_mcmc_obs_set_series(obs, s.t, s.x, s.y, s.n)))
+        rc = viv_cli_fail("study", "log-likelihood at U_r = %g: %s", ur, viv_mcmc_obs_errmsg(obs));
+    for (size_t i = 0; i < n && rc == VIV_CLI_OK; i++) {
+        if (viv_mcmc_obs_predict(obs, theta + 2 * i, pred)) {
+            rc = viv_cli_fail("study", "log-likelihood at U_r = %g: %s", ur,
+                              viv_mcmc_obs_errmsg(obs));
+            break;
+        }
+        double ss = 0;
+        for (size_t k = 0; k < s.n; k++)
+            ss += (s.x[k] - pred[k]) * (s.x[k] - pred[k]) +
+                  (s.y[k] - pred[s.n + k]) * (s.y[k] - pred[s.n + k]);
+        logl[i] = -ss / (2 * SIGMA * SIGMA);
+    }
+    free(pred);
+    viv_mcmc_obs_free(obs);
+    viv_study_series_free(&s);
+    return rc;
+}
+
 void viv_study_calib_default(viv_study_calib *c, const viv_study *st, double ur)
 {
     c->ur = ur;

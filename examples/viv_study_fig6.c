@@ -2,8 +2,8 @@
  * data of figure 5 (study.md), then
  *  - fig6_posterior: kernel densities of the pooled chains after burn-in,
  *    truth marked; fig6_summary: the per-point report of study.md; and
- *    (full run only) fig6_tolerance: the posterior means again with the
- *    likelihood's integration tolerances tightened tenfold;
+ *    fig6_tolerance: the posterior means with the likelihood's
+ *    integration tolerances tightened tenfold (by reweighting the draws);
  *  - fig7_chains: each chain's running relative error |mean_k - truth| /
  *    truth against the iteration k, and the samples (the scatter). */
 #include <math.h>
@@ -155,34 +155,79 @@ static int write_fig7(const viv_study *st, const viv_mcmc *m, long burn, const d
     return rc == VIV_CLI_OK ? viv_study_plot(st, "fig7_chains", script) : rc;
 }
 
+/* Posterior points for the tolerance check, at most this many. */
+#define NCHECK 2000
+
+/* The pooled samples after burn-in, thinned to at most NCHECK points. */
+static double *thinned_samples(const viv_mcmc *m, long burn, size_t *npts)
+{
+    long n = viv_mcmc_iterations(m);
+    int nch = viv_mcmc_chains(m);
+    size_t total = (size_t)nch * (size_t)(n - burn), step = total / NCHECK + 1, k = 0;
+    double *all = malloc(2 * (size_t)n * sizeof *all), *pts = malloc(2 * NCHECK * sizeof *pts);
+    for (int c = 0; all && pts && c < nch; c++) {
+        viv_mcmc_get_chain(m, c, all, NULL);
+        for (long t = burn; t < n; t++, k++)
+            if (k % step == 0) {
+                size_t j = k / step;
+                pts[2 * j] = all[2 * t];
+                pts[2 * j + 1] = all[2 * t + 1];
+            }
+    }
+    free(all);
+    *npts = (k + step - 1) / step;
+    return pts;
+}
+
 /* study.md: tightening the tolerances tenfold moves the posterior means by
- * less than a tenth of a posterior sd. */
+ * less than a tenth of a posterior sd.  The posterior under the tight
+ * tolerances is the loose one reweighted by exp(logL_tight - logL_loose)
+ * (importance sampling on the same draws: no new chains, and no Monte
+ * Carlo noise between two separate runs). */
 static int tolerance_check(const viv_study *st, const viv_mcmc *m, long burn)
 {
-    viv_study_calib c;
-    viv_study_calib_default(&c, st, UR);
-    c.rtol /= 10;
-    c.atol /= 10;
-    viv_mcmc *tight = NULL;
-    int rc = viv_study_calibrate(st, &c, &tight);
+    size_t n = 0;
+    double *pts = thinned_samples(m, burn, &n);
+    double *l1 = malloc(n * sizeof *l1), *l2 = malloc(n * sizeof *l2);
+    int rc = pts && l1 && l2 ? VIV_CLI_OK : viv_cli_fail("study", "out of memory");
+    if (rc == VIV_CLI_OK)
+        rc = viv_study_loglik(UR, VIV_STUDY_RTOL, VIV_STUDY_ATOL, pts, n, l1);
+    if (rc == VIV_CLI_OK)
+        rc = viv_study_loglik(UR, VIV_STUDY_RTOL / 10, VIV_STUDY_ATOL / 10, pts, n, l2);
+    double dmax = 0, wsum = 0, mean[2] = {0, 0}, wmean[2] = {0, 0}, var[2] = {0, 0};
+    for (size_t i = 0; rc == VIV_CLI_OK && i < n; i++)
+        dmax = fmax(dmax, fabs(l2[i] - l1[i]));
+    for (size_t i = 0; rc == VIV_CLI_OK && i < n; i++) {
+        double w = exp(l2[i] - l1[i] - dmax);
+        wsum += w;
+        for (int p = 0; p < 2; p++) {
+            mean[p] += pts[2 * i + p] / (double)n;
+            wmean[p] += w * pts[2 * i + p];
+        }
+    }
+    for (size_t i = 0; rc == VIV_CLI_OK && i < n; i++)
+        for (int p = 0; p < 2; p++)
+            var[p] += (pts[2 * i + p] - mean[p]) * (pts[2 * i + p] - mean[p]) / (double)(n - 1);
     viv_cli_output o;
     if (rc == VIV_CLI_OK && (rc = viv_study_open(st, "fig6_tolerance", &o)) == VIV_CLI_OK) {
-        fputs("param,rtol,mean,rtol_tight,mean_tight,sd,shift_in_sd\n", o.fp);
-        for (int i = 0; i < 2; i++) {
-            double a[VIV_MCMC_NSTATS], b[VIV_MCMC_NSTATS];
-            viv_mcmc_summary(m, burn, -1, i, a);
-            viv_mcmc_summary(tight, burn, -1, i, b);
-            double shift = fabs(b[VIV_MCMC_MEAN] - a[VIV_MCMC_MEAN]) / a[VIV_MCMC_SD];
-            fprintf(o.fp, "%s,", names[i]);
-            double row[6] = {VIV_STUDY_RTOL,   a[VIV_MCMC_MEAN], c.rtol,
-                             b[VIV_MCMC_MEAN], a[VIV_MCMC_SD],   shift};
-            viv_cli_csv_row(o.fp, row, 6);
-            printf("  tolerance check %s: rtol %g -> %g moves the mean by %.3f sd (%s 0.1)\n",
-                   names[i], VIV_STUDY_RTOL, c.rtol, shift, shift < 0.1 ? "<" : "NOT <");
+        fputs("param,points,rtol,mean,rtol_tight,mean_tight,sd,shift_in_sd,max_abs_dloglik\n",
+              o.fp);
+        for (int p = 0; p < 2; p++) {
+            double shift = fabs(wmean[p] / wsum - mean[p]) / sqrt(var[p]);
+            fprintf(o.fp, "%s,", names[p]);
+            double row[8] = {(double)n,        VIV_STUDY_RTOL, mean[p], VIV_STUDY_RTOL / 10,
+                             wmean[p] / wsum, sqrt(var[p]),    shift,   dmax};
+            viv_cli_csv_row(o.fp, row, 8);
+            printf("  tolerance check %s: rtol %g -> %g moves the posterior mean by %.2g sd "
+                   "(%s 0.1; max |d log L| = %.2g on %zu draws)\n",
+                   names[p], VIV_STUDY_RTOL, VIV_STUDY_RTOL / 10, shift,
+                   shift < 0.1 ? "<" : "NOT <", dmax, n);
         }
         rc = viv_study_close(&o, VIV_CLI_OK);
     }
-    viv_mcmc_free(tight);
+    free(pts);
+    free(l1);
+    free(l2);
     return rc;
 }
 
@@ -202,7 +247,7 @@ static int run(const viv_study *st, const viv_study_part *part)
         rc = write_summary(st, m, burn, truth);
     if (rc == VIV_CLI_OK)
         rc = write_fig7(st, m, burn, truth);
-    if (rc == VIV_CLI_OK && !st->quick)
+    if (rc == VIV_CLI_OK)
         rc = tolerance_check(st, m, burn);
     viv_mcmc_free(m);
     return rc;

@@ -239,6 +239,8 @@ expect_eq "fig5 header" "$(head -n 1 "$T/study/fig5_data.csv")" "t,x_d,y_d,x_d_t
 expect_eq "fig5 rows" "$(sed 1d "$T/study/fig5_data.csv" | wc -l | tr -d ' ')" 501
 expect_eq "fig6 header" "$(head -n 1 "$T/study/fig6_posterior.csv")" "param,theta,density"
 expect_eq "fig6 summary params" "$(sed 1d "$T/study/fig6_summary.csv" | cut -d, -f2 | tr '\n' ' ')" "CD0 CL0 "
+shift=$(sed -n 2p "$T/study/fig6_tolerance.csv" | cut -d, -f8)
+awk -v s="$shift" 'BEGIN { exit !(s < 0.1) }' || fail "fig6 tolerance check: CD0 mean moves by $shift sd"
 expect_eq "fig7 header" "$(head -n 1 "$T/study/fig7_chains.csv")" "chain,iter,logpost,CD0,CL0,relerr_CD0,relerr_CL0"
 grep -q fig2_amplitude "$T/study/index.md" && grep -q fig3_trajectories "$T/study/index.md" ||
     fail "index.md does not list the figures"
