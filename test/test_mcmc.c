@@ -491,14 +491,20 @@ static void test_resume_is_bit_for_bit_identical(void **state)
     remove(ckpt);
 }
 
+/* A finished 1000-iteration run that wrote the checkpoint ckpt. */
+static viv_mcmc *checkpointed_run(const char *ckpt)
+{
+    viv_mcmc *m = make_resumable(ckpt);
+    assert_int_equal(viv_mcmc_set_samples(m, 1000), VIV_OK);
+    assert_int_equal(viv_mcmc_run(m), VIV_OK);
+    return m;
+}
+
 static void test_checkpoint_of_another_configuration_is_refused(void **state)
 {
     (void)state;
     const char *ckpt = "test_mcmc_other.ckpt";
-    viv_mcmc *a = make_resumable(ckpt);
-    assert_int_equal(viv_mcmc_set_samples(a, 1000), VIV_OK);
-    assert_int_equal(viv_mcmc_run(a), VIV_OK);
-    viv_mcmc_free(a);
+    viv_mcmc_free(checkpointed_run(ckpt));
     viv_mcmc *b = make_resumable(NULL);
     assert_int_equal(viv_mcmc_set_samples(b, 1000), VIV_OK);
     assert_int_equal(viv_mcmc_set_seed(b, 43), VIV_OK);
@@ -513,9 +519,7 @@ static void test_truncated_checkpoint_is_refused(void **state)
 {
     (void)state;
     const char *ckpt = "test_mcmc_trunc.ckpt";
-    viv_mcmc *a = make_resumable(ckpt);
-    assert_int_equal(viv_mcmc_set_samples(a, 1000), VIV_OK);
-    assert_int_equal(viv_mcmc_run(a), VIV_OK);
+    viv_mcmc *a = checkpointed_run(ckpt);
     FILE *f = fopen(ckpt, "rb");
     assert_non_null(f);
     fseek(f, 0, SEEK_END);
