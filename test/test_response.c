@@ -1,0 +1,386 @@
+/* The steady-state response (integrate.md, model.md "Steady-state response
+ * measures"): agreement with an independent GSL reference (gslref.h),
+ * convergence, the expected shape of model.md, sweeps, continuation,
+ * sampling, and bad input. */
+#include <math.h>
+#include <stdio.h>
+
+#include "testutil.h"
+
+#include "gslref.h"
+#include "viv.h"
+
+enum { NS = VIV_MODEL_NSTATE };
+
+/* The reference of issue 2: GSL rk8pd at rtol 1e-12, the window sampled
+ * 2000 times per second with parabola-refined extrema.  Its own sampling
+ * error on the amplitudes is about 1e-8 relative (it falls as dt^3:
+ * measured 6e-9 at 2000/s against 5e-11 at 10000/s). */
+static void reference(double ur, double t_end, double window, gslref_result *res)
+{
+    gslref_model p;
+    gslref_model_default(&p, ur);
+    const gslref_opts o = {gsl_odeiv2_step_rk8pd, 1e-12, 1e-15, 2000};
+    assert_int_equal(gslref_response(&p, &o, t_end, window, res), GSL_SUCCESS);
+}
+
+/* A model at U_r with the seed defaults, and a response handle. */
+static viv_model *model_at(double ur)
+{
+    viv_model *m = NULL;
+    assert_int_equal(viv_model_new(&m), VIV_OK);
+    assert_int_equal(viv_model_set_ur(m, ur), VIV_OK);
+    return m;
+}
+
+static viv_response *response_with(double rtol, double atol, double t_end, double window)
+{
+    viv_response *r = NULL;
+    assert_int_equal(viv_response_new(&r), VIV_OK);
+    assert_int_equal(viv_response_set_tolerances(r, rtol, atol), VIV_OK);
+    assert_int_equal(viv_response_set_times(r, t_end, window), VIV_OK);
+    return r;
+}
+
+static void compute_at(double ur, double rtol, double atol, double out[VIV_NMEASURES])
+{
+    viv_model *m = model_at(ur);
+    viv_response *r = response_with(rtol, atol, 200, 50);
+    assert_int_equal(viv_response_compute(r, m, out, NULL), VIV_OK);
+    viv_response_free(r);
+    viv_model_free(m);
+}
+
+/* Every measure of out against the reference, within rel. */
+static void assert_matches_reference(const double out[VIV_NMEASURES], const gslref_result *ref,
+                                     double rel)
+{
+    assert_rel(out[VIV_AX_D], ref->ax_d, rel);
+    assert_rel(out[VIV_AY_D], ref->ay_d, rel);
+    assert_rel(out[VIV_FY_FN], ref->fy_fn, rel);
+    assert_rel(out[VIV_XMEAN_D], ref->xmean_d, rel);
+}
+
+/* (a) issue 2: libviv at rtol 1e-11 agrees with GSL rk8pd at 1e-12
+ * within 1e-6 relative.  U_r = 3 is off lock-in, 6.4 inside it. */
+static void agrees_with_gsl_rk8pd(double ur)
+{
+    gslref_result ref;
+    double out[VIV_NMEASURES];
+    reference(ur, 200, 50, &ref);
+    compute_at(ur, 1e-11, 1e-14, out);
+    assert_matches_reference(out, &ref, 1e-6);
+}
+
+static void test_agrees_with_gsl_rk8pd_at_ur_3(void **state)
+{
+    (void)state;
+    VIV_SKIP_IN_FAST_TIER();
+    agrees_with_gsl_rk8pd(3.0);
+}
+
+static void test_agrees_with_gsl_rk8pd_at_ur_6_4(void **state)
+{
+    (void)state;
+    VIV_SKIP_IN_FAST_TIER();
+    agrees_with_gsl_rk8pd(6.4);
+}
+
+/* (e) model.md: at rtol 1e-8 (the default, atol 1e-10) the measures agree
+ * with a tight independent reference to about 1e-4 relative. */
+static void test_default_tolerance_converges_to_1e_4(void **state)
+{
+    (void)state;
+    VIV_SKIP_IN_FAST_TIER();
+    static const double urs[] = {3.0, 6.4};
+    for (size_t i = 0; i < sizeof urs / sizeof *urs; i++) {
+        gslref_result ref;
+        double out[VIV_NMEASURES];
+        reference(urs[i], 200, 50, &ref);
+        compute_at(urs[i], 1e-8, 1e-10, out);
+        assert_matches_reference(out, &ref, 1e-4);
+    }
+}
+
+/* (b) model.md: U_r = 0 is no flow, no force, and a zero response; the
+ * cylinder stays at rest and the wake at its initial state. */
+static void test_zero_flow_gives_zero_response(void **state)
+{
+    (void)state;
+    viv_model *m = model_at(0.0);
+    viv_response *r = response_with(1e-8, 1e-10, 200, 50);
+    double out[VIV_NMEASURES], final[NS], s0[NS];
+    assert_int_equal(viv_response_compute(r, m, out, final), VIV_OK);
+    for (int k = 0; k < VIV_NMEASURES; k++)
+        assert_true(out[k] == 0.0);
+    assert_int_equal(viv_model_get_initial_state(m, s0), VIV_OK);
+    for (int i = 0; i < NS; i++)
+        assert_true(final[i] == s0[i]);
+    viv_response_free(r);
+    viv_model_free(m);
+}
+
+/* (f) The shape model.md expects with the defaults (a coarse check, its
+ * numbers are model.md's, not tuned): in-line resonance near U_r 2.5 with
+ * ax_d about 0.15; lock-in from about 4 to 8.5 with fy_fn in 0.95-1.3 and
+ * ay_d of order 0.2; small amplitudes past 9. */
+static void test_response_has_the_shape_of_model_md(void **state)
+{
+    (void)state;
+    VIV_SKIP_IN_FAST_TIER();
+    static const double ur[] = {1.5, 2.5, 3.5, 4.5, 5, 6, 7, 8, 10, 12};
+    enum { NU = sizeof ur / sizeof *ur };
+    double out[NU * VIV_NMEASURES];
+    viv_model *m = model_at(0.0);
+    viv_response *r = response_with(1e-6, 1e-9, 200, 50);
+    assert_int_equal(viv_response_sweep(r, m, ur, NU, out), VIV_OK);
+    const double *row = out;
+    for (size_t i = 0; i < NU; i++, row += VIV_NMEASURES) {
+        if (ur[i] == 2.5) { /* about 0.15, and a peak against 1.5 and 3.5 */
+            assert_in_range(1000 * row[VIV_AX_D], 100, 200);
+            assert_true(row[VIV_AX_D] > 5 * row[VIV_AX_D - VIV_NMEASURES]);
+            assert_true(row[VIV_AX_D] > 5 * row[VIV_AX_D + VIV_NMEASURES]);
+        } else if (ur[i] > 4 && ur[i] < 8.5) { /* lock-in */
+            assert_in_range(1000 * row[VIV_FY_FN], 950, 1300);
+            assert_in_range(1000 * row[VIV_AY_D], 100, 400);
+        } else if (ur[i] > 9) { /* past lock-in: well below 0.2 */
+            assert_true(row[VIV_AY_D] < 0.1);
+        }
+    }
+    viv_response_free(r);
+    viv_model_free(m);
+}
+
+/* A short, cheap setting for the sweep tests: 60 s, measured over 20 s. */
+static viv_response *short_runs(void) { return response_with(1e-7, 1e-10, 60, 20); }
+
+static const double sweep_ur[] = {3.0, 5.0, 6.4, 10.0};
+enum { NSWEEP = sizeof sweep_ur / sizeof *sweep_ur };
+
+/* (c) integrate.md: independent runs in parallel, identical for any
+ * thread count, and each row the same as a single compute. */
+static void test_sweep_rows_do_not_depend_on_threads(void **state)
+{
+    (void)state;
+    VIV_SKIP_IN_FAST_TIER();
+    double one[NSWEEP * VIV_NMEASURES], two[NSWEEP * VIV_NMEASURES];
+    viv_model *m = model_at(0.0);
+    viv_response *r = short_runs();
+    assert_int_equal(viv_response_set_threads(r, 1), VIV_OK);
+    assert_int_equal(viv_response_sweep(r, m, sweep_ur, NSWEEP, one), VIV_OK);
+    assert_int_equal(viv_response_set_threads(r, 2), VIV_OK);
+    assert_int_equal(viv_response_sweep(r, m, sweep_ur, NSWEEP, two), VIV_OK);
+    assert_memory_equal(one, two, sizeof one);
+    viv_response_free(r);
+    viv_model_free(m);
+}
+
+static void test_sweep_row_equals_single_compute(void **state)
+{
+    (void)state;
+    VIV_SKIP_IN_FAST_TIER();
+    double rows[NSWEEP * VIV_NMEASURES], out[VIV_NMEASURES];
+    viv_model *m = model_at(0.0);
+    viv_response *r = short_runs();
+    assert_int_equal(viv_response_sweep(r, m, sweep_ur, NSWEEP, rows), VIV_OK);
+    for (size_t i = 0; i < NSWEEP; i++) {
+        assert_int_equal(viv_model_set_ur(m, sweep_ur[i]), VIV_OK);
+        assert_int_equal(viv_response_compute(r, m, out, NULL), VIV_OK);
+        assert_memory_equal(out, rows + i * VIV_NMEASURES, sizeof out);
+    }
+    viv_response_free(r);
+    viv_model_free(m);
+}
+
+/* (d) integrate.md: a continuation sweep's first run starts from the
+ * model's initial state, each next one from the previous final state;
+ * replayed here by hand with viv_response_compute and final_state. */
+static void test_continuation_follows_the_previous_final_state(void **state)
+{
+    (void)state;
+    VIV_SKIP_IN_FAST_TIER();
+    static const double ur[] = {8.0, 7.0, 6.0}; /* downward, along the branch */
+    enum { NU = sizeof ur / sizeof *ur };
+    double rows[NU * VIV_NMEASURES], out[VIV_NMEASURES], final[NS];
+    viv_model *m = model_at(0.0);
+    viv_response *r = short_runs();
+    assert_int_equal(viv_response_continuation(r, m, ur, NU, rows), VIV_OK);
+    for (size_t i = 0; i < NU; i++) {
+        assert_int_equal(viv_model_set_ur(m, ur[i]), VIV_OK);
+        assert_int_equal(viv_response_compute(r, m, out, final), VIV_OK);
+        assert_memory_equal(out, rows + i * VIV_NMEASURES, sizeof out);
+        assert_int_equal(viv_model_set_initial_state(m, final), VIV_OK);
+    }
+    viv_response_free(r);
+    viv_model_free(m);
+}
+
+/* (h) The sampled time history agrees with GSL rk8pd stepped to the same
+ * times: each component within 1e-7 of its scale (its largest magnitude
+ * over the samples).  Measured agreement is about 1e-9. */
+static void test_sample_agrees_with_gsl(void **state)
+{
+    (void)state;
+    VIV_SKIP_IN_FAST_TIER();
+    static const double times[] = {0.0, 0.5, 10.0, 37.3, 100.0, 100.0, 150.25};
+    enum { NT = sizeof times / sizeof *times };
+    double got[NT * NS], want[NT * NS];
+    viv_model *m = model_at(6.4);
+    viv_response *r = response_with(1e-10, 1e-13, 200, 50);
+    assert_int_equal(viv_response_sample(r, m, times, NT, got), VIV_OK);
+    gslref_model p;
+    gslref_model_default(&p, 6.4);
+    const gslref_opts o = {gsl_odeiv2_step_rk8pd, 1e-12, 1e-15, 0};
+    assert_int_equal(gslref_sample(&p, &o, times, NT, want), GSL_SUCCESS);
+    for (int i = 0; i < NS; i++) {
+        double scale = 0;
+        for (int k = 0; k < NT; k++)
+            scale = fmax(scale, fabs(want[k * NS + i]));
+        for (int k = 0; k < NT; k++)
+            assert_true(fabs(got[k * NS + i] - want[k * NS + i]) <= 1e-7 * scale);
+    }
+    viv_response_free(r);
+    viv_model_free(m);
+}
+
+/* ------------------------------------------------------------ bad input */
+
+/* A cheap run (1 s, measured over 0.5 s) whose row shows that a handle
+ * still has its settings after a refused call. */
+static void quick_row(viv_response *r, const viv_model *m, double out[VIV_NMEASURES])
+{
+    assert_int_equal(viv_response_compute(r, m, out, NULL), VIV_OK);
+}
+
+static viv_response *quick_response(void) { return response_with(1e-6, 1e-9, 1.0, 0.5); }
+
+/* A refused call: VIV_EINVAL and a message naming `what`. */
+static void assert_refused(int rc, const viv_response *r, const char *what)
+{
+    assert_int_equal(rc, VIV_EINVAL);
+    if (!strstr(viv_response_errmsg(r), what))
+        fail_msg("message \"%s\" does not name \"%s\"", viv_response_errmsg(r), what);
+}
+
+static void test_null_handles_are_refused(void **state)
+{
+    (void)state;
+    double out[VIV_NMEASURES] = {0}, ur = 1, t = 0;
+    long nfev;
+    viv_model *m = model_at(1.0);
+    viv_response *r = quick_response();
+    assert_int_equal(viv_response_new(NULL), VIV_EINVAL);
+    viv_response_free(NULL);
+    assert_string_equal(viv_response_errmsg(NULL), "");
+    assert_int_equal(viv_response_set_tolerances(NULL, 1e-6, 0), VIV_EINVAL);
+    assert_int_equal(viv_response_set_times(NULL, 1, 1), VIV_EINVAL);
+    assert_int_equal(viv_response_set_threads(NULL, 1), VIV_EINVAL);
+    assert_int_equal(viv_response_get_nfev(NULL, &nfev), VIV_EINVAL);
+    assert_int_equal(viv_response_get_nfev(r, NULL), VIV_EINVAL);
+    assert_int_equal(viv_response_compute(NULL, m, out, NULL), VIV_EINVAL);
+    assert_int_equal(viv_response_sweep(NULL, m, &ur, 1, out), VIV_EINVAL);
+    assert_int_equal(viv_response_continuation(NULL, m, &ur, 1, out), VIV_EINVAL);
+    assert_int_equal(viv_response_sample(NULL, m, &t, 1, out), VIV_EINVAL);
+    assert_refused(viv_response_compute(r, NULL, out, NULL), r, "NULL");
+    assert_refused(viv_response_compute(r, m, NULL, NULL), r, "NULL");
+    assert_refused(viv_response_sweep(r, m, NULL, 1, out), r, "NULL");
+    assert_refused(viv_response_sweep(r, m, &ur, 1, NULL), r, "NULL");
+    assert_refused(viv_response_continuation(r, NULL, &ur, 1, out), r, "NULL");
+    assert_refused(viv_response_sample(r, m, &t, 1, NULL), r, "NULL");
+    viv_response_free(r);
+    viv_model_free(m);
+}
+
+/* Bad tolerances, times and thread counts leave every setting as it was:
+ * the same run gives the same row before and after. */
+static void test_bad_settings_are_refused_and_change_nothing(void **state)
+{
+    (void)state;
+    double before[VIV_NMEASURES], after[VIV_NMEASURES];
+    viv_model *m = model_at(6.4);
+    viv_response *r = quick_response();
+    quick_row(r, m, before);
+    assert_refused(viv_response_set_tolerances(r, 0.0, 1e-9), r, "rtol");
+    assert_refused(viv_response_set_tolerances(r, -1e-6, 1e-9), r, "rtol");
+    assert_refused(viv_response_set_tolerances(r, NAN, 1e-9), r, "rtol");
+    assert_refused(viv_response_set_tolerances(r, 1e-6, -1.0), r, "atol");
+    assert_refused(viv_response_set_tolerances(r, 1e-6, INFINITY), r, "atol");
+    assert_refused(viv_response_set_times(r, 1.0, 2.0), r, "window");
+    assert_refused(viv_response_set_times(r, 1.0, 0.0), r, "window");
+    assert_refused(viv_response_set_times(r, NAN, 0.5), r, "t_end");
+    assert_refused(viv_response_set_times(r, 1.0, INFINITY), r, "window");
+    assert_refused(viv_response_set_threads(r, -1), r, "threads");
+    quick_row(r, m, after);
+    assert_memory_equal(before, after, sizeof before);
+    viv_response_free(r);
+    viv_model_free(m);
+}
+
+/* NaN, infinite or negative U_r in a sweep or a continuation: refused
+ * before anything runs, the message names the entry, out untouched. */
+static void test_bad_ur_is_refused_and_output_untouched(void **state)
+{
+    (void)state;
+    static const double bad[] = {NAN, -0.5, INFINITY};
+    double out[2 * VIV_NMEASURES], sentinel[2 * VIV_NMEASURES];
+    for (int k = 0; k < 2 * VIV_NMEASURES; k++)
+        out[k] = sentinel[k] = 1234.5 + k;
+    viv_model *m = model_at(1.0);
+    viv_response *r = quick_response();
+    for (size_t i = 0; i < sizeof bad / sizeof *bad; i++) {
+        const double ur[2] = {1.0, bad[i]};
+        assert_refused(viv_response_sweep(r, m, ur, 2, out), r, "ur[1]");
+        assert_refused(viv_response_continuation(r, m, ur, 2, out), r, "ur[1]");
+        assert_memory_equal(out, sentinel, sizeof out);
+    }
+    /* a model cannot hold a bad U_r, so compute never sees one */
+    assert_int_equal(viv_model_set_ur(m, -1.0), VIV_EINVAL);
+    assert_int_equal(viv_model_set_ur(m, NAN), VIV_EINVAL);
+    viv_response_free(r);
+    viv_model_free(m);
+}
+
+/* Sample times must be finite, >= 0 and non-decreasing. */
+static void test_bad_sample_times_are_refused_and_output_untouched(void **state)
+{
+    (void)state;
+    static const double bad[][3] = {
+        {0.1, 0.3, 0.2}, /* decreasing */
+        {-0.1, 0.2, 0.3}, /* negative */
+        {0.1, NAN, 0.3},
+        {0.1, 0.2, INFINITY},
+    };
+    static const char *const named[] = {"times[2]", "times[0]", "times[1]", "times[2]"};
+    double states[3 * NS], sentinel[3 * NS];
+    for (int k = 0; k < 3 * NS; k++)
+        states[k] = sentinel[k] = -77.0 - k;
+    viv_model *m = model_at(6.4);
+    viv_response *r = quick_response();
+    for (size_t i = 0; i < sizeof bad / sizeof *bad; i++) {
+        assert_refused(viv_response_sample(r, m, bad[i], 3, states), r, named[i]);
+        assert_memory_equal(states, sentinel, sizeof states);
+    }
+    viv_response_free(r);
+    viv_model_free(m);
+}
+
+int main(void)
+{
+    gsl_set_error_handler_off(); /* GSL failures come back as codes */
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_agrees_with_gsl_rk8pd_at_ur_3),
+        cmocka_unit_test(test_agrees_with_gsl_rk8pd_at_ur_6_4),
+        cmocka_unit_test(test_default_tolerance_converges_to_1e_4),
+        cmocka_unit_test(test_zero_flow_gives_zero_response),
+        cmocka_unit_test(test_response_has_the_shape_of_model_md),
+        cmocka_unit_test(test_sweep_rows_do_not_depend_on_threads),
+        cmocka_unit_test(test_sweep_row_equals_single_compute),
+        cmocka_unit_test(test_continuation_follows_the_previous_final_state),
+        cmocka_unit_test(test_sample_agrees_with_gsl),
+        cmocka_unit_test(test_null_handles_are_refused),
+        cmocka_unit_test(test_bad_settings_are_refused_and_change_nothing),
+        cmocka_unit_test(test_bad_ur_is_refused_and_output_untouched),
+        cmocka_unit_test(test_bad_sample_times_are_refused_and_output_untouched),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
