@@ -23,6 +23,10 @@ static const double E1 = 71.0 / 57600, E3 = -71.0 / 16695, E4 = 71.0 / 1920,
 /* Step-size control: safety factor, growth and shrink bounds, and the
  * PI exponents of DOPRI5 (beta = 0.04). */
 static const double SAFETY = 0.9, GROW_MAX = 10.0, SHRINK_MAX = 0.2, BETA = 0.04;
+/* The controller's exponent on the current error, and the floor on the
+ * previous error it remembers (as a log). */
+static const double EXPO1 = 0.2 - 0.75 * 0.04;
+#define ERR_PREV_MIN 1e-4
 
 int viv_integrator_call_f(viv_integrator *ig, double t, const double *y, double *dydt)
 {
@@ -37,7 +41,11 @@ int viv_integrator_call_f(viv_integrator *ig, double t, const double *y, double 
 static double scale(const viv_integrator *ig, int i, double a, double b)
 {
     double atol = ig->atol_vec ? ig->atol_vec[i] : ig->atol;
-    return atol + ig->rtol * fmax(fabs(a), fabs(b));
+    double fa = fabs(a), fb = fabs(b);
+    /* Not fmax(): without -ffinite-math-only it is a libm call, once per
+     * component per step; the two differ only for NaN, and a NaN here
+     * makes the error norm NaN anyway (it comes from the stages). */
+    return atol + ig->rtol * (fa > fb ? fa : fb);
 }
 
 /* Automatic initial step (HNW II.4, "Starting step size"). */
@@ -204,15 +212,19 @@ int viv_dopri5_step(viv_integrator *ig, double t_end)
         if (rc == 0 && !viv_finite(err))
             return nonfinite(ig, ig->t);
         if (err <= 1.0) {
-            /* PI controller with DOPRI5's constants. */
-            double fac = pow(err, 0.2 - 0.75 * BETA) / pow(ig->err_prev, BETA) / SAFETY;
+            /* PI controller with DOPRI5's constants:
+             * fac = err^EXPO1 / err_prev^BETA / SAFETY, taken from logs
+             * (one log and one exp per step instead of two pow calls,
+             * which cost ~12% of a run on the model; equal to rounding). */
+            double log_err = log(err);
+            double fac = exp(EXPO1 * log_err - BETA * ig->log_err_prev) / SAFETY;
             fac = fmin(1.0 / SHRINK_MAX, fmax(1.0 / GROW_MAX, fac));
             double h_new = fabs(hs) / fac;
             if (ig->rejected)
                 h_new = fmin(h_new, fabs(hs));
             if (last) /* a step cut short to land on t_end says little */
                 h_new = fmax(h_new, fabs(ig->h_next));
-            ig->err_prev = fmax(err, 1e-4);
+            ig->log_err_prev = err > ERR_PREV_MIN ? log_err : log(ERR_PREV_MIN);
             ig->rejected = 0;
             ig->h_next = dir * h_new;
             accept_step(ig, hs, last, t_end);
@@ -223,6 +235,6 @@ int viv_dopri5_step(viv_integrator *ig, double t_end)
         if (rc > 0)
             h = fabs(hs) * 0.5; /* the callback asked for a smaller step */
         else
-            h = fabs(hs) / fmin(1.0 / SHRINK_MAX, pow(err, 0.2 - 0.75 * BETA) / SAFETY);
+            h = fabs(hs) / fmin(1.0 / SHRINK_MAX, pow(err, EXPO1) / SAFETY);
     }
 }

@@ -31,7 +31,7 @@ int viv_integrator_new(viv_integrator **out, int n)
     ig->atol = 1e-10;
     ig->hmax = INFINITY;
     ig->max_steps = 10000000;
-    ig->err_prev = 1e-4;
+    ig->log_err_prev = log(1e-4);
     *out = ig;
     return VIV_OK;
 }
@@ -196,7 +196,7 @@ int viv_integrator_reset(viv_integrator *ig, double t0, const double *y0)
     ig->t = ig->dense_t0 = ig->step_t1 = t0;
     ig->dense_h = 0;
     ig->h_next = 0;
-    ig->err_prev = 1e-4;
+    ig->log_err_prev = log(1e-4);
     ig->rejected = 0;
     ig->nfev = ig->naccept = ig->nreject = ig->nevent_hits = 0;
     int rc = viv_integrator_call_f(ig, t0, ig->y, ig->dydt);

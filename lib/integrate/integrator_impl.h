@@ -26,7 +26,7 @@ struct viv_integrator {
     /* state: time, solution and its derivative (first same as last) */
     double t, *y, *dydt;
     double h_next;   /* proposed next step (signed); 0 before the first */
-    double err_prev; /* previous accepted error norm (PI control) */
+    double log_err_prev; /* log of the previous accepted error norm (PI control) */
     int rejected;    /* last attempt was rejected: do not grow h */
     int started;     /* reset() has been called successfully */
 
