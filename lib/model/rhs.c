@@ -31,10 +31,14 @@ void viv_model_coeffs_init(const viv_model *m, viv_model_coeffs *c)
     c->coupling = m->coupling;
 }
 
+/* The three helpers below are `inline` so that gcc folds them into
+ * viv_model_coeffs_rhs, the integrator's hot path (at -O2 it kept them as
+ * calls: the job ran 10% slower, same results to the bit). */
+
 /* Lift and drag coefficients, then the force along and across the
  * relative velocity (U - x', -y'). */
-static void fluid_force(const viv_model_coeffs *c, double xd, double yd, double w, double q,
-                        double out[4])
+static inline void fluid_force(const viv_model_coeffs *c, double xd, double yd, double w,
+                               double q, double out[4])
 {
     double ux = c->U - xd;
     double ur = sqrt(ux * ux + yd * yd);
@@ -48,8 +52,8 @@ static void fluid_force(const viv_model_coeffs *c, double xd, double yd, double 
 }
 
 /* Wake oscillators (3)-(4) driven by the coupling terms cx, cy. */
-static void wake_rhs(const viv_model_coeffs *c, const double wake[4], double cx, double cy,
-                     double dwake[4])
+static inline void wake_rhs(const viv_model_coeffs *c, const double wake[4], double cx,
+                            double cy, double dwake[4])
 {
     double w = wake[0], wd = wake[1], q = wake[2], qd = wake[3];
     dwake[0] = wd;
@@ -59,8 +63,8 @@ static void wake_rhs(const viv_model_coeffs *c, const double wake[4], double cx,
 }
 
 /* The coupling terms from the motion (x, x', x'', y, y', y''). */
-static void coupling_terms(const viv_model_coeffs *c, const double motion[6], double *cx,
-                           double *cy)
+static inline void coupling_terms(const viv_model_coeffs *c, const double motion[6],
+                                  double *cx, double *cy)
 {
     switch (c->coupling) {
     case VIV_COUPLING_VELOCITY:
