@@ -234,7 +234,8 @@ int viv_dopri5_step(viv_integrator *ig, double t_end)
         ig->rejected = 1;
         if (rc > 0)
             h = fabs(hs) * 0.5; /* the callback asked for a smaller step */
-        else
-            h = fabs(hs) / fmin(1.0 / SHRINK_MAX, pow(err, EXPO1) / SAFETY);
+        else /* err^EXPO1 from a log and an exp, as above: rejections are ~20% of
+              * the steps on the model at lock-in, and pow cost 2.5% of a run */
+            h = fabs(hs) / fmin(1.0 / SHRINK_MAX, exp(EXPO1 * log(err)) / SAFETY);
     }
 }
