@@ -124,7 +124,8 @@ static double error_norm(const viv_integrator *ig, double h)
 /* Accept the trial step: dense coefficients, then advance (FSAL). */
 static void accept(viv_integrator *ig, double h)
 {
-    viv_dense_build(ig, h);
+    if (!ig->dense_off || ig->nevents > 0)
+        viv_dense_build(ig, h);
     ig->dense_t0 = ig->t;
     ig->dense_h = h;
     ig->t += h;

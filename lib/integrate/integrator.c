@@ -198,6 +198,7 @@ int viv_integrator_reset(viv_integrator *ig, double t0, const double *y0)
     ig->h_next = 0;
     ig->log_err_prev = log(1e-4);
     ig->rejected = 0;
+    ig->dense_off = 0;
     ig->nfev = ig->naccept = ig->nreject = ig->nevent_hits = 0;
     int rc = viv_integrator_call_f(ig, t0, ig->y, ig->dydt);
     if (rc > 0)

@@ -37,6 +37,11 @@ struct viv_integrator {
     /* dense output of the last accepted step: y(t0 + theta h), see dense.c */
     double dense_t0, dense_h, step_t1;
     double *rcont; /* 5 n coefficients */
+    /* Internal, for an owner that reads no dense output for a while (the
+     * response's run up to its window): accepted steps then skip building
+     * it, about 4% of such a run.  Ignored while events are watched;
+     * cleared by reset(). */
+    int dense_off;
 
     /* events */
     viv_event *events;

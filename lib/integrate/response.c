@@ -153,8 +153,11 @@ int viv_worker_measure(viv_worker *w, const viv_response *r, const viv_model *m,
     viv_integrator *ig = w->ig;
     int rc = start(w, r, m, s0, &c);
     double t_w = r->t_end - r->window;
-    if (rc == 0 && t_w > 0)
+    if (rc == 0 && t_w > 0) {
+        ig->dense_off = 1; /* nothing is measured before the window */
         rc = viv_integrator_evolve(ig, t_w);
+        ig->dense_off = 0;
+    }
     if (rc) {
         w->nfev += ig->nfev;
         return fail_at(err, m, ig, rc);
