@@ -175,21 +175,43 @@ static void test_sweep_rows_do_not_depend_on_threads(void **state)
     viv_model_free(m);
 }
 
+/* Replay rows[0..n) one viv_response_compute at a time: each must be the
+ * same to the bit; with chain, each run starts from the previous run's
+ * final state (as a continuation sweep says it does). */
+static void assert_rows_replay(viv_response *r, viv_model *m, const double *ur, size_t n,
+                               const double *rows, int chain)
+{
+    double out[VIV_NMEASURES], final[NS];
+    for (size_t i = 0; i < n; i++) {
+        assert_int_equal(viv_model_set_ur(m, ur[i]), VIV_OK);
+        assert_int_equal(viv_response_compute(r, m, out, final), VIV_OK);
+        assert_memory_equal(out, rows + i * VIV_NMEASURES, sizeof out);
+        if (chain)
+            assert_int_equal(viv_model_set_initial_state(m, final), VIV_OK);
+    }
+}
+
+/* A sweep function (viv_response_sweep or viv_response_continuation) over
+ * ur, then its rows replayed as above. */
+typedef int (*sweep_fn)(viv_response *, const viv_model *, const double *, size_t, double *);
+
+static void assert_sweep_replays(sweep_fn sweep, const double *ur, size_t n, int chain)
+{
+    double rows[8 * VIV_NMEASURES];
+    assert_true(n <= 8);
+    viv_model *m = model_at(0.0);
+    viv_response *r = short_runs();
+    assert_int_equal(sweep(r, m, ur, n, rows), VIV_OK);
+    assert_rows_replay(r, m, ur, n, rows, chain);
+    viv_response_free(r);
+    viv_model_free(m);
+}
+
 static void test_sweep_row_equals_single_compute(void **state)
 {
     (void)state;
     VIV_SKIP_IN_FAST_TIER();
-    double rows[NSWEEP * VIV_NMEASURES], out[VIV_NMEASURES];
-    viv_model *m = model_at(0.0);
-    viv_response *r = short_runs();
-    assert_int_equal(viv_response_sweep(r, m, sweep_ur, NSWEEP, rows), VIV_OK);
-    for (size_t i = 0; i < NSWEEP; i++) {
-        assert_int_equal(viv_model_set_ur(m, sweep_ur[i]), VIV_OK);
-        assert_int_equal(viv_response_compute(r, m, out, NULL), VIV_OK);
-        assert_memory_equal(out, rows + i * VIV_NMEASURES, sizeof out);
-    }
-    viv_response_free(r);
-    viv_model_free(m);
+    assert_sweep_replays(viv_response_sweep, sweep_ur, NSWEEP, 0);
 }
 
 /* (d) integrate.md: a continuation sweep's first run starts from the
@@ -200,19 +222,7 @@ static void test_continuation_follows_the_previous_final_state(void **state)
     (void)state;
     VIV_SKIP_IN_FAST_TIER();
     static const double ur[] = {8.0, 7.0, 6.0}; /* downward, along the branch */
-    enum { NU = sizeof ur / sizeof *ur };
-    double rows[NU * VIV_NMEASURES], out[VIV_NMEASURES], final[NS];
-    viv_model *m = model_at(0.0);
-    viv_response *r = short_runs();
-    assert_int_equal(viv_response_continuation(r, m, ur, NU, rows), VIV_OK);
-    for (size_t i = 0; i < NU; i++) {
-        assert_int_equal(viv_model_set_ur(m, ur[i]), VIV_OK);
-        assert_int_equal(viv_response_compute(r, m, out, final), VIV_OK);
-        assert_memory_equal(out, rows + i * VIV_NMEASURES, sizeof out);
-        assert_int_equal(viv_model_set_initial_state(m, final), VIV_OK);
-    }
-    viv_response_free(r);
-    viv_model_free(m);
+    assert_sweep_replays(viv_response_continuation, ur, sizeof ur / sizeof *ur, 1);
 }
 
 /* (h) The sampled time history agrees with GSL rk8pd stepped to the same
