@@ -188,28 +188,53 @@ static setting *cheapest(const setting_list *l, int method, double level)
     return best;
 }
 
+/* Rate k is sampling-bound when the two previous tolerances gave the same
+ * error there (within 10%) and that error still fell with the rate (by
+ * half from rate k - 1): then it is the sampling's, not the integration's. */
+static int sampling_bound(const double *prev, const double *prev2, int k)
+{
+    return k > 0 && isfinite(prev[k]) && fabs(prev[k] - prev2[k]) <= 0.1 * prev[k] &&
+           prev[k] < 0.5 * prev[k - 1];
+}
+
 /* GSL at every tolerance, each at rising sampling rates, each timed once.
  * A tolerance's rates stop when sampling no longer pays: while sampling
  * dominates, three rate steps cut the error about 13-fold, and less than
  * 2-fold means the integration error dominates.  They also stop where a
  * looser-or-equal tolerance reached the tightest level: any setting with
- * a tighter tolerance and an equal or faster rate costs more. */
+ * a tighter tolerance and an equal or faster rate costs more.  At a
+ * sampling-bound rate (sampling_bound) a tighter tolerance costs more for
+ * the same error, so it is not run and the error is carried over. */
 static void job_gsl_grid(setting_list *l, const void *ref)
 {
     enum { LOOK_BACK = 3, MAX_RATES = 64 };
     for (int method = RKF45; method < NMETHOD; method++) {
         int cap = MAX_RATES; /* rates from here on cannot win */
+        double err[MAX_RATES], prev[MAX_RATES], prev2[MAX_RATES];
+        for (int k = 0; k < MAX_RATES; k++)
+            err[k] = prev[k] = prev2[k] = INFINITY;
         for (double rtol = RTOL_MAX; rtol >= JOB_GSL_RTOL_MIN * 0.99; rtol /= RTOL_STEP) {
-            double err[MAX_RATES], rate = RATE_MIN;
+            double rate = RATE_MIN;
             for (int k = 0; k < cap && rate <= RATE_MAX; k++, rate *= RATE_STEP) {
-                setting *s = list_add(l, method, rtol, round(rate));
-                time_job(s, 1, ref);
-                err[k] = s->err;
+                if (sampling_bound(prev, prev2, k)) {
+                    err[k] = prev[k];
+                } else {
+                    setting *s = list_add(l, method, rtol, round(rate));
+                    time_job(s, 1, ref);
+                    err[k] = s->err;
+                }
                 if (err[k] <= JOB_ERR_FLOOR)
                     cap = k;
                 if (err[k] <= JOB_ERR_FLOOR ||
-                    (k >= LOOK_BACK && !(err[k] < 0.5 * err[k - LOOK_BACK])))
+                    (k >= LOOK_BACK && !(err[k] < 0.5 * err[k - LOOK_BACK]))) {
+                    for (int rest = k + 1; rest < MAX_RATES; rest++)
+                        err[rest] = INFINITY;
                     break;
+                }
+            }
+            for (int k = 0; k < MAX_RATES; k++) {
+                prev2[k] = prev[k];
+                prev[k] = err[k];
             }
         }
     }
@@ -489,7 +514,7 @@ static void job_table(setting_list *job)
            "by %.1e\n",
            REF_RTOL, REF_RATE, REF_RTOL, check.err);
     job_gsl_grid(job, ref);
-    retime_candidates(job, JOB_LEVELS, NLEVELS(JOB_LEVELS), 4, time_job, ref);
+    retime_candidates(job, JOB_LEVELS, NLEVELS(JOB_LEVELS), 3, time_job, ref);
     print_by_level("Table 1, the job: ay_d of the 200 s run at 5 U_r, cheapest setting per "
                    "method reaching each error",
                    job, JOB_LEVELS, NLEVELS(JOB_LEVELS), 1);
@@ -512,7 +537,7 @@ static void alone_table(setting_list *alone)
             time_alone(s, 1, &aref);
             s->always = fabs(rtol / OVERHEAD_RTOL - 1) < 1e-6; /* an overhead row */
         }
-    retime_candidates(alone, ALONE_LEVELS, NLEVELS(ALONE_LEVELS), 4, time_alone, &aref);
+    retime_candidates(alone, ALONE_LEVELS, NLEVELS(ALONE_LEVELS), 3, time_alone, &aref);
     setting check = {.method = LIBVIV, .rtol = REF_RTOL};
     time_alone(&check, 1, &aref);
     printf("\nIntegrator reference: GSL rk8pd rtol %.0e; libviv at rtol %.0e differs by %.1e "
@@ -528,6 +553,7 @@ static void alone_table(setting_list *alone)
 int main(void)
 {
     gsl_set_error_handler_off();
+    setvbuf(stdout, NULL, _IOLBF, 0); /* each table as soon as it is done */
     double t_start = bench_now();
     printf("bench_integrate: libviv DOPRI5 against GSL rkf45, rkck, rk8pd; VIV model,\n"
            "U_r = 3, 5, 6.4, 7, 10; 0 -> %.0f s; single-threaded; atol = %.0e rtol.\n"
