@@ -14,7 +14,9 @@
  *
  * Errors are always achieved errors against a tight reference (GSL rk8pd
  * at rtol 1e-13), never the requested rtol.  Ratios are GSL seconds over
- * libviv seconds at the same error: above 1, libviv is faster.
+ * libviv seconds at the same error: above 1, libviv is faster.  Seconds
+ * are the thread's CPU time, best of interleaved rounds, so that other
+ * jobs on the machine shift every method alike.
  */
 #include <math.h>
 #include <stdio.h>
