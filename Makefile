@@ -82,11 +82,11 @@ $(B)/bin/readme_example: examples/readme_example.c $(SHLIB)
 # ------------------------------------------------------------------ tests
 # Each test/test_<module>.c is one cmocka program.  VIV_TEST_TIER=fast
 # skips the heavy model-in-the-loop cases (used under sanitizers/valgrind).
-$(B)/test/%: test/%.c test/testutil.h $(SHLIB) | deps-test
+$(B)/test/%: test/%.c $(wildcard test/*.h) $(SHLIB) | deps-test
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_ALL) -Itest -o $@ $< $(LINK_VIV) -lcmocka
 
-$(B)/bench/%: test/bench/%.c test/bench/benchutil.h $(SHLIB)
+$(B)/bench/%: test/bench/%.c $(wildcard test/*.h test/bench/*.h) $(SHLIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_ALL) -Itest/bench -o $@ $< $(LINK_VIV)
 

@@ -479,6 +479,35 @@ static void test_positive_callback_return_retries_smaller_step(void **state)
     viv_integrator_free(ig);
 }
 
+/* A tolerance finer than doubles can meet shrinks the step until it is
+ * too small: VIV_ESTEP, not a non-finite error. */
+static void test_unreachable_tolerance_fails_with_step_error(void **state)
+{
+    (void)state;
+    viv_integrator *ig = new_harmonic(1e-300, 0);
+    assert_int_equal(viv_integrator_evolve(ig, 1), VIV_ESTEP);
+    assert_non_null(strstr(viv_integrator_errmsg(ig), "too small"));
+    viv_integrator_free(ig);
+}
+
+/* With atol = 0 a component that stays exactly zero is met exactly (0/0
+ * is not NaN): the harmonic oscillator at rest stays at rest. */
+static void test_zero_component_with_zero_atol(void **state)
+{
+    (void)state;
+    viv_integrator *ig;
+    assert_int_equal(viv_integrator_new(&ig, 2), 0);
+    viv_integrator_set_rhs(ig, harmonic, NULL);
+    viv_integrator_set_tolerances(ig, 1e-8, 0);
+    const double rest[2] = {0, 0};
+    assert_int_equal(viv_integrator_reset(ig, 0, rest), 0);
+    assert_int_equal(viv_integrator_evolve(ig, 10), 0);
+    double y[2];
+    viv_integrator_get_state(ig, NULL, y);
+    assert_true(y[0] == 0 && y[1] == 0);
+    viv_integrator_free(ig);
+}
+
 /* ------------------------------------------------------------ bad input */
 
 /* A failed setter changes nothing: the run afterwards is identical. */
@@ -604,6 +633,8 @@ int main(void)
         cmocka_unit_test(test_nonfinite_derivative_fails_with_time),
         cmocka_unit_test(test_negative_callback_return_stops),
         cmocka_unit_test(test_positive_callback_return_retries_smaller_step),
+        cmocka_unit_test(test_unreachable_tolerance_fails_with_step_error),
+        cmocka_unit_test(test_zero_component_with_zero_atol),
         cmocka_unit_test(test_bad_settings_are_refused_and_change_nothing),
         cmocka_unit_test(test_bad_calls_are_refused),
         cmocka_unit_test(test_nonfinite_event_function_fails),

@@ -48,15 +48,26 @@ static double scale(const viv_integrator *ig, int i, double a, double b)
     return atol + ig->rtol * (fa > fb ? fa : fb);
 }
 
+/* x / sk for a weight sk >= 0.  A zero weight (atol = 0 on a component
+ * that is exactly zero) asks for an exact zero: 0 / 0 counts as met, any
+ * other value as infinitely too large (the step shrinks, it is not NaN). */
+static double scaled(double x, double sk)
+{
+    if (sk > 0)
+        return x / sk;
+    return x == 0 ? 0.0 : INFINITY;
+}
+
 /* Automatic initial step (HNW II.4, "Starting step size"). */
 static double initial_step(viv_integrator *ig, double dir, int *rc)
 {
     int n = ig->n;
     double d0 = 0, d1 = 0, d2 = 0, h;
     for (int i = 0; i < n; i++) {
-        double sk = scale(ig, i, ig->y[i], 0);
-        d0 += (ig->y[i] / sk) * (ig->y[i] / sk);
-        d1 += (ig->dydt[i] / sk) * (ig->dydt[i] / sk);
+        double sk = scale(ig, i, ig->y[i], 0), a = scaled(ig->y[i], sk),
+               b = scaled(ig->dydt[i], sk);
+        d0 += a * a;
+        d1 += b * b;
     }
     d0 = sqrt(d0 / n);
     d1 = sqrt(d1 / n);
@@ -69,7 +80,7 @@ static double initial_step(viv_integrator *ig, double dir, int *rc)
         return h * 1e-3;
     for (int i = 0; i < n; i++) {
         double sk = scale(ig, i, ig->y[i], 0);
-        double diff = (ig->k[1][i] - ig->dydt[i]) / sk;
+        double diff = scaled(ig->k[1][i] - ig->dydt[i], sk);
         d2 += diff * diff;
     }
     d2 = sqrt(d2 / n) / h;
@@ -105,7 +116,9 @@ static int stages(viv_integrator *ig, double h)
     return viv_integrator_call_f(ig, t + h, ig->y_new, k[6]);
 }
 
-/* RMS of the scaled error estimate; NaN when anything is not finite. */
+/* RMS of the scaled error estimate: NaN when the stages or the solution
+ * are not finite, +Inf when the tolerance asks for more than doubles hold
+ * (the step is then rejected and shrinks until VIV_ESTEP). */
 static double error_norm(const viv_integrator *ig, double h)
 {
     int n = ig->n;
@@ -115,7 +128,9 @@ static double error_norm(const viv_integrator *ig, double h)
     for (int i = 0; i < n; i++) {
         double e = h * (E1 * k1[i] + E3 * k[2][i] + E4 * k[3][i] + E5 * k[4][i] +
                         E6 * k[5][i] + E7 * k[6][i]);
-        double r = e / scale(ig, i, ig->y[i], ig->y_new[i]);
+        if (!viv_finite(e) || !viv_finite(ig->y_new[i]))
+            return NAN;
+        double r = scaled(e, scale(ig, i, ig->y[i], ig->y_new[i]));
         sum += r * r;
     }
     return sqrt(sum / n);
@@ -210,7 +225,7 @@ int viv_dopri5_step(viv_integrator *ig, double t_end)
         if (rc < 0)
             return rc;
         double err = rc > 0 ? INFINITY : error_norm(ig, fabs(hs));
-        if (rc == 0 && !viv_finite(err))
+        if (rc == 0 && isnan(err))
             return nonfinite(ig, ig->t);
         if (err <= 1.0) {
             /* PI controller with DOPRI5's constants:
