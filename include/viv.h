@@ -11,6 +11,7 @@
 #include "viv/common.h"
 #include "viv/model.h"
 #include "viv/integrate.h"
+#include "viv/sgc.h"
 #include "viv/mcmc.h"
 
 #endif /* VIV_H */

@@ -1,0 +1,92 @@
+/* The callback driver: run the model at every point still needed, in
+ * parallel when the caller allows it, and load the values; adaptive grids
+ * loop until they stop.  Each point writes only its own row and the first
+ * failure is found in point order, so nothing depends on the threads. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sgc_impl.h"
+
+/* "p = [a, b, ...]" of a parameter row, for messages. */
+static void describe(const double *p, int d, char *buf, size_t size)
+{
+    size_t len = 0;
+    buf[0] = 0;
+    for (int i = 0; i < d && len + 1 < size; i++) {
+        int w = snprintf(buf + len, size - len, "%s%.10g", i ? ", " : "", p[i]);
+        if (w < 0)
+            break;
+        len += (size_t)w;
+    }
+}
+
+static int run_batch(viv_sgc *s, viv_sgc_fn fn, void *user, int nt)
+{
+    size_t n = s->np - s->nloaded, d = (size_t)s->dim, m = (size_t)s->nout;
+    double *param = malloc(n * d * sizeof *param), *out = malloc(n * m * sizeof *out);
+    int *status = malloc(n * sizeof *status);
+    int rc = VIV_OK;
+    if (!param || !out || !status) {
+        rc = viv_fail(s->err, VIV_ENOMEM, "out of memory for a batch of %zu points", n);
+        goto done;
+    }
+    if ((rc = viv_sgc_grid_needed_points(s, NULL, param)) != 0)
+        goto done;
+    long long nn = (long long)n;
+#pragma omp parallel for num_threads(nt) schedule(dynamic, 1) if (nt > 1)
+    for (long long k = 0; k < nn; k++) {
+        status[k] = fn(param + (size_t)k * d, out + (size_t)k * m, user);
+    }
+    s->runs += n;
+    for (size_t k = 0; k < n; k++) {
+        char at[200];
+        describe(param + k * d, (int)d, at, sizeof at);
+        if (status[k]) {
+            rc = viv_fail(s->err, VIV_ECALLBACK, "the model returned %d at point %zu (p = [%s])",
+                          status[k], s->nloaded + k, at);
+            goto done;
+        }
+        for (size_t o = 0; o < m; o++)
+            if (!viv_finite(out[k * m + o])) {
+                rc = viv_fail(s->err, VIV_ENONFINITE,
+                              "the model gave output %zu = %g at point %zu (p = [%s])", o,
+                              out[k * m + o], s->nloaded + k, at);
+                goto done;
+            }
+    }
+    rc = viv_sgc_grid_load_values(s, out);
+done:
+    free(param);
+    free(out);
+    free(status);
+    return rc;
+}
+
+int viv_sgc_run(viv_sgc *s, viv_sgc_fn fn, void *user, int flags)
+{
+    if (!s)
+        return VIV_EINVAL;
+    if (!fn)
+        return viv_fail(s->err, VIV_EINVAL, "the model callback is NULL");
+    if (flags & ~VIV_SGC_THREAD_SAFE)
+        return viv_fail(s->err, VIV_EINVAL, "flags = %d is invalid: use 0 or VIV_SGC_THREAD_SAFE",
+                        flags);
+    if (s->status == VIV_SGC_EMPTY)
+        return viv_fail(s->err, VIV_ESTATE, "no grid has been chosen");
+    int nt = (flags & VIV_SGC_THREAD_SAFE) ? s->threads : 1;
+    while (s->status == VIV_SGC_NEEDS_VALUES) {
+        int rc = run_batch(s, fn, user, nt);
+        if (rc)
+            return rc;
+    }
+    return VIV_OK;
+}
+
+int viv_sgc_get_runs(const viv_sgc *s, size_t *runs)
+{
+    if (!s || !runs)
+        return VIV_EINVAL;
+    *runs = s->runs;
+    return VIV_OK;
+}

@@ -1,0 +1,88 @@
+/* Results of the surrogate: mean, variance, Sobol indices, evaluation.
+ * The statistics are computed once per set of loaded values (from the
+ * Legendre expansion or the local basis) and kept until the next load. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sgc_impl.h"
+
+/* The cached mean[m], var[m], s1[m d], st[m d]. */
+static int stats(viv_sgc *s, const double **out)
+{
+    int rc = sgc_require_values(s);
+    if (rc)
+        return rc;
+    if (!s->stats) {
+        size_t n = (size_t)s->nout * (2 + 2 * (size_t)s->dim);
+        double *st = malloc(n * sizeof *st);
+        if (!st)
+            return viv_fail(s->err, VIV_ENOMEM, "out of memory for the statistics");
+        if (s->rule == VIV_SGC_RULE_CLENSHAW_CURTIS)
+            sgc_cc_stats(s, st);
+        else if ((rc = sgc_ll_stats(s, st)) != 0) {
+            free(st);
+            return rc;
+        }
+        s->stats = st;
+    }
+    *out = s->stats;
+    return VIV_OK;
+}
+
+static int copy_stat(viv_sgc *s, size_t offset, size_t n, double *dst)
+{
+    if (!s)
+        return VIV_EINVAL;
+    if (!dst)
+        return viv_fail(s->err, VIV_EINVAL, "output array is NULL");
+    const double *st = NULL;
+    int rc = stats(s, &st);
+    if (rc == 0)
+        memcpy(dst, st + offset, n * sizeof *dst);
+    return rc;
+}
+
+int viv_sgc_mean(viv_sgc *s, double *mean)
+{
+    return copy_stat(s, 0, s ? (size_t)s->nout : 0, mean);
+}
+
+int viv_sgc_variance(viv_sgc *s, double *variance)
+{
+    return copy_stat(s, s ? (size_t)s->nout : 0, s ? (size_t)s->nout : 0, variance);
+}
+
+int viv_sgc_sobol(viv_sgc *s, double *s1, double *st)
+{
+    if (!s)
+        return VIV_EINVAL;
+    size_t m = (size_t)s->nout, n = m * (size_t)s->dim;
+    int rc = VIV_OK;
+    if (s1)
+        rc = copy_stat(s, 2 * m, n, s1);
+    if (rc == 0 && st)
+        rc = copy_stat(s, 2 * m + n, n, st);
+    if (rc == 0 && !s1 && !st)
+        rc = sgc_require_values(s);
+    return rc;
+}
+
+int viv_sgc_eval(viv_sgc *s, size_t n, const double *xi, double *out)
+{
+    if (!s)
+        return VIV_EINVAL;
+    int rc = sgc_require_values(s);
+    if (rc)
+        return rc;
+    if (!xi || !out)
+        return viv_fail(s->err, VIV_EINVAL, "points or output are NULL");
+    for (size_t k = 0; k < n * (size_t)s->dim; k++)
+        if (!(xi[k] >= -1.0 && xi[k] <= 1.0))
+            return viv_fail(s->err, VIV_EINVAL,
+                            "xi[%zu][%zu] = %g is invalid: points must lie in [-1, 1]",
+                            k / (size_t)s->dim, k % (size_t)s->dim, xi[k]);
+    rc = s->rule == VIV_SGC_RULE_CLENSHAW_CURTIS ? sgc_cc_eval(s, n, xi, out)
+                                                  : sgc_ll_eval(s, n, xi, out);
+    return rc ? viv_fail(s->err, rc, "out of memory for the evaluation") : VIV_OK;
+}
