@@ -232,7 +232,10 @@ VIV_API int viv_sgc_grid_points(viv_sgc *s, double *xi, double *param);
  * then picks its next points (viv_sgc_grid_needed() > 0) or stops.
  */
 VIV_API int viv_sgc_grid_load_values(viv_sgc *s, const double *values);
-/** The loaded values of every point, `values[npoints * m]` (VIV_ESTATE before any). */
+/**
+ * The values loaded so far, for the first `npoints - needed` points
+ * (`values[(npoints - needed) * m]`); VIV_ESTATE before any.
+ */
 VIV_API int viv_sgc_grid_values(viv_sgc *s, double *values);
 /**
  * Quadrature weights of the mean, one per point (`weights[npoints]`):
@@ -258,7 +261,12 @@ VIV_API int viv_sgc_run(viv_sgc *s, viv_sgc_fn fn, void *user, int flags);
 VIV_API int viv_sgc_get_runs(const viv_sgc *s, size_t *runs);
 /**@}*/
 
-/** @name Results (need every value loaded; VIV_ESTATE otherwise) */
+/**
+ * @name Results
+ * Need every value of a fixed grid loaded (VIV_ESTATE otherwise).  During
+ * an adaptive run they are those of the surrogate of the points loaded so
+ * far (so that a host can watch the run converge).
+ */
 /**@{*/
 /** Mean of every output under the inputs' measure, `mean[m]`. */
 VIV_API int viv_sgc_mean(viv_sgc *s, double *mean);
@@ -281,7 +289,7 @@ VIV_API int viv_sgc_eval(viv_sgc *s, size_t n, const double *xi, double *out);
 /**@{*/
 /**
  * Save the grid, its input maps and values to `path` (written to a
- * temporary name and renamed).  Needs every value loaded.
+ * temporary name and renamed).  Needs every value loaded (VIV_ESTATE).
  */
 VIV_API int viv_sgc_save(viv_sgc *s, const char *path);
 /**

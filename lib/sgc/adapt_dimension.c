@@ -103,7 +103,8 @@ static int expand(viv_sgc *s, size_t b)
 int sgc_adapt_dimension_step(viv_sgc *s)
 {
     for (;;) {
-        if (converged(s)) {
+        /* not before the root has been expanded: f(0) alone says nothing */
+        if (s->nb > 1 && converged(s)) {
             s->status = VIV_SGC_CONVERGED;
             return VIV_OK;
         }

@@ -514,10 +514,19 @@ int sgc_require_values(viv_sgc *s)
 {
     if (s->status == VIV_SGC_EMPTY)
         return viv_fail(s->err, VIV_ESTATE, "no grid has been chosen");
-    if (s->status == VIV_SGC_NEEDS_VALUES)
+    if (s->status == VIV_SGC_NEEDS_VALUES && (s->mode == SGC_FIXED || s->nloaded == 0))
         return viv_fail(s->err, VIV_ESTATE, "%zu points are still waiting for values",
                         s->np - s->nloaded);
     return VIV_OK;
+}
+
+int sgc_require_all_values(viv_sgc *s)
+{
+    int rc = sgc_require_values(s);
+    if (rc == 0 && s->status == VIV_SGC_NEEDS_VALUES)
+        return viv_fail(s->err, VIV_ESTATE, "%zu points are still waiting for values",
+                        s->np - s->nloaded);
+    return rc;
 }
 
 int viv_sgc_grid_weights(viv_sgc *s, double *weights)

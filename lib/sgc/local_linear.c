@@ -233,15 +233,9 @@ int sgc_ll_eval(const viv_sgc *s, size_t n, const double *xi, double *out)
  *   E E[f|x_~i]^2  = sum_{p,q} w_p w_q c_{p_i} c_{q_i} prod_{k!=i} G(p_k, q_k)
  * with G the 1-D Gram values (0 for incomparable nodes) and c the 1-D
  * means.  O(N^2 d) over the pairs of points. */
-int sgc_ll_stats(viv_sgc *s, double *stats)
+void sgc_ll_mean_values(const viv_sgc *s, double *mean)
 {
     int d = s->dim, m = s->nout;
-    size_t sz = (size_t)m * (2 + 2 * (size_t)d);
-    double *acc = calloc(sz, sizeof *acc); /* E2[m], F[m d], T[m d] */
-    if (!acc)
-        return viv_fail(s->err, VIV_ENOMEM, "out of memory for the local statistics");
-    double *mean = stats, *var = stats + m, *s1 = stats + 2 * m, *st = s1 + (size_t)m * d;
-    double *e2 = acc, *f = acc + m, *t = f + (size_t)m * d;
     for (int o = 0; o < m; o++)
         mean[o] = 0;
     for (size_t p = 0; p < s->np; p++) {
@@ -251,6 +245,18 @@ int sgc_ll_stats(viv_sgc *s, double *stats)
         for (int o = 0; o < m; o++)
             mean[o] += c * s->coef[p * m + o];
     }
+}
+
+int sgc_ll_stats(viv_sgc *s, double *stats)
+{
+    int d = s->dim, m = s->nout;
+    size_t sz = (size_t)m * (2 + 2 * (size_t)d);
+    double *acc = calloc(sz, sizeof *acc); /* E2[m], F[m d], T[m d] */
+    if (!acc)
+        return viv_fail(s->err, VIV_ENOMEM, "out of memory for the local statistics");
+    double *mean = stats, *var = stats + m, *s1 = stats + 2 * m, *st = s1 + (size_t)m * d;
+    double *e2 = acc, *f = acc + m, *t = f + (size_t)m * d;
+    sgc_ll_mean_values(s, mean);
     for (size_t p = 0; p < s->np; p++) {
         const uint32_t *jp = s->pidx + p * d;
         for (size_t q = p; q < s->np; q++) {

@@ -126,7 +126,8 @@ int sgc_add_point(viv_sgc *s, const uint32_t *idx);
 size_t sgc_find_block(const viv_sgc *s, const uint32_t *lev);
 double sgc_node(const viv_sgc *s, uint32_t j);
 int sgc_map_xi(const viv_sgc *s, const double *xi, double *param, char *err);
-int sgc_require_values(viv_sgc *s);
+int sgc_require_values(viv_sgc *s);     /* a surrogate exists (adaptive: of the loaded points) */
+int sgc_require_all_values(viv_sgc *s); /* and no point waits for a value */
 
 /* legendre.c: the Clenshaw-Curtis surrogate */
 int sgc_cc_contribute(viv_sgc *s, size_t block); /* adds block's hierarchical part to coef */
@@ -142,7 +143,8 @@ int sgc_adapt_surplus_step(viv_sgc *s);
 
 /* local_linear.c: the local surrogate */
 int sgc_ll_eval(const viv_sgc *s, size_t n, const double *xi, double *out);
-int sgc_ll_stats(viv_sgc *s, double *stats);
+int sgc_ll_stats(viv_sgc *s, double *stats); /* O(N^2) */
+void sgc_ll_mean_values(const viv_sgc *s, double *mean); /* O(N) */
 /* Points first ... np-1 ordered by total level (stable), in a new array. */
 int sgc_ll_level_order(const viv_sgc *s, size_t first, size_t **order);
 /* Coordinates of point p. */

@@ -7,6 +7,21 @@
 
 #include "sgc_impl.h"
 
+/* A standard deviation below 1e-13 of the output's magnitude is rounding
+ * noise of the transforms: the variance is 0 and the indices nan. */
+static void zero_variance(const viv_sgc *s, double *st)
+{
+    int m = s->nout, d = s->dim;
+    for (int o = 0; o < m; o++) {
+        double noise = 1e-13 * s->scale[o];
+        if (st[m + o] > noise * noise)
+            continue;
+        st[m + o] = 0;
+        for (int i = 0; i < d; i++)
+            st[2 * m + o * d + i] = st[2 * m + m * d + o * d + i] = NAN;
+    }
+}
+
 /* The cached mean[m], var[m], s1[m d], st[m d]. */
 static int stats(viv_sgc *s, const double **out)
 {
@@ -24,6 +39,7 @@ static int stats(viv_sgc *s, const double **out)
             free(st);
             return rc;
         }
+        zero_variance(s, st);
         s->stats = st;
     }
     *out = s->stats;
@@ -45,7 +61,16 @@ static int copy_stat(viv_sgc *s, size_t offset, size_t n, double *dst)
 
 int viv_sgc_mean(viv_sgc *s, double *mean)
 {
-    return copy_stat(s, 0, s ? (size_t)s->nout : 0, mean);
+    if (!s)
+        return VIV_EINVAL;
+    if (s->rule == VIV_SGC_RULE_CLENSHAW_CURTIS || s->stats)
+        return copy_stat(s, 0, (size_t)s->nout, mean);
+    int rc = sgc_require_values(s); /* the local mean alone is O(N), the rest O(N^2) */
+    if (rc == 0 && !mean)
+        rc = viv_fail(s->err, VIV_EINVAL, "output array is NULL");
+    if (rc == 0)
+        sgc_ll_mean_values(s, mean);
+    return rc;
 }
 
 int viv_sgc_variance(viv_sgc *s, double *variance)

@@ -112,7 +112,7 @@ int viv_sgc_save(viv_sgc *s, const char *path)
         return VIV_EINVAL;
     if (!path)
         return viv_fail(s->err, VIV_EINVAL, "path is NULL");
-    int rc = sgc_require_values(s);
+    int rc = sgc_require_all_values(s);
     if (rc)
         return rc;
     text t = {malloc(4096), 0, 4096, 0};
