@@ -27,6 +27,7 @@ static int run_batch(viv_sgc *s, viv_sgc_fn fn, void *user, int nt)
     double *param = malloc(n * d * sizeof *param), *out = malloc(n * m * sizeof *out);
     int *status = malloc(n * sizeof *status);
     int rc = VIV_OK;
+    (void)nt; /* unused without OpenMP */
     if (!param || !out || !status) {
         rc = viv_fail(s->err, VIV_ENOMEM, "out of memory for a batch of %zu points", n);
         goto done;
