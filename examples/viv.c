@@ -14,6 +14,8 @@ static const viv_cli_command *const commands[] = {
     &viv_cmd_params,
     &viv_cmd_synth,
     &viv_cmd_calibrate,
+    &viv_cmd_sgc,
+    &viv_cmd_surrogate,
     &viv_cmd_study,
 };
 #define NCOMMANDS (sizeof commands / sizeof commands[0])

@@ -40,6 +40,8 @@ extern const viv_cli_command viv_cmd_params;   /* viv_params.c */
 extern const viv_cli_command viv_cmd_synth;    /* viv_mcmc.c */
 extern const viv_cli_command viv_cmd_calibrate; /* viv_mcmc.c */
 extern const viv_cli_command viv_cmd_study;    /* viv_study.c */
+extern const viv_cli_command viv_cmd_sgc;       /* viv_sgc.c */
+extern const viv_cli_command viv_cmd_surrogate; /* viv_sgc.c */
 
 /* ---------------------------------------------------------------- options */
 

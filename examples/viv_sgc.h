@@ -1,0 +1,47 @@
+/*
+ * Forward UQ of the VIV model with viv_sgc, shared by `viv sgc` (viv_sgc.c)
+ * and figure 4 of the study (viv_study_fig4.c): at one U_r, the uncertain
+ * parameters NAME = nominal (1 + DELTA xi), xi uniform on [-1, 1], a
+ * collocation grid, and per measure the mean, sd and Sobol indices.
+ */
+#ifndef VIV_SGC_EXAMPLE_H
+#define VIV_SGC_EXAMPLE_H
+
+#include "viv_cli.h"
+
+/** Grid choice: an isotropic Clenshaw-Curtis level, or an adaptive tolerance. */
+enum { VIV_UQ_LEVEL, VIV_UQ_DIMENSION, VIV_UQ_SURPLUS };
+
+/** What is uncertain and how the grid is chosen. */
+typedef struct viv_uq {
+    int n;                                 /**< uncertain parameters */
+    const char *names[VIV_SGC_MAX_DIM];    /**< model parameter names */
+    char name_buf[VIV_SGC_MAX_DIM][32];    /**< where viv sgc keeps parsed names */
+    double delta[VIV_SGC_MAX_DIM];         /**< relative half-widths (0.05 = +-5 %) */
+    int grid;                              /**< VIV_UQ_* */
+    long level;                            /**< VIV_UQ_LEVEL */
+    double tol;                            /**< adaptive modes */
+} viv_uq;
+
+/** Results at one U_r, per measure (row-major: measure, then parameter). */
+typedef struct viv_uq_result {
+    double ur;
+    double mean[VIV_NMEASURES], sd[VIV_NMEASURES];
+    double s1[VIV_NMEASURES * VIV_SGC_MAX_DIM], st[VIV_NMEASURES * VIV_SGC_MAX_DIM];
+    size_t points;
+} viv_uq_result;
+
+/**
+ * Run the collocation at `ur` on a copy of `model` with `response`'s
+ * options into `res`; `keep` (may be NULL) receives the grid (the caller
+ * frees it).  Returns VIV_CLI_OK or VIV_CLI_FAIL (message printed).
+ */
+int viv_uq_at(const char *cmd, const viv_uq *uq, const viv_model *model,
+              const viv_response *response, double ur, viv_uq_result *res, viv_sgc **keep);
+
+/** `ur,measure,mean,sd,points,S1_<NAME>...,ST_<NAME>...` */
+void viv_uq_header(FILE *fp, const viv_uq *uq);
+/** The four rows (one per measure) of one U_r. */
+void viv_uq_rows(FILE *fp, const viv_uq *uq, const viv_uq_result *res);
+
+#endif
