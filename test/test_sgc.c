@@ -458,6 +458,7 @@ static const genz genz2[] = {
 static void test_genz_errors_fall_with_level(void **state)
 {
     (void)state;
+    VIV_SKIP_IN_FAST_TIER(); /* numerics only: no error path */
     const double final_tol[] = {1e-10, 1e-6, 1e-10, 1e-8, 2e-3, 3e-2};
     for (int t = 0; t < 6; t++) {
         double e[9];
@@ -475,6 +476,7 @@ static void test_genz_errors_fall_with_level(void **state)
 static void test_genz_local_rule_errors_fall_with_level(void **state)
 {
     (void)state;
+    VIV_SKIP_IN_FAST_TIER(); /* numerics only: no error path */
     for (int t = 0; t < 6; t++) {
         double e3 = iso_error(&genz2[t], VIV_SGC_RULE_LOCAL_LINEAR, 3, NULL);
         double e9 = iso_error(&genz2[t], VIV_SGC_RULE_LOCAL_LINEAR, 9, NULL);
@@ -540,6 +542,7 @@ static double iso_error_with_points(const genz *g, int rule, size_t n, size_t *p
 static void test_surplus_adaptive_beats_isotropic_on_discontinuous(void **state)
 {
     (void)state;
+    VIV_SKIP_IN_FAST_TIER(); /* numerics only: no error path */
     genz g = {DISCONTINUOUS, 2, {5, 5}, {0.5, 0.5}};
     viv_sgc *s = unit_cube(2);
     assert_int_equal(viv_sgc_grid_adapt_surplus(s, 1e-4, 20), VIV_OK);
@@ -574,6 +577,7 @@ static void test_dimension_adaptive_beats_isotropic_on_anisotropic_peak(void **s
 static void test_dimension_adaptive_converges_and_reports_it(void **state)
 {
     (void)state;
+    VIV_SKIP_IN_FAST_TIER(); /* numerics only: no error path */
     genz g = {GAUSSIAN, 3, {2, 1, 0.5}, {0.4, 0.5, 0.6}};
     viv_sgc *s = unit_cube(3);
     int status;
@@ -657,6 +661,7 @@ static int ishigami_cb(const double *x, double *out, void *user)
 static void test_ishigami_mean_variance_and_sobol_indices(void **state)
 {
     (void)state;
+    VIV_SKIP_IN_FAST_TIER(); /* numerics only: no error path */
     const double a = 7, b = 0.1, pi4 = pow(PI, 4), pi8 = pow(PI, 8);
     double v1 = 0.5 * pow(1 + b * pi4 / 5, 2), v2 = a * a / 8, v13 = 8 * b * b * pi8 / 225;
     double v = a * a / 8 + b * pi4 / 5 + b * b * pi8 / 18 + 0.5;
@@ -834,6 +839,7 @@ static void test_ask_tell_matches_driver(void **state)
 static void test_results_do_not_depend_on_threads(void **state)
 {
     (void)state;
+    VIV_SKIP_IN_FAST_TIER(); /* numerics only: no error path */
     genz g = {OSCILLATORY, 3, {2, 1, 1.5}, {0.2, 0, 0}};
     double mean[2], var[2], out[2][2000];
     double *x = malloc(2000 * 3 * sizeof *x);
