@@ -1,5 +1,6 @@
 /* viv sgc: forward UQ of the steady response by sparse-grid collocation;
  * viv surrogate eval: a saved surrogate at points read from stdin. */
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -10,6 +11,8 @@
 #define MAX_LEVEL_DIMENSION 8
 #define MAX_LEVEL_SURPLUS 12
 #define DEFAULT_BUDGET 1000
+#define DEFAULT_LEVEL 3
+#define LEVEL_UNSET LONG_MIN
 
 static const char *const adapt_names[] = {"dimension", "surplus", NULL};
 
@@ -177,13 +180,13 @@ static int check_grid(const char *cmd, viv_uq *uq, int adapt, const char *save, 
 {
     if (uq->n == 0)
         return viv_cli_usage_error(cmd, "give at least one --uncertain NAME:DELTA");
-    if (uq->level >= 0 && !isnan(uq->tol))
+    if (uq->level != LEVEL_UNSET && !isnan(uq->tol))
         return viv_cli_usage_error(cmd, "--level and --tol exclude each other");
     if (adapt >= 0 && isnan(uq->tol))
         return viv_cli_usage_error(cmd, "--adapt needs --tol");
     if (!isnan(uq->tol) && !(uq->tol > 0))
         return viv_cli_usage_error(cmd, "--tol %g: must be > 0", uq->tol);
-    if (uq->level > VIV_SGC_MAX_LEVEL_CC || (uq->level < 0 && uq->level != -1))
+    if (uq->level != LEVEL_UNSET && (uq->level < 0 || uq->level > VIV_SGC_MAX_LEVEL_CC))
         return viv_cli_usage_error(cmd, "--level %ld: must lie in 0 ... %d", uq->level,
                                    VIV_SGC_MAX_LEVEL_CC);
     if (budget < 1)
@@ -194,7 +197,7 @@ static int check_grid(const char *cmd, viv_uq *uq, int adapt, const char *save, 
         uq->grid = adapt == 1 ? VIV_UQ_SURPLUS : VIV_UQ_DIMENSION;
     else {
         uq->grid = VIV_UQ_LEVEL;
-        uq->level = uq->level < 0 ? 3 : uq->level;
+        uq->level = uq->level == LEVEL_UNSET ? DEFAULT_LEVEL : uq->level;
     }
     return VIV_CLI_OK;
 }
@@ -235,7 +238,7 @@ static int sgc(const viv_cli_command *cmd, int argc, char **argv)
     int adapt = -1;
     long budget = DEFAULT_BUDGET;
     const char *save = NULL;
-    uq.level = -1;
+    uq.level = LEVEL_UNSET;
     uq.tol = NAN;
     const viv_cli_option own[] = {
         {"--uncertain", VIV_CLI_CALL, &uq, "NAME:DELTA",
@@ -270,20 +273,25 @@ const viv_cli_command viv_cmd_sgc = {
 
 /* ---------------------------------------------------------- viv surrogate */
 
-/* One CSV line of `d` numbers into x; 0, or -1 if it is not one. */
+/* One CSV line of `d` numbers into x: 0; -1 if a field is not a number
+ * (a header), -2 if the count is wrong. */
 static int parse_point(char *line, int d, double *x)
 {
     int k = 0;
+    double v;
     for (char *tok = strtok(line, ","); tok; tok = strtok(NULL, ",")) {
         while (*tok == ' ' || *tok == '\t')
             tok++;
         size_t len = strlen(tok);
         while (len > 0 && (tok[len - 1] == ' ' || tok[len - 1] == '\t' || tok[len - 1] == '\r'))
             tok[--len] = '\0';
-        if (k == d || viv_cli_to_double(tok, &x[k++]))
+        if (viv_cli_to_double(tok, &v))
             return -1;
+        if (k < d)
+            x[k] = v;
+        k++;
     }
-    return k == d ? 0 : -1;
+    return k == d ? 0 : -2;
 }
 
 /* Every point on stdin (a first line that is not numbers is a header). */
@@ -308,9 +316,10 @@ static int read_points(const char *cmd, int d, double **out, size_t *n)
             x = p;
             cap *= 2;
         }
-        if (parse_point(line, d, x + len * d) == 0)
+        int got = parse_point(line, d, x + len * d);
+        if (got == 0)
             len++;
-        else if (lineno > 1 || len > 0)
+        else if (got == -2 || lineno > 1 || len > 0)
             rc = viv_cli_fail(cmd, "stdin line %ld: expected %d numbers in [-1, 1]", lineno, d);
     }
     for (size_t k = 0; rc == VIV_CLI_OK && k < len * d; k++)

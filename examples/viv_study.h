@@ -34,6 +34,7 @@ typedef struct viv_study_part {
 /* The parts (one file each); viv_study.c lists them in its table. */
 extern const viv_study_part viv_study_fig2; /* viv_study_fig2.c */
 extern const viv_study_part viv_study_fig3; /* viv_study_fig3.c */
+extern const viv_study_part viv_study_fig4; /* viv_study_fig4.c */
 extern const viv_study_part viv_study_fig5; /* viv_study_fig5.c */
 extern const viv_study_part viv_study_fig6; /* viv_study_fig6.c: figures 6 and 7 */
 

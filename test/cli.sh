@@ -46,7 +46,7 @@ grep -q sweep "$T/out" && grep -q simulate "$T/out" && grep -q params "$T/out" |
 expect_exit 0 "" help
 expect_exit 0 "" help sweep
 grep -q -- '--continuation' "$T/out" || fail "viv help sweep does not show --continuation"
-for cmd in sweep simulate params synth calibrate study; do
+for cmd in sweep simulate params synth calibrate sgc surrogate study; do
     expect_exit 0 "" "$cmd" --help
     grep -q "^usage: viv $cmd" "$T/out" || fail "viv $cmd --help has no usage line"
 done
@@ -223,14 +223,75 @@ expect_exit 2 "own U_r" calibrate --observe measures --data "$T/measures.csv" --
 printf 't,x_d,y_d\n0,1,2\n0.02,1\n' >"$T/ragged.csv"
 expect_exit 1 "ragged.csv:3" calibrate --data "$T/ragged.csv" --ur 6.4 --param CD0:0.06:0.24 --out "$T/cal"
 
+# -------------------------------------------------------- sgc, surrogate
+UQ="--uncertain CD0:0.05 --uncertain CL0:0.05"
+expect_exit 0 "" sgc --ur 0 --ur 6.4 $UQ --level 1 $FAST
+expect_eq "sgc header" "$(head -n 1 "$T/out")" "ur,measure,mean,sd,points,S1_CD0,S1_CL0,ST_CD0,ST_CL0"
+expect_eq "sgc columns" "$(columns "$T/out")" 9
+expect_eq "sgc rows (2 U_r x 4 measures)" "$(sed 1d "$T/out" | cut -d, -f1,2 | tr '\n' ' ')" \
+    "0,ax_d 0,ay_d 0,fy_fn 0,xmean_d 6.4000000000000004,ax_d 6.4000000000000004,ay_d 6.4000000000000004,fy_fn 6.4000000000000004,xmean_d "
+# U_r = 0: no flow, zero response whatever the coefficients: sd 0, Sobol indices nan (sgc.md).
+expect_eq "sgc U_r = 0 row" "$(sed -n 2p "$T/out")" "0,ax_d,0,0,5,nan,nan,nan,nan"
+# Level 1 in 2-D is 5 points (sgc.md).
+expect_eq "sgc points" "$(sed -n 6p "$T/out" | cut -d, -f5)" 5
+# The mean of a collocation run through a nodal point: at DELTA -> its only point (level 0),
+# the mean is the nominal run itself, as viv sweep gives it.
+expect_exit 0 "" sgc --ur 6.4 $UQ --level 0 $FAST
+expect_eq "sgc level 0 = viv sweep" "$(sed 1d "$T/out" | cut -d, -f3 | tr '\n' ,)" \
+    "$("$VIV" sweep --ur 6.4 $FAST | sed -n 2p | cut -d, -f2-),"
+expect_exit 0 "" sgc --ur 6.4 $UQ --tol 1e-3 --adapt surplus $FAST --save "$T/s.sur"
+[ -s "$T/s.sur" ] || fail "sgc --save wrote no file"
+# The saved surrogate at the centre (a grid point) is the nominal run (to rounding).
+printf 'xi1,xi2\n0,0\n' >"$T/xi.csv"
+tests=$((tests + 1))
+"$VIV" surrogate eval "$T/s.sur" <"$T/xi.csv" >"$T/ev" 2>"$T/err" || fail "surrogate eval: $(cat "$T/err")"
+expect_eq "surrogate eval header" "$(head -n 1 "$T/ev")" "y1,y2,y3,y4"
+"$VIV" sweep --ur 6.4 $FAST | sed -n 2p | cut -d, -f2- >"$T/nominal"
+tests=$((tests + 1))
+awk -F, -v a="$(sed -n 2p "$T/ev")" 'BEGIN { split(a, y, ",") }
+    { for (i = 1; i <= 4; i++) { d = y[i] - $i; if (d < 0) d = -d; if (d > 1e-12 * ($i < 0 ? -$i : $i) + 1e-15) exit 1 } }' \
+    "$T/nominal" || fail "surrogate at the centre $(sed -n 2p "$T/ev") vs nominal $(cat "$T/nominal")"
+expect_exit 0 "" sgc --ur 6.4 $UQ --tol 1e-3 $FAST
+expect_exit 2 "at least one --uncertain" sgc --ur 6.4 --level 1
+expect_exit 2 "--uncertain 'XX'.*unknown parameter" sgc --ur 6.4 --uncertain XX:0.05
+expect_exit 2 "--uncertain 'CD0'.*NAME:DELTA" sgc --ur 6.4 --uncertain CD0
+expect_exit 2 "DELTA must lie in \(0, 1\)" sgc --ur 6.4 --uncertain CD0:0
+expect_exit 2 "CD0 is given twice" sgc --ur 6.4 --uncertain CD0:0.05 --uncertain CD0:0.1
+expect_exit 2 "--level and --tol exclude each other" sgc --ur 6.4 $UQ --level 2 --tol 1e-3
+expect_exit 2 "--adapt needs --tol" sgc --ur 6.4 $UQ --adapt surplus
+expect_exit 2 "--adapt 'random'.*dimension[|]surplus" sgc --ur 6.4 $UQ --tol 1e-3 --adapt random
+expect_exit 2 "--level -1" sgc --ur 6.4 $UQ --level -1
+expect_exit 2 "--tol 0" sgc --ur 6.4 $UQ --tol 0
+expect_exit 2 "--save needs exactly one --ur" sgc --ur 1:2:1 $UQ --save "$T/x.sur"
+expect_exit 2 "--ur is required" sgc $UQ
+# CD0 = 0: a relative range needs a nonzero nominal value.
+expect_exit 1 "input 0" sgc --ur 6.4 $UQ --set CD0=0 $FAST
+expect_exit 2 "eval FILE" surrogate
+expect_exit 2 "eval needs the surrogate FILE" surrogate eval
+expect_exit 1 "cannot open" surrogate eval "$T/missing.sur"
+head -c 200 "$T/s.sur" >"$T/cut.sur"
+expect_exit 1 "truncated" surrogate eval "$T/cut.sur"
+tests=$((tests + 1))
+printf '2,0\n' | "$VIV" surrogate eval "$T/s.sur" >/dev/null 2>"$T/err"
+[ $? = 1 ] && grep -q "outside \[-1, 1\]" "$T/err" || fail "surrogate eval accepted a point outside [-1, 1]"
+tests=$((tests + 1))
+printf '0\n' | "$VIV" surrogate eval "$T/s.sur" >/dev/null 2>"$T/err"
+[ $? = 1 ] && grep -q "expected 2 numbers" "$T/err" || fail "surrogate eval accepted a 1-column point"
+
 # ------------------------------------------------------------------- study
 expect_exit 0 "" study --quick --quiet --out "$T/study"
-for f in fig2_amplitude.csv fig3_trajectories.csv index.md; do
+for f in fig2_amplitude.csv fig3_trajectories.csv fig4_uq.csv fig4_uq_mc.csv index.md; do
     [ -s "$T/study/$f" ] || fail "study --quick did not write $f"
 done
 expect_eq "fig2 header" "$(head -n 1 "$T/study/fig2_amplitude.csv")" "ur,ax_d,ay_d"
 expect_eq "fig2 columns" "$(columns "$T/study/fig2_amplitude.csv")" 3
 expect_eq "fig3 header" "$(head -n 1 "$T/study/fig3_trajectories.csv")" "ur,t,x_d,y_d"
+expect_eq "fig4 header" "$(head -n 1 "$T/study/fig4_uq.csv")" \
+    "ur,measure,mean,sd,points,S1_CD0,S1_CL0,ST_CD0,ST_CL0"
+expect_eq "fig4 rows (U_r 0 ... 12 step 1 in --quick, 4 measures)" \
+    "$(($(wc -l <"$T/study/fig4_uq.csv") - 1))" 52
+# Monte Carlo agrees with the collocation at U_r = 3, 6.4, 10 (study.md).
+expect_eq "fig4 Monte Carlo check" "$(sed 1d "$T/study/fig4_uq_mc.csv" | cut -d, -f10 | tr -d '\n')" 111111
 expect_eq "fig3 U_r values" "$(sed 1d "$T/study/fig3_trajectories.csv" | cut -d, -f1 | uniq | tr '\n' ' ')" \
     "3 5 6.4000000000000004 8 10 "
 # The last 10 s of the 200 s run.
@@ -245,6 +306,7 @@ expect_eq "fig7 header" "$(head -n 1 "$T/study/fig7_chains.csv")" "chain,iter,lo
 grep -q fig2_amplitude "$T/study/index.md" && grep -q fig3_trajectories "$T/study/index.md" ||
     fail "index.md does not list the figures"
 if command -v gnuplot >/dev/null 2>&1; then
+    for f in fig2_amplitude.png fig3_trajectories.png fig4_uq.png; do
     for f in fig2_amplitude.png fig3_trajectories.png fig5_data.png fig6_posterior.png fig7_chains.png; do
         [ -s "$T/study/$f" ] || fail "study did not draw $f although gnuplot is installed"
     done
