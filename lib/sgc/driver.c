@@ -2,24 +2,10 @@
  * parallel when the caller allows it, and load the values; adaptive grids
  * loop until they stop.  Each point writes only its own row and the first
  * failure is found in point order, so nothing depends on the threads. */
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "sgc_impl.h"
-
-/* "p = [a, b, ...]" of a parameter row, for messages. */
-static void describe(const double *p, int d, char *buf, size_t size)
-{
-    size_t len = 0;
-    buf[0] = 0;
-    for (int i = 0; i < d && len + 1 < size; i++) {
-        int w = snprintf(buf + len, size - len, "%s%.10g", i ? ", " : "", p[i]);
-        if (w < 0)
-            break;
-        len += (size_t)w;
-    }
-}
 
 static int run_batch(viv_sgc *s, viv_sgc_fn fn, void *user, int nt)
 {
@@ -42,7 +28,7 @@ static int run_batch(viv_sgc *s, viv_sgc_fn fn, void *user, int nt)
     s->runs += n;
     for (size_t k = 0; k < n; k++) {
         char at[200];
-        describe(param + k * d, (int)d, at, sizeof at);
+        sgc_describe(param + k * d, (int)d, at, sizeof at);
         if (status[k]) {
             rc = viv_fail(s->err, VIV_ECALLBACK, "the model returned %d at point %zu (p = [%s])",
                           status[k], s->nloaded + k, at);

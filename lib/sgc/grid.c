@@ -439,18 +439,25 @@ int viv_sgc_grid_points(viv_sgc *s, double *xi, double *param)
     return s ? points_from(s, 0, xi, param) : VIV_EINVAL;
 }
 
-/* The canonical coordinates of point p, for messages. */
-static void describe_point(const viv_sgc *s, size_t p, char *buf, size_t size)
+void sgc_describe(const double *v, int d, char *buf, size_t size)
 {
     size_t len = 0;
     buf[0] = 0;
-    for (int i = 0; i < s->dim && len + 1 < size; i++) {
-        int w = snprintf(buf + len, size - len, "%s%g", i ? ", " : "",
-                         sgc_node(s, s->pidx[p * s->dim + i]));
+    for (int i = 0; i < d && len + 1 < size; i++) {
+        int w = snprintf(buf + len, size - len, "%s%.10g", i ? ", " : "", v[i]);
         if (w < 0)
             break;
         len += (size_t)w;
     }
+}
+
+/* The canonical coordinates of point p, for messages. */
+static void describe_point(const viv_sgc *s, size_t p, char *buf, size_t size)
+{
+    double x[VIV_SGC_MAX_DIM];
+    for (int i = 0; i < s->dim; i++)
+        x[i] = sgc_node(s, s->pidx[p * s->dim + i]);
+    sgc_describe(x, s->dim, buf, size);
 }
 
 /* After a batch: surpluses or Legendre contributions, then adaptivity. */

@@ -126,6 +126,8 @@ int sgc_add_point(viv_sgc *s, const uint32_t *idx);
 size_t sgc_find_block(const viv_sgc *s, const uint32_t *lev);
 double sgc_node(const viv_sgc *s, uint32_t j);
 int sgc_map_xi(const viv_sgc *s, const double *xi, double *param, char *err);
+/* "a, b, ..." of d values (%.10g), for messages. */
+void sgc_describe(const double *v, int d, char *buf, size_t size);
 int sgc_require_values(viv_sgc *s);     /* a surrogate exists (adaptive: of the loaded points) */
 int sgc_require_all_values(viv_sgc *s); /* and no point waits for a value */
 

@@ -12,106 +12,18 @@
 #include <stdio.h>
 #include <stdlib.h>
 
+#include "../genz.h"
 #include "benchutil.h"
 #include "viv.h"
 
-#define PI 3.14159265358979323846
-
-enum { OSCILLATORY, PRODUCT_PEAK, CORNER_PEAK, GAUSSIAN, CONTINUOUS, DISCONTINUOUS };
 static const char *const names[] = {"oscillatory", "product peak", "corner peak",
                                     "gaussian",    "continuous",   "discontinuous"};
 
+/* A Genz integrand and the relative error of the mean to reach. */
 typedef struct {
-    int type, d;
-    double a[4], u[4], target;
-} genz;
-
-/* Genz (1987) on [0, 1]^d and the closed-form integrals. */
-static double genz_f(const genz *g, const double *x)
-{
-    double s = 0, p = 1;
-    for (int i = 0; i < g->d; i++) {
-        double t = x[i] - g->u[i];
-        switch (g->type) {
-        case OSCILLATORY:
-        case CORNER_PEAK:
-            s += g->a[i] * x[i];
-            break;
-        case PRODUCT_PEAK:
-            p /= 1 / (g->a[i] * g->a[i]) + t * t;
-            break;
-        case GAUSSIAN:
-            s += g->a[i] * g->a[i] * t * t;
-            break;
-        case CONTINUOUS:
-            s += g->a[i] * fabs(t);
-            break;
-        default:
-            if (i < 2 && x[i] > g->u[i])
-                return 0;
-            s += g->a[i] * x[i];
-        }
-    }
-    switch (g->type) {
-    case OSCILLATORY:
-        return cos(2 * PI * g->u[0] + s);
-    case PRODUCT_PEAK:
-        return p;
-    case CORNER_PEAK:
-        return pow(1 + s, -(g->d + 1));
-    case GAUSSIAN:
-    case CONTINUOUS:
-        return exp(-s);
-    default:
-        return exp(s);
-    }
-}
-
-static double genz_exact(const genz *g)
-{
-    double p = 1, re = cos(2 * PI * g->u[0]), im = sin(2 * PI * g->u[0]);
-    if (g->type == CORNER_PEAK) {
-        double sum = 0, fact = 1, pa = 1;
-        for (int i = 0; i < g->d; i++) {
-            fact *= i + 1;
-            pa *= g->a[i];
-        }
-        for (unsigned v = 0; v < (1u << g->d); v++) {
-            double av = 0;
-            int bits = 0;
-            for (int i = 0; i < g->d; i++)
-                if (v & (1u << i)) {
-                    av += g->a[i];
-                    bits++;
-                }
-            sum += ((bits & 1) ? -1.0 : 1.0) / (1 + av);
-        }
-        return sum / (fact * pa);
-    }
-    for (int i = 0; i < g->d; i++) {
-        double a = g->a[i], u = g->u[i];
-        switch (g->type) {
-        case OSCILLATORY: {
-            double fr = sin(a) / a, fi = (1 - cos(a)) / a, r = re * fr - im * fi;
-            im = re * fi + im * fr;
-            re = r;
-            break;
-        }
-        case PRODUCT_PEAK:
-            p *= a * (atan(a * (1 - u)) + atan(a * u));
-            break;
-        case GAUSSIAN:
-            p *= sqrt(PI) / (2 * a) * (erf(a * (1 - u)) + erf(a * u));
-            break;
-        case CONTINUOUS:
-            p *= (2 - exp(-a * u) - exp(-a * (1 - u))) / a;
-            break;
-        default:
-            p *= (exp(a * (i < 2 ? u : 1.0)) - 1) / a;
-        }
-    }
-    return g->type == OSCILLATORY ? re : p;
-}
+    genz g;
+    double target;
+} genz_case;
 
 static viv_sgc *cube(int d)
 {
@@ -134,7 +46,7 @@ static double rel_error(viv_sgc *s, const genz *g)
 
 /* Ask/tell until the error is reached: model runs (SIZE_MAX if never)
  * and wall time. */
-static size_t run_until(viv_sgc *s, const genz *g, double *seconds)
+static size_t run_until(viv_sgc *s, const genz *g, double target, double *seconds)
 {
     size_t n, runs = 0;
     double t0 = bench_now();
@@ -149,7 +61,7 @@ static size_t run_until(viv_sgc *s, const genz *g, double *seconds)
         runs += n;
         if (rc)
             break;
-        if (rel_error(s, g) <= g->target) {
+        if (rel_error(s, g) <= target) {
             *seconds = bench_now() - t0;
             return runs;
         }
@@ -158,7 +70,7 @@ static size_t run_until(viv_sgc *s, const genz *g, double *seconds)
     return SIZE_MAX;
 }
 
-static size_t isotropic(const genz *g, double *seconds)
+static size_t isotropic(const genz *g, double target, double *seconds)
 {
     for (int L = 0; L <= VIV_SGC_MAX_LEVEL_CC; L++) {
         size_t count;
@@ -167,7 +79,7 @@ static size_t isotropic(const genz *g, double *seconds)
             break;
         viv_sgc *s = cube(g->d);
         viv_sgc_grid_isotropic(s, VIV_SGC_RULE_CLENSHAW_CURTIS, L);
-        size_t runs = run_until(s, g, seconds);
+        size_t runs = run_until(s, g, target, seconds);
         viv_sgc_grid_free(s);
         if (runs != SIZE_MAX)
             return runs;
@@ -185,31 +97,31 @@ static void cell(size_t runs, double seconds)
 
 static void genz_table(void)
 {
-    const genz cases[] = {
-        {OSCILLATORY, 2, {2.0, 1.5}, {0.25, 0}, 1e-8},
-        {PRODUCT_PEAK, 2, {3.0, 2.0}, {0.35, 0.6}, 1e-6},
-        {CORNER_PEAK, 2, {1.0, 1.5}, {0, 0}, 1e-6},
-        {GAUSSIAN, 2, {2.0, 1.5}, {0.4, 0.55}, 1e-6},
-        {CONTINUOUS, 2, {2.0, 1.5}, {0.3, 0.6}, 1e-3},
-        {DISCONTINUOUS, 2, {5, 5}, {0.5, 0.5}, 1e-3},
-        {PRODUCT_PEAK, 4, {10, 2, 0.5, 0.1}, {0.5, 0.5, 0.5, 0.5}, 1e-6},
-        {CORNER_PEAK, 4, {1.0, 1.5, 0.8, 1.2}, {0}, 1e-4},
+    const genz_case cases[] = {
+        {{OSCILLATORY, 2, {2.0, 1.5}, {0.25, 0}}, 1e-8},
+        {{PRODUCT_PEAK, 2, {3.0, 2.0}, {0.35, 0.6}}, 1e-6},
+        {{CORNER_PEAK, 2, {1.0, 1.5}, {0, 0}}, 1e-6},
+        {{GAUSSIAN, 2, {2.0, 1.5}, {0.4, 0.55}}, 1e-6},
+        {{CONTINUOUS, 2, {2.0, 1.5}, {0.3, 0.6}}, 1e-3},
+        {{DISCONTINUOUS, 2, {5, 5}, {0.5, 0.5}}, 1e-3},
+        {{PRODUCT_PEAK, 4, {10, 2, 0.5, 0.1}, {0.5, 0.5, 0.5, 0.5}}, 1e-6},
+        {{CORNER_PEAK, 4, {1.0, 1.5, 0.8, 1.2}, {0}}, 1e-4},
     };
     printf("Genz functions: model runs and wall time to reach the relative error of the mean\n");
     printf("%-16s %2s %7s  %18s  %18s  %18s\n", "function", "d", "error", "isotropic CC",
            "dimension-adapt.", "surplus-adapt.");
     for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
-        const genz *g = &cases[c];
-        double t;
-        printf("%-16s %2d %7.0e", names[g->type], g->d, g->target);
-        size_t n = isotropic(g, &t);
+        const genz *g = &cases[c].g;
+        double t, target = cases[c].target;
+        printf("%-16s %2d %7.0e", names[g->type], g->d, target);
+        size_t n = isotropic(g, target, &t);
         cell(n, t);
         viv_sgc *s = cube(g->d);
-        viv_sgc_grid_adapt_dimension(s, g->target / 100, VIV_SGC_MAX_LEVEL_CC);
-        n = run_until(s, g, &t);
+        viv_sgc_grid_adapt_dimension(s, target / 100, VIV_SGC_MAX_LEVEL_CC);
+        n = run_until(s, g, target, &t);
         cell(n, t);
-        viv_sgc_grid_adapt_surplus(s, g->target / 10, 24);
-        n = run_until(s, g, &t);
+        viv_sgc_grid_adapt_surplus(s, target / 10, 24);
+        n = run_until(s, g, target, &t);
         cell(n, t);
         viv_sgc_grid_free(s);
         printf("\n");
