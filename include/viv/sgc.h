@@ -270,7 +270,13 @@ VIV_API int viv_sgc_get_runs(const viv_sgc *s, size_t *runs);
 /**@{*/
 /** Mean of every output under the inputs' measure, `mean[m]`. */
 VIV_API int viv_sgc_mean(viv_sgc *s, double *mean);
-/** Variance of every output, `variance[m]` (of the surrogate; `>= 0`). */
+/**
+ * Variance of every output, `variance[m]` (of the surrogate; `>= 0`; a
+ * standard deviation below 1e-13 of the output's magnitude is rounding
+ * noise and reported as 0).  For the local rule this and viv_sgc_sobol()
+ * integrate products of basis functions over all pairs of points:
+ * O(N^2 d) for N points (the mean alone is O(N)).
+ */
 VIV_API int viv_sgc_variance(viv_sgc *s, double *variance);
 /**
  * First-order `s1[m * d]` and total `st[m * d]` Sobol indices (row per
@@ -296,8 +302,9 @@ VIV_API int viv_sgc_save(viv_sgc *s, const char *path);
  * Read a surrogate saved by viv_sgc_save() into a new handle `*out`
  * (status #VIV_SGC_COMPLETE).  A missing file is VIV_EIO; a wrong
  * version, a bad checksum, a truncated or otherwise malformed file is
- * VIV_EFORMAT.  `errmsg` (may be NULL; VIV_ERRMSG_SIZE-safe at 256 bytes)
- * receives the reason.
+ * VIV_EFORMAT.  `errmsg` (may be NULL) receives the reason, cut to
+ * `errmsg_size` bytes.  The loaded handle's surrogate evaluates to the
+ * same numbers, bit for bit, as the saved one.
  */
 VIV_API int viv_sgc_load(viv_sgc **out, const char *path, char *errmsg, size_t errmsg_size);
 /**@}*/
