@@ -306,8 +306,8 @@ expect_eq "fig7 header" "$(head -n 1 "$T/study/fig7_chains.csv")" "chain,iter,lo
 grep -q fig2_amplitude "$T/study/index.md" && grep -q fig3_trajectories "$T/study/index.md" ||
     fail "index.md does not list the figures"
 if command -v gnuplot >/dev/null 2>&1; then
-    for f in fig2_amplitude.png fig3_trajectories.png fig4_uq.png; do
-    for f in fig2_amplitude.png fig3_trajectories.png fig5_data.png fig6_posterior.png fig7_chains.png; do
+    for f in fig2_amplitude.png fig3_trajectories.png fig4_uq.png fig5_data.png fig6_posterior.png \
+        fig7_chains.png; do
         [ -s "$T/study/$f" ] || fail "study did not draw $f although gnuplot is installed"
     done
 else
