@@ -171,18 +171,20 @@ expect_exit 2 "unknown command 'nope'" help nope
 expect_exit 1 "--params '$T/missing.txt'" sweep --ur 1 --params "$T/missing.txt"
 printf 'CL0 = 0.2\nbogus = 1\n' >"$T/bad.txt"
 expect_exit 1 "bad.txt:2" sweep --ur 1 --params "$T/bad.txt"
-# rtol = 1e-300 cannot be met in floating point: the integrator fails and says at what time.
-expect_exit 1 "6.4.*t = " sweep --ur 6.4 --rtol 1e-300 --atol 0 $FAST
-expect_exit 1 "" simulate --ur 6.4 --rtol 1e-300 --atol 0 --t-end 1
+# A lift gain of 1e300 overflows the wake: the run fails and says where and when.
+expect_exit 1 "6.4.*t = " sweep --ur 6.4 --set Ay=1e300 $FAST
+expect_exit 1 "" simulate --ur 6.4 --set Ay=1e300 --t-end 1
+# rtol below 10 machine epsilons cannot be met: a usage error naming it.
+expect_exit 2 "rtol = 1e-300" sweep --ur 6.4 --rtol 1e-300 --atol 0 $FAST
 
 # -o: written atomically; a failed run leaves no file (and no temporary).
 expect_exit 0 "" sweep --ur 2:3:1 $FAST -o "$T/ok.csv"
 expect_eq "-o leaves stdout empty" "$(wc -c <"$T/out" | tr -d ' ')" 0
 expect_eq "-o file" "$(cat "$T/ok.csv")" "$("$VIV" sweep --ur 2:3:1 $FAST)"
-expect_exit 1 "" sweep --ur 6.4 --rtol 1e-300 --atol 0 $FAST -o "$T/failed.csv"
+expect_exit 1 "" sweep --ur 6.4 --set Ay=1e300 $FAST -o "$T/failed.csv"
 [ ! -e "$T/failed.csv" ] || fail "-o left a file after a failed run"
 cp "$T/ok.csv" "$T/keep.csv"
-expect_exit 1 "" simulate --ur 6.4 --rtol 1e-300 --atol 0 --t-end 1 -o "$T/keep.csv"
+expect_exit 1 "" simulate --ur 6.4 --set Ay=1e300 --t-end 1 -o "$T/keep.csv"
 expect_eq "-o keeps the old file after a failed run" "$(cat "$T/keep.csv")" "$(cat "$T/ok.csv")"
 expect_exit 1 "cannot create '$T/no/such/dir.csv'" params -o "$T/no/such/dir.csv"
 expect_eq "no temporary files left" "$(find "$T" -name '*.csv.*' | wc -l | tr -d ' ')" 0

@@ -479,14 +479,15 @@ static void test_positive_callback_return_retries_smaller_step(void **state)
     viv_integrator_free(ig);
 }
 
-/* A tolerance finer than doubles can meet shrinks the step until it is
- * too small: VIV_ESTEP, not a non-finite error. */
-static void test_unreachable_tolerance_fails_with_step_error(void **state)
+/* rtol below 10 machine epsilons cannot be met by any step: refused. */
+static void test_unreachable_tolerance_is_refused(void **state)
 {
     (void)state;
-    viv_integrator *ig = new_harmonic(1e-300, 0);
-    assert_int_equal(viv_integrator_evolve(ig, 1), VIV_ESTEP);
-    assert_non_null(strstr(viv_integrator_errmsg(ig), "too small"));
+    viv_integrator *ig = new_harmonic(1e-8, 0);
+    assert_int_equal(viv_integrator_set_tolerances(ig, 1e-300, 0), VIV_EINVAL);
+    assert_non_null(strstr(viv_integrator_errmsg(ig), "rtol = 1e-300"));
+    assert_int_equal(viv_integrator_set_tolerances(ig, 1e-15, 0), VIV_EINVAL);
+    assert_int_equal(viv_integrator_set_tolerances(ig, 1e-14, 0), 0);
     viv_integrator_free(ig);
 }
 
@@ -633,7 +634,7 @@ int main(void)
         cmocka_unit_test(test_nonfinite_derivative_fails_with_time),
         cmocka_unit_test(test_negative_callback_return_stops),
         cmocka_unit_test(test_positive_callback_return_retries_smaller_step),
-        cmocka_unit_test(test_unreachable_tolerance_fails_with_step_error),
+        cmocka_unit_test(test_unreachable_tolerance_is_refused),
         cmocka_unit_test(test_zero_component_with_zero_atol),
         cmocka_unit_test(test_bad_settings_are_refused_and_change_nothing),
         cmocka_unit_test(test_bad_calls_are_refused),

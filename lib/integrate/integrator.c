@@ -60,15 +60,23 @@ int viv_integrator_set_rhs(viv_integrator *ig, viv_rhs_fn f, void *user)
     return VIV_OK;
 }
 
+int viv_check_tolerances(char *err, double rtol, double atol)
+{
+    if (!viv_finite(rtol) || rtol < VIV_RTOL_MIN)
+        return viv_fail(err, VIV_EINVAL, "rtol = %g is invalid: must be finite and >= %.3g", rtol,
+                        VIV_RTOL_MIN);
+    if (!viv_finite(atol) || atol < 0)
+        return viv_fail(err, VIV_EINVAL, "atol = %g is invalid: must be finite and >= 0", atol);
+    return VIV_OK;
+}
+
 int viv_integrator_set_tolerances(viv_integrator *ig, double rtol, double atol)
 {
     if (!ig)
         return VIV_EINVAL;
-    if (!viv_finite(rtol) || rtol <= 0)
-        return viv_fail(ig->err, VIV_EINVAL, "rtol = %g is invalid: must be finite and > 0", rtol);
-    if (!viv_finite(atol) || atol < 0)
-        return viv_fail(ig->err, VIV_EINVAL, "atol = %g is invalid: must be finite and >= 0",
-                        atol);
+    int rc = viv_check_tolerances(ig->err, rtol, atol);
+    if (rc)
+        return rc;
     ig->rtol = rtol;
     ig->atol = atol;
     free(ig->atol_vec);

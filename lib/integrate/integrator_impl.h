@@ -2,6 +2,8 @@
 #ifndef VIV_INTEGRATOR_IMPL_H
 #define VIV_INTEGRATOR_IMPL_H
 
+#include <float.h>
+
 #include "common/internal.h"
 #include "viv/integrate.h"
 
@@ -52,6 +54,13 @@ struct viv_integrator {
     long nfev, naccept, nreject, nevent_hits;
     char err[VIV_ERRMSG_SIZE];
 };
+
+/* The smallest rtol accepted: 10 machine epsilons (as DOPRI5 requires);
+ * below it no step can meet the tolerance. */
+#define VIV_RTOL_MIN (10 * DBL_EPSILON)
+
+/* 0, or VIV_EINVAL with a message in err, for a tolerance pair. */
+int viv_check_tolerances(char *err, double rtol, double atol);
 
 /* One component of the dense output at theta in [0, 1] (dense.c). */
 static inline double viv_dense_component(const double *rcont, int n, int i, double theta)

@@ -7,6 +7,7 @@
 #include <omp.h>
 #endif
 
+#include "integrator_impl.h"
 #include "model/model_impl.h"
 #include "response_impl.h"
 
@@ -50,10 +51,9 @@ int viv_response_set_tolerances(viv_response *r, double rtol, double atol)
 {
     if (!r)
         return VIV_EINVAL;
-    if (!viv_finite(rtol) || rtol <= 0)
-        return viv_fail(r->err, VIV_EINVAL, "rtol = %g is invalid: must be finite and > 0", rtol);
-    if (!viv_finite(atol) || atol < 0)
-        return viv_fail(r->err, VIV_EINVAL, "atol = %g is invalid: must be finite and >= 0", atol);
+    int rc = viv_check_tolerances(r->err, rtol, atol);
+    if (rc)
+        return rc;
     r->rtol = rtol;
     r->atol = atol;
     return VIV_OK;
