@@ -4,48 +4,30 @@
 
 #include "integrator_impl.h"
 
-static double g_at(viv_integrator *ig, const viv_event *ev, double theta, double *y)
+typedef struct {
+    viv_integrator *ig;
+    const viv_event *ev;
+    double *y; /* scratch for the dense state */
+} event_probe;
+
+/* g at theta inside the last step, on the dense output. */
+static double g_at(double theta, void *ctx)
 {
+    event_probe *p = ctx;
+    viv_integrator *ig = p->ig;
     for (int i = 0; i < ig->n; i++)
-        y[i] = viv_dense_component(ig->rcont, ig->n, i, theta);
-    return ev->g(ig->dense_t0 + theta * ig->dense_h, y, ev->user);
+        p->y[i] = viv_dense_component(ig->rcont, ig->n, i, theta);
+    return p->ev->g(ig->dense_t0 + theta * ig->dense_h, p->y, p->ev->user);
 }
 
-/* Root of g in theta on [a, b] with g(a) = ga, g(b) = gb of opposite
- * signs; returns the end of the final bracket on b's side, so that g
- * there already has its new sign. */
+/* The event's zero in theta on [a, b], on b's side so that g there already
+ * has its new sign; about 1e-12 relative in time. */
 static double locate(viv_integrator *ig, const viv_event *ev, double a, double ga, double b,
                      double gb)
 {
-    double *y = ig->y_stage;
+    event_probe p = {ig, ev, ig->y_stage};
     double tol = 1e-12 * fmax(1.0, fabs(ig->dense_t0 / ig->dense_h));
-    int side = 0;
-    for (int iter = 0; iter < 200 && fabs(b - a) > tol; iter++) {
-        double c = (a * gb - b * ga) / (gb - ga);
-        if (!(c > fmin(a, b) && c < fmax(a, b)))
-            c = 0.5 * (a + b);
-        double gc = g_at(ig, ev, c, y);
-        if (!viv_finite(gc))
-            break;
-        if ((gc > 0) == (gb > 0) && gc != 0) {
-            b = c;
-            gb = gc;
-            if (side == 1)
-                ga *= 0.5; /* Illinois: halve the stale end */
-            side = 1;
-        } else {
-            a = c;
-            ga = gc;
-            if (side == -1)
-                gb *= 0.5;
-            side = -1;
-            if (gc == 0) {
-                b = c;
-                break;
-            }
-        }
-    }
-    return b;
+    return viv_root_illinois(g_at, &p, a, ga, b, gb, tol);
 }
 
 int viv_events_init(viv_integrator *ig)
@@ -98,7 +80,7 @@ int viv_events_after_step(viv_integrator *ig)
         double first_theta = 2.0;
         for (int j = 0; j < ig->nevents; j++) {
             viv_event *ev = &ig->events[j];
-            double ga = done == 0.0 ? ev->g_prev : g_at(ig, ev, done, y);
+            double ga = done == 0.0 ? ev->g_prev : g_at(done, &(event_probe){ig, ev, y});
             double gb = ev->g(ig->t, ig->y, ev->user);
             if (!viv_finite(gb) || !viv_finite(ga))
                 return viv_fail(ig->err, VIV_ENONFINITE, "event %d is not finite near t = %.17g",

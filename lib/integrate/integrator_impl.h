@@ -71,6 +71,15 @@ static inline double viv_dense_component(const double *rcont, int n, int i, doub
                     s1 * (rcont[2 * n + i] + theta * (rcont[3 * n + i] + s1 * rcont[4 * n + i])));
 }
 
+/* A function of the position theta inside a step. */
+typedef double (*viv_root_fn)(double theta, void *ctx);
+
+/* A zero of f between a and b, where f(a) = fa and f(b) = fb have opposite
+ * signs, to within tol in theta (root.c).  Returns the end of the final
+ * bracket on b's side, where f already has b's sign (or is zero). */
+double viv_root_illinois(viv_root_fn f, void *ctx, double a, double fa, double b, double fb,
+                         double tol);
+
 /* Build the dense coefficients of the step just taken (dense.c). */
 void viv_dense_build(viv_integrator *ig, double h);
 

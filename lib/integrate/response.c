@@ -46,35 +46,24 @@ static int start(viv_worker *w, const viv_response *r, const viv_model *m, const
     return rc;
 }
 
-/* Zero of the dense component i (of n) minus target inside the step,
- * between theta = 0 (value ga) and 1 (value gb) of opposite signs, by the
- * Illinois method. */
+typedef struct {
+    const double *rcont;
+    int n, i;
+    double target;
+} component_probe;
+
+static double component_minus_target(double theta, void *ctx)
+{
+    const component_probe *p = ctx;
+    return viv_dense_component(p->rcont, p->n, p->i, theta) - p->target;
+}
+
+/* Where dense component i (of n) crosses target inside the step, given
+ * its values ga at theta = 0 and gb at 1 minus target, of opposite signs. */
 static double dense_root(const double *rc, int n, int i, double target, double ga, double gb)
 {
-    double a = 0, b = 1;
-    int side = 0;
-    for (int iter = 0; iter < 100 && b - a > 1e-14; iter++) {
-        double c = (a * gb - b * ga) / (gb - ga);
-        if (!(c > a && c < b))
-            c = 0.5 * (a + b);
-        double gc = viv_dense_component(rc, n, i, c) - target;
-        if (gc == 0)
-            return c;
-        if ((gc > 0) == (gb > 0)) {
-            b = c;
-            gb = gc;
-            if (side == 1)
-                ga *= 0.5;
-            side = 1;
-        } else {
-            a = c;
-            ga = gc;
-            if (side == -1)
-                gb *= 0.5;
-            side = -1;
-        }
-    }
-    return 0.5 * (a + b);
+    component_probe p = {rc, n, i, target};
+    return viv_root_illinois(component_minus_target, &p, 0.0, ga, 1.0, gb, 1e-14);
 }
 
 /* Extend [lo, hi] of component i by its extrema inside the step: zeros of
