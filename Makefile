@@ -43,10 +43,12 @@ TEST_SRC := $(sort $(wildcard test/test_*.c))
 TEST_BIN := $(TEST_SRC:test/%.c=$(B)/test/%)
 BENCH_SRC := $(sort $(wildcard test/bench/bench_*.c))
 BENCH_BIN := $(BENCH_SRC:test/bench/%.c=$(B)/bench/%)
-EXAMPLES := $(B)/bin/viv $(B)/bin/readme_example
+# examples/<name>.c, each one program over the public API (run by make check-examples).
+EXAMPLE_PROGS := readme_example sweep forward_uq calibrate consumer
+EXAMPLES := $(B)/bin/viv $(addprefix $(B)/bin/,$(EXAMPLE_PROGS))
 
 .PHONY: all tests deps-lib deps-test check check-unit check-fast check-cli check-abi check-install check-cxx \
-        check-readme check-sanitize check-valgrind check-clang demo bench docs install uninstall \
+        check-readme check-examples check-sanitize check-valgrind check-clang demo bench docs install uninstall \
         abi-baseline clean deps deps-demo
 
 all: deps-lib $(SHLIB) $(STLIB) $(EXAMPLES)
@@ -74,8 +76,8 @@ $(B)/bin/viv: $(wildcard examples/viv*.c examples/viv*.h) $(SHLIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_ALL) $(OMPFLAGS) -o $@ $(filter %.c,$^) $(LINK_VIV)
 
-# The README's example, built as the README says.
-$(B)/bin/readme_example: examples/readme_example.c $(SHLIB)
+# The examples (the README's among them), each from its one source file.
+$(addprefix $(B)/bin/,$(EXAMPLE_PROGS)): $(B)/bin/%: examples/%.c $(SHLIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_ALL) -o $@ $< $(LINK_VIV)
 
@@ -90,7 +92,7 @@ $(B)/bench/%: test/bench/%.c $(wildcard test/*.h test/bench/*.h) $(SHLIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_ALL) -Itest/bench -o $@ $< $(LINK_VIV)
 
-check: all deps-test check-unit check-cli check-readme check-abi check-cxx check-install \
+check: all deps-test check-unit check-cli check-readme check-examples check-abi check-cxx check-install \
        check-clang check-sanitize check-valgrind
 	@echo "make check: all passed"
 
@@ -104,6 +106,9 @@ check-cli: $(B)/bin/viv
 
 check-readme: $(B)/bin/readme_example
 	sh test/readme.sh README.md examples/readme_example.c $(B)/bin/readme_example
+
+check-examples: $(EXAMPLES)
+	sh test/examples.sh $(B)
 
 check-abi: $(SHLIB)
 	sh test/abi.sh $(SHLIB) lib/libviv.map abi/libviv.abi include

@@ -20,32 +20,8 @@ for f in lib/libviv.so lib/libviv.a lib/pkgconfig/viv.pc lib/cmake/viv/vivConfig
 done
 [ "$(readlink "$P/lib/libviv.so")" = libviv.so.0 ] || bad "lib/libviv.so does not point to libviv.so.0"
 
-# A consumer that computes something real: the response at U_r = 6.4 over a short run.
-cat >"$T/prog.c" <<'C'
-#include <stdio.h>
-#include <viv.h>
-
-int main(void)
-{
-    if (viv_version_number() != VIV_VERSION_NUMBER) {
-        fprintf(stderr, "library %d, headers %d\n", viv_version_number(), VIV_VERSION_NUMBER);
-        return 1;
-    }
-    viv_model *m = NULL;
-    viv_response *r = NULL;
-    double out[VIV_NMEASURES];
-    int rc = viv_model_new(&m);
-    if (!rc) rc = viv_response_new(&r);
-    if (!rc) rc = viv_model_set_ur(m, 6.4);
-    if (!rc) rc = viv_response_set_times(r, 20, 10);
-    if (!rc) rc = viv_response_compute(r, m, out, NULL);
-    if (!rc)
-        printf("%.17g,%.17g,%.17g,%.17g\n", out[0], out[1], out[2], out[3]);
-    viv_response_free(r);
-    viv_model_free(m);
-    return rc ? 1 : 0;
-}
-C
+# The consumer of examples/consumer.c: the response at U_r = 6.4 over a short run.
+cp examples/consumer.c "$T/prog.c"
 export PKG_CONFIG_PATH="$P/lib/pkgconfig"
 # The installed viv computes the same row: every consumer must print it.
 want=$(LD_LIBRARY_PATH='' "$P/bin/viv" sweep --ur 6.4 --t-end 20 --window 10 | sed -n 2p | cut -d, -f2-)

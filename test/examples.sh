@@ -1,0 +1,64 @@
+#!/bin/sh
+# Runs the examples of examples/ built into BUILD_DIR/bin and checks what they print.
+# Usage: examples.sh [BUILD_DIR]
+set -u
+B=${1:-build}
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+fails=0
+bad() { echo "examples: FAIL: $*"; fails=$((fails + 1)); }
+ok() { [ "$fails" = "$1" ] && echo "examples: $2 ok"; } # FAILS_BEFORE NAME
+run() { # NAME: run BUILD_DIR/bin/NAME into $T/NAME.out, 0 if it exited 0
+    "$B/bin/$1" >"$T/$1.out" || { bad "$1 exited $?"; cat "$T/$1.out"; return 1; }
+}
+
+# sweep: the CSV header; its U_r = 6.4 row is the one viv sweep computes (same library,
+# another caller: the two must agree to the last digit); the cross-flow amplitude peaks
+# inside the lock-in band of model.md (f/f_n near 1, U_r 5 ... 9) and is small at U_r = 2.
+n=$fails
+if run sweep; then
+    [ "$(head -n 1 "$T/sweep.out")" = "ur,ax_d,ay_d,fy_fn,xmean_d" ] || bad "sweep: header $(head -n 1 "$T/sweep.out")"
+    [ "$(wc -l <"$T/sweep.out")" -eq 52 ] || bad "sweep: $(wc -l <"$T/sweep.out") lines, not 1 + 51"
+    got=$(awk -F, '$1 == "6.4"' "$T/sweep.out" | cut -d, -f2-)
+    want=$("$B/bin/viv" sweep --ur 6.4 --quiet | sed -n 2p | cut -d, -f2-)
+    [ -n "$got" ] && [ "$got" = "$want" ] || bad "sweep: U_r = 6.4 row '$got', viv sweep '$want'"
+    awk -F, 'NR > 1 { if ($3 > m) { m = $3; u = $1; f = $4 } if ($1 == 2) low = $3 }
+        END { exit !(u >= 5 && u <= 9 && m > 0.15 && f > 0.9 && f < 1.3 && low < 0.05) }' \
+        "$T/sweep.out" || bad "sweep: the ay_d peak is not a lock-in peak"
+    ok "$n" sweep
+fi
+
+# forward_uq: one row per measure; the sparse-grid mean within 4 Monte Carlo standard
+# errors of the Monte Carlo mean (the program checks and says so); Sobol indices in
+# [0, 1], S1 <= ST, and for two inputs S1 + S1 <= 1 <= ST + ST (up to rounding).
+n=$fails
+if run forward_uq; then
+    [ "$(grep -c ',ok$' "$T/forward_uq.out")" -eq 4 ] || bad "forward_uq: not 4 passing rows"
+    awk -F, 'NR > 1 { e = 1e-9; for (i = 4; i <= 7; i++) if ($i < -e || $i > 1 + e) bad = 1
+        if ($4 > $6 + e || $5 > $7 + e || $4 + $5 > 1 + 1e-3 || $6 + $7 < 1 - 1e-3) bad = 1
+        if ($3 <= 0) bad = 1 } END { exit bad }' "$T/forward_uq.out" ||
+        bad "forward_uq: Sobol indices or sd out of range"
+    ok "$n" forward_uq
+fi
+
+# calibrate: the program checks truth coverage and R-hat; the posterior is also narrow
+# (sd below a tenth of the prior width 0.45: the data inform CL0).
+n=$fails
+if run calibrate; then
+    grep -q '^check: truth in 95% interval: ok; R-hat < 1.1: ok$' "$T/calibrate.out" ||
+        bad "calibrate: $(tail -n 1 "$T/calibrate.out")"
+    awk -F, '$1 == "CL0" { exit !($4 > 0 && $4 < 0.045) }' "$T/calibrate.out" ||
+        bad "calibrate: posterior sd not in (0, 0.045)"
+    ok "$n" calibrate
+fi
+
+# consumer: the row viv sweep prints for the same short run.
+n=$fails
+if run consumer; then
+    want=$("$B/bin/viv" sweep --ur 6.4 --t-end 20 --window 10 --quiet | sed -n 2p | cut -d, -f2-)
+    [ "$(cat "$T/consumer.out")" = "$want" ] || bad "consumer: '$(cat "$T/consumer.out")', viv sweep '$want'"
+    ok "$n" consumer
+fi
+
+[ $fails = 0 ] && echo "examples: ok"
+[ $fails = 0 ]
