@@ -105,7 +105,7 @@ check-cli: $(B)/bin/viv
 	sh test/cli.sh $(B)/bin/viv
 
 check-readme: $(B)/bin/readme_example
-	sh test/readme.sh README.md examples/readme_example.c $(B)/bin/readme_example
+	sh test/readme.sh README.md examples/readme_example.c $(B)/bin/readme_example docs/tutorial.md $(B)
 
 check-examples: $(EXAMPLES)
 	sh test/examples.sh $(B)

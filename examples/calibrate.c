@@ -5,7 +5,6 @@
  * time-series likelihood integrated at rtol 1e-5, atol 1e-8.  Prints the
  * posterior summary and checks it: the true CL0 inside the 95 % interval,
  * split-R-hat below 1.1 (exit status 1 otherwise). */
-#include <math.h>
 #include <stdio.h>
 #include <viv.h>
 

@@ -1,23 +1,83 @@
 #!/bin/sh
-# The README's C example is examples/readme_example.c, byte for byte, and runs.
-# Usage: readme.sh README.md examples/readme_example.c build/bin/readme_example
+# The README and the tutorial say what is true:
+#  1. the README's C example is examples/readme_example.c, byte for byte, and runs;
+#  2. docs/tutorial.md's ```sh blocks, run as one script as written (from the source tree,
+#     HOME a temporary directory: the tutorial installs into ~/.local);
+#  3. each command of the README's ```sh blocks, as written (in a temporary directory where
+#     build/ is BUILD_DIR and prog.c is examples/consumer.c, pkg-config finding the install
+#     of 2), except the few listed below that are run by other targets.
+# Usage: readme.sh README.md examples/readme_example.c build/bin/readme_example [TUTORIAL BUILD_DIR]
 set -u
-README=${1:?usage: readme.sh README EXAMPLE BINARY}
+README=${1:?usage: readme.sh README EXAMPLE BINARY [TUTORIAL BUILD_DIR]}
 EXAMPLE=${2:?}
 BIN=${3:?}
+TUTORIAL=${4:-}
+B=${5:-build}
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
-# The first ```c block of the README.
+status=0
+bad() { echo "readme: FAIL: $*"; status=1; }
+
+# The ```LANG blocks of a Markdown file, continuation lines joined, comments cut.
+blocks() { # LANG FILE
+    awk -v lang="$1" '$0 == "```" lang { inside = 1; next } /^```$/ { inside = 0 } inside' "$2" |
+        sed -e ':a' -e '/\\$/N; s/\\\n//; ta' -e 's/[[:space:]]\{1,\}#.*$//'
+}
+
+# 1. The first ```c block of the README.
 awk '/^```c$/ && !done { inside = 1; next } /^```$/ && inside { inside = 0; done = 1 } inside' \
     "$README" >"$T/block.c"
 if ! cmp -s "$T/block.c" "$EXAMPLE"; then
-    echo "readme: FAIL: the C example in $README differs from $EXAMPLE:"
+    bad "the C example in $README differs from $EXAMPLE:"
     diff "$EXAMPLE" "$T/block.c"
-    exit 1
 fi
-out=$("$BIN") || { echo "readme: FAIL: $BIN exited $?"; exit 1; }
+out=$("$BIN") || bad "$BIN exited $?"
 # The cross-flow lock-in band of model.md: at U_r = 6.4, ay/D of order 0.2, f/f_n in 0.95..1.3.
 echo "$out" | awk '{ for (i = 1; i <= NF; i++) { if ($i == "ay/D") ay = $(i + 2); if ($i == "f/f_n") f = $(i + 2) } }
     END { sub(",", "", ay); exit !(ay > 0.1 && ay < 0.4 && f > 0.95 && f < 1.3) }' ||
-    { echo "readme: FAIL: unexpected output: $out"; exit 1; }
-echo "readme: ok ($out)"
+    bad "unexpected output: $out"
+echo "readme: C example ok ($out)"
+[ -n "$TUTORIAL" ] || exit $status
+
+# 2. The tutorial, as one script.
+mkdir -p "$T/home"
+{ echo "set -e"; blocks sh "$TUTORIAL"; } >"$T/tutorial.sh"
+export B # the Makefile's build directory, for the tutorial's make commands
+if HOME=$T/home sh "$T/tutorial.sh" >"$T/tutorial.log" 2>&1; then
+    for f in sweep forward_uq calibrate sweep.csv; do
+        [ -s "$T/home/viv-tutorial/$f" ] || bad "the tutorial did not make ~/viv-tutorial/$f"
+    done
+    [ "$(wc -l <"$T/home/viv-tutorial/sweep.csv")" -eq 52 ] || bad "tutorial: sweep.csv is not 52 lines"
+    echo "readme: $TUTORIAL ok ($(grep -c . "$T/tutorial.sh") commands)"
+else
+    tail -n 20 "$T/tutorial.log"
+    bad "$TUTORIAL: a command failed (above)"
+fi
+
+# 3. The README's commands.
+W=$T/readme
+mkdir -p "$W"
+ln -s "$(cd "$B" && pwd)" "$W/build"
+cp examples/consumer.c "$W/prog.c"
+n=0
+blocks sh "$README" >"$T/readme.cmds"
+while IFS= read -r cmd; do
+    case $cmd in
+    "" ) continue ;;
+    "make demo"* | "make check"*) continue ;; # these are the targets that run this test
+    "make install PREFIX=/usr/local"*) continue ;; # needs root: check-install and 2 install
+    "build/bin/viv study"*) continue ;; # 20 s even --quick: check-cli runs study --quick
+    "build/bin/viv calibrate"*) cmd="$cmd --samples 200" ;; # 4 x 10000 runs take 30 s
+    "build/bin/viv "* | "cc "*) ;;
+    *) bad "README command not classified in test/readme.sh: $cmd"; continue ;;
+    esac
+    n=$((n + 1))
+    (cd "$W" && HOME=$T/home PKG_CONFIG_PATH=$T/home/.local/lib/pkgconfig \
+        LD_LIBRARY_PATH=$T/home/.local/lib sh -c "$cmd" >"$T/cmd.log" 2>&1) ||
+        { cat "$T/cmd.log"; bad "README command failed: $cmd"; }
+done <"$T/readme.cmds"
+for f in sweep.csv data.csv cal/summary.csv a.out; do
+    [ -s "$W/$f" ] || bad "the README's commands did not make $f"
+done
+echo "readme: $README commands ok ($n run)"
+exit $status
