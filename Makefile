@@ -1,10 +1,11 @@
 # libviv — one plain GNU make file.
 #
 #   make               library (shared + static) and build/bin/viv
-#   make check         every test: unit, CLI, install, ABI, sanitizers, valgrind
+#   make check         every test: unit, CLI, README/tutorial, examples, install, ABI, docs,
+#                      sanitizers, valgrind
 #   make demo          the seed study into out/study/
 #   make bench         benchmarks against GSL
-#   make docs          API reference (Doxygen) into build/docs/
+#   make docs          API reference (Doxygen) into build/docs/; fails on a warning
 #   make install PREFIX=/usr/local DESTDIR=
 #   make uninstall
 #   make OPENMP=0      build without OpenMP
@@ -92,7 +93,7 @@ $(B)/bench/%: test/bench/%.c $(wildcard test/*.h test/bench/*.h) $(SHLIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_ALL) -Itest/bench -o $@ $< $(LINK_VIV)
 
-check: all deps-test check-unit check-cli check-readme check-examples check-abi check-cxx check-install \
+check: all deps-test check-unit check-cli check-readme check-examples check-abi check-cxx check-install docs \
        check-clang check-sanitize check-valgrind
 	@echo "make check: all passed"
 
@@ -151,9 +152,11 @@ demo: all deps-demo
 bench: $(BENCH_BIN)
 	@for b in $(BENCH_BIN); do $$b || exit 1; done
 
+# Doxygen writes into build/docs (docs/Doxyfile); any warning fails the target.
 docs:
-	@mkdir -p $(B)/docs
+	@mkdir -p build/docs
 	doxygen docs/Doxyfile
+	@if [ -s build/docs/warnings.log ]; then cat build/docs/warnings.log; exit 1; fi
 
 # ---------------------------------------------------------------- install
 LIBDIR := $(PREFIX)/lib

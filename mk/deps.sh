@@ -29,6 +29,7 @@ test)
     need_cmd pkg-config pkg-config
     need_cmd groff groff-base
     need_cmd readelf binutils
+    need_cmd doxygen doxygen
     ;;
 demo)
     need_cmd gnuplot gnuplot-nox
