@@ -105,7 +105,7 @@ check-unit: $(TEST_BIN)
 check-cli: $(B)/bin/viv
 	sh test/cli.sh $(B)/bin/viv
 
-check-readme: $(B)/bin/readme_example
+check-readme: all
 	sh test/readme.sh README.md examples/readme_example.c $(B)/bin/readme_example docs/tutorial.md $(B)
 
 check-examples: $(EXAMPLES)

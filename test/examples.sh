@@ -13,8 +13,10 @@ run() { # NAME: run BUILD_DIR/bin/NAME into $T/NAME.out, 0 if it exited 0
 }
 
 # sweep: the CSV header; its U_r = 6.4 row is the one viv sweep computes (same library,
-# another caller: the two must agree to the last digit); the cross-flow amplitude peaks
-# inside the lock-in band of model.md (f/f_n near 1, U_r 5 ... 9) and is small at U_r = 2.
+# another caller: the two must agree to the last digit); the shape of docs/model.md
+# (from the specification's independent check): the in-line peak near U_r = 2.5 (its
+# height is not checked: see docs/model.md), the cross-flow peak inside the lock-in band U_r 4 ... 8.5
+# with fy_fn 0.95 ... 1.3 and ay_d of order 0.2, small amplitudes at U_r = 12.
 n=$fails
 if run sweep; then
     [ "$(head -n 1 "$T/sweep.out")" = "ur,ax_d,ay_d,fy_fn,xmean_d" ] || bad "sweep: header $(head -n 1 "$T/sweep.out")"
@@ -22,9 +24,11 @@ if run sweep; then
     got=$(awk -F, '$1 == "6.4"' "$T/sweep.out" | cut -d, -f2-)
     want=$("$B/bin/viv" sweep --ur 6.4 --quiet | sed -n 2p | cut -d, -f2-)
     [ -n "$got" ] && [ "$got" = "$want" ] || bad "sweep: U_r = 6.4 row '$got', viv sweep '$want'"
-    awk -F, 'NR > 1 { if ($3 > m) { m = $3; u = $1; f = $4 } if ($1 == 2) low = $3 }
-        END { exit !(u >= 5 && u <= 9 && m > 0.15 && f > 0.9 && f < 1.3 && low < 0.05) }' \
-        "$T/sweep.out" || bad "sweep: the ay_d peak is not a lock-in peak"
+    awk -F, 'NR > 1 { if ($3 > m) { m = $3; u = $1; f = $4 } if ($2 > mx) { mx = $2; ux = $1 }
+            if ($1 == 12) { hx = $2; hy = $3 } }
+        END { exit !(u >= 4 && u <= 8.5 && m > 0.1 && m < 0.4 && f > 0.95 && f < 1.3 &&
+                     ux >= 2 && ux <= 3 && mx > 0.1 && hx < 0.05 && hy < 0.05) }' \
+        "$T/sweep.out" || bad "sweep: not the expected shape of docs/model.md"
     ok "$n" sweep
 fi
 
