@@ -2,7 +2,8 @@
 # The README and the tutorial say what is true:
 #  1. the README's C example is examples/readme_example.c, byte for byte, and runs;
 #  2. docs/tutorial.md's ```sh blocks, run as one script as written (from the source tree,
-#     HOME a temporary directory: the tutorial installs into ~/.local);
+#     HOME a temporary directory: the tutorial installs into ~/.local), print what its
+#     ```text blocks show;
 #  3. each command of the README's ```sh blocks, as written (in a temporary directory where
 #     build/ is BUILD_DIR and prog.c is examples/consumer.c, pkg-config finding the install
 #     of 2), except the few listed below that are run by other targets.
@@ -48,7 +49,17 @@ if HOME=$T/home sh "$T/tutorial.sh" >"$T/tutorial.log" 2>&1; then
         [ -s "$T/home/viv-tutorial/$f" ] || bad "the tutorial did not make ~/viv-tutorial/$f"
     done
     [ "$(wc -l <"$T/home/viv-tutorial/sweep.csv")" -eq 52 ] || bad "tutorial: sweep.csv is not 52 lines"
-    echo "readme: $TUTORIAL ok ($(grep -c . "$T/tutorial.sh") commands)"
+    # The outputs the tutorial shows (its ```text blocks) are what the programs print.
+    blocks text "$TUTORIAL" | while IFS= read -r line; do
+        grep -qxF "$line" "$T/tutorial.log" "$T/home/viv-tutorial/sweep.csv" ||
+            echo "readme: FAIL: $TUTORIAL shows '$line', which the programs do not print"
+    done >"$T/shown.log"
+    if [ -s "$T/shown.log" ]; then
+        cat "$T/shown.log"
+        status=1
+    else
+        echo "readme: $TUTORIAL ok ($(grep -c . "$T/tutorial.sh") commands, its outputs as shown)"
+    fi
 else
     tail -n 20 "$T/tutorial.log"
     bad "$TUTORIAL: a command failed (above)"
