@@ -50,10 +50,34 @@ if HOME=$T/home sh "$T/tutorial.sh" >"$T/tutorial.log" 2>&1; then
     done
     [ "$(wc -l <"$T/home/viv-tutorial/sweep.csv")" -eq 52 ] || bad "tutorial: sweep.csv is not 52 lines"
     # The outputs the tutorial shows (its ```text blocks) are what the programs print.
-    blocks text "$TUTORIAL" | while IFS= read -r line; do
-        grep -qxF "$line" "$T/tutorial.log" "$T/home/viv-tutorial/sweep.csv" ||
-            echo "readme: FAIL: $TUTORIAL shows '$line', which the programs do not print"
-    done >"$T/shown.log"
+    # Numbers match to 1e-6 relative: the last digits of a %.17g may move with the CPU's
+    # libm variant (glibc picks FMA code paths at run time).
+    blocks text "$TUTORIAL" >"$T/shown.txt"
+    cat "$T/tutorial.log" "$T/home/viv-tutorial/sweep.csv" >"$T/printed.txt"
+    awk -v tut="$TUTORIAL" '
+        function skeleton(s) { gsub(/[-+]?[0-9]+(\.[0-9]*)?([eE][-+]?[0-9]+)?/, "#", s); return s }
+        function numbers(s, out,   n) {
+            n = 0
+            while (match(s, /[-+]?[0-9]+(\.[0-9]*)?([eE][-+]?[0-9]+)?/)) {
+                out[++n] = substr(s, RSTART, RLENGTH) + 0; s = substr(s, RSTART + RLENGTH)
+            }
+            return n
+        }
+        function close_enough(a, b, n,   i, d) {
+            for (i = 1; i <= n; i++) {
+                d = a[i] - b[i]; if (d < 0) d = -d
+                if (d > 1e-6 * (a[i] < 0 ? -a[i] : a[i]) + 1e-12) return 0
+            }
+            return 1
+        }
+        NR == FNR { printed[++np] = $0; next }
+        {
+            k = skeleton($0); n = numbers($0, want); found = 0
+            for (j = 1; j <= np && !found; j++)
+                if (skeleton(printed[j]) == k && numbers(printed[j], got) == n)
+                    found = close_enough(want, got, n)
+            if (!found) print "readme: FAIL: " tut " shows \047" $0 "\047, which the programs do not print"
+        }' "$T/printed.txt" "$T/shown.txt" >"$T/shown.log"
     if [ -s "$T/shown.log" ]; then
         cat "$T/shown.log"
         status=1
