@@ -139,6 +139,56 @@ VIV_API int viv_mcmc_set_gaussian(viv_mcmc *m, viv_mcmc_predict_fn f, void *user
                                   const double *sigma);
 /**@}*/
 
+/** @name Delayed acceptance (Christen & Fox 2005)
+ * A cheap approximation of the log-likelihood (a surrogate) screens the
+ * proposals so that the exact target runs less often, while the chains
+ * still sample the exact posterior.  The chosen sampler (RWM, AM, DR or
+ * DRAM, its adaptation included) runs on the screening posterior
+ * `pi*(q) ∝ exp(approx(q)) pi(q)`; when it moves from `x` to `y`, the
+ * exact target runs at `y` and the move is kept with probability
+ * `min(1, pi(y) pi*(x) / (pi(x) pi*(y)))`, otherwise the chain stays at
+ * `x`.  An iteration whose screening stage stays at `x` costs no exact run.
+ * The approximation must be finite wherever the exact target is (else that
+ * region is never visited); the closer it is, the more moves pass the
+ * exact stage. */
+/**@{*/
+/**
+ * Screen with the approximate log-likelihood `f` (same contract as
+ * #viv_mcmc_loglik_fn, the prior added by the library; a failure or a
+ * non-finite value rejects the proposal at the screening stage); NULL
+ * switches screening off (the default).  Takes effect at the next run.
+ * @return 0, VIV_EINVAL (NULL `m`).
+ */
+VIV_API int viv_mcmc_set_screening(viv_mcmc *m, viv_mcmc_loglik_fn f, void *user);
+
+/**
+ * The exact-stage acceptance probability of delayed acceptance, the one
+ * the samplers use; exported so that it can be checked against detailed
+ * balance.  Logs of the exact target `lp_*` and of the screening one
+ * `lpa_*` at the current point `x` and the screened move `y`.  Returns
+ * `min(1, pi(y) pi*(x) / (pi(x) pi*(y)))`; 0 when `pi(y) = 0`.
+ */
+VIV_API double viv_mcmc_da_alpha(double lp_x, double lp_y, double lpa_x, double lpa_y);
+
+/** Delayed-acceptance counters of one chain, read with viv_mcmc_get_screen_counts(). */
+enum viv_mcmc_screen_count {
+    VIV_MCMC_TARGET_RUNS = 0,  /**< calls of the exact target (model runs), screening or not */
+    VIV_MCMC_SCREEN_RUNS = 1,  /**< calls of the screening log-likelihood */
+    VIV_MCMC_SCREENED_OUT = 2, /**< iterations that stopped at the screen: exact runs saved */
+    VIV_MCMC_SCREEN_PASSED = 3 /**< screened moves sent to the exact stage (one run each) */
+};
+/** Number of delayed-acceptance counters. */
+#define VIV_MCMC_NSCREEN 4
+/**
+ * The delayed-acceptance counters of `chain` (after a run; with screening
+ * off only #VIV_MCMC_TARGET_RUNS is nonzero) into `counts[VIV_MCMC_NSCREEN]`.
+ * Like viv_mcmc_get_counts(), over iterations 1 ... (the evaluations at
+ * the start are not counted).
+ */
+VIV_API int viv_mcmc_get_screen_counts(const viv_mcmc *m, int chain,
+                                       long counts[VIV_MCMC_NSCREEN]);
+/**@}*/
+
 /** @name Sampler */
 /**@{*/
 /** Choose the sampler (a `viv_mcmc_sampler` value). */
@@ -249,9 +299,9 @@ VIV_API int viv_mcmc_get_chain(const viv_mcmc *m, int chain, double *theta, doub
 /** Counters of one chain, read with viv_mcmc_get_counts(). */
 enum viv_mcmc_count {
     VIV_MCMC_PROPOSED = 0,  /**< first-stage proposals (one per iteration) */
-    VIV_MCMC_ACCEPTED1 = 1, /**< accepted at the first stage */
+    VIV_MCMC_ACCEPTED1 = 1, /**< accepted at the first stage (with screening: and at the exact one) */
     VIV_MCMC_PROPOSED2 = 2, /**< second-stage proposals */
-    VIV_MCMC_ACCEPTED2 = 3, /**< accepted at the second stage */
+    VIV_MCMC_ACCEPTED2 = 3, /**< accepted at the second stage (with screening: and at the exact one) */
     VIV_MCMC_OUTSIDE = 4,   /**< proposals outside the prior's support (target not run) */
     VIV_MCMC_FAILED = 5,    /**< target callbacks that failed */
     VIV_MCMC_NONFINITE = 6  /**< target values that were not finite */

@@ -83,30 +83,42 @@ static unsigned long chain_seed(unsigned long seed, int k)
     return (unsigned long)(z ^ (z >> 31));
 }
 
+/* The log-posterior (and the screening one) at the start x of chain k;
+ * whether they are finite. */
+static int start_values(const viv_mcmc *m, viv_chain *c, int k)
+{
+    viv_mcmc_logpost(m, c, k, c->x, &c->s.logpost);
+    c->s.logpost_approx = 0;
+    if (m->screen && c->s.logpost > -INFINITY)
+        viv_mcmc_logpost_approx(m, c, k, c->x, &c->s.logpost_approx);
+    return c->s.logpost > -INFINITY && c->s.logpost_approx > -INFINITY;
+}
+
 /* Iteration 0 of chain k: its stream, start, log-posterior and proposal. */
 static int chain_init(viv_mcmc *m, viv_chain *c, int k, const double *L0)
 {
     int d = m->d;
     gsl_rng_set(c->rng, chain_seed(m->seed, k));
     memcpy(c->chol, L0, sizeof *L0 * d * d);
+    int ok = 0;
     if (m->start_set[k]) {
         memcpy(c->x, m->starts + (size_t)k * d, sizeof *c->x * d);
-        viv_mcmc_logpost(m, c, k, c->x, &c->s.logpost);
+        ok = start_values(m, c, k);
     } else {
-        c->s.logpost = -INFINITY;
-        for (int t = 0; t < START_DRAWS && !(c->s.logpost > -INFINITY); t++) {
+        for (int t = 0; t < START_DRAWS && !ok; t++) {
             for (int i = 0; i < d; i++)
                 c->x[i] = viv_prior_draw(&m->prior[i], c->rng);
-            viv_mcmc_logpost(m, c, k, c->x, &c->s.logpost);
+            ok = start_values(m, c, k);
         }
     }
-    if (!(c->s.logpost > -INFINITY))
+    if (!ok)
         return viv_fail(m->err, VIV_ENONFINITE,
-                        m->start_set[k] ? "chain %d: the log-posterior at the start is not finite"
+                        m->start_set[k] ? "chain %d: the log-posterior (or the screening one) at the start is not finite"
                                         : "chain %d: no start drawn from the prior has a finite "
                                           "log-posterior",
                         k);
     memset(c->s.counts, 0, sizeof c->s.counts);
+    memset(c->s.screen, 0, sizeof c->s.screen);
     c->samples[0] = c->s.logpost;
     memcpy(c->samples + 1, c->x, sizeof *c->x * d);
     if (viv_mcmc_adaptive(m)) {

@@ -36,6 +36,8 @@ uint64_t viv_mcmc_config_hash(const viv_mcmc *m)
         h = fnv(h, m->gauss.group, sizeof *m->gauss.group * m->gauss.n);
         h = fnv(h, m->gauss.inv2s2, sizeof *m->gauss.inv2s2 * m->gauss.ngroups);
     }
+    int screening = m->screen != NULL;
+    h = fnv(h, &screening, sizeof screening);
     long longs[5] = {m->sampler, m->adapt_start, m->adapt_interval, m->nchains, m->nsamples};
     double dbl[2] = {m->adapt_eps, m->dr_scale};
     h = fnv(h, longs, sizeof longs);

@@ -79,17 +79,24 @@ static int gauss_loglik(const viv_gauss *g, const double *theta, double *pred, i
     return 0;
 }
 
-void viv_mcmc_logpost(const viv_mcmc *m, viv_chain *c, int chain, const double *theta, double *lp)
+static double log_prior(const viv_mcmc *m, const double *theta)
 {
     double prior = 0;
     for (int i = 0; i < m->d; i++)
         prior += viv_prior_logpdf(&m->prior[i], theta[i]);
+    return prior;
+}
+
+void viv_mcmc_logpost(const viv_mcmc *m, viv_chain *c, int chain, const double *theta, double *lp)
+{
+    double prior = log_prior(m, theta);
     *lp = -INFINITY;
     if (!viv_finite(prior)) {
         c->s.counts[VIV_MCMC_OUTSIDE]++;
         return;
     }
     double logl = 0;
+    c->s.screen[VIV_MCMC_TARGET_RUNS]++;
     int rc = m->target == TARGET_GAUSSIAN
                  ? gauss_loglik(&m->gauss, theta, c->work + 4 * m->d, chain, &logl)
                  : m->loglik(theta, &logl, chain, m->loglik_user);
@@ -102,4 +109,29 @@ void viv_mcmc_logpost(const viv_mcmc *m, viv_chain *c, int chain, const double *
         return;
     }
     *lp = prior + logl;
+}
+
+int viv_mcmc_set_screening(viv_mcmc *m, viv_mcmc_loglik_fn f, void *user)
+{
+    if (!m)
+        return VIV_EINVAL;
+    m->screen = f;
+    m->screen_user = f ? user : NULL;
+    return VIV_OK;
+}
+
+/* Outside the support the target is not run at the exact stage either, so
+ * it is counted once, here, as OUTSIDE. */
+void viv_mcmc_logpost_approx(const viv_mcmc *m, viv_chain *c, int chain, const double *theta,
+                             double *lp)
+{
+    double prior = log_prior(m, theta), logl = 0;
+    *lp = -INFINITY;
+    if (!viv_finite(prior)) {
+        c->s.counts[VIV_MCMC_OUTSIDE]++;
+        return;
+    }
+    c->s.screen[VIV_MCMC_SCREEN_RUNS]++;
+    if (m->screen(theta, &logl, chain, m->screen_user) == 0 && viv_finite(logl))
+        *lp = prior + logl;
 }

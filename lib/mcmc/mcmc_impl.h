@@ -38,8 +38,10 @@ typedef struct {
  * samples (the struct is saved as raw bytes, the arrays one by one). */
 typedef struct {
     long counts[VIV_MCMC_NCOUNTS];
+    long screen[VIV_MCMC_NSCREEN]; /* delayed-acceptance counters */
     long nadapt; /* iterations in the running mean/covariance */
     double logpost;
+    double logpost_approx; /* the screening log-posterior at x (delayed acceptance) */
 } viv_chain_scalars;
 
 typedef struct {
@@ -61,6 +63,8 @@ struct viv_mcmc {
     viv_mcmc_loglik_fn loglik;
     void *loglik_user;
     viv_gauss gauss;
+    viv_mcmc_loglik_fn screen; /* NULL: no delayed acceptance */
+    void *screen_user;
 
     int sampler;
     double *cov0; /* d*d, NULL: default from the priors */
@@ -90,8 +94,14 @@ double viv_prior_draw(const viv_prior *p, gsl_rng *rng);
 double viv_prior_width(const viv_prior *p);
 int viv_prior_check(const viv_mcmc *m, const double *theta); /* index outside, or -1 */
 
-/* likelihood.c: log-posterior at theta of chain c into *lp; counts failures. */
+/* likelihood.c: log-posterior at theta of chain c into *lp; counts failures.
+ * The _approx one is the screening log-posterior (prior + the screening
+ * log-likelihood); a point outside, a failure or a non-finite value is -Inf. */
+typedef void (*viv_logpost_fn)(const viv_mcmc *m, viv_chain *c, int chain, const double *theta,
+                               double *lp);
 void viv_mcmc_logpost(const viv_mcmc *m, viv_chain *c, int chain, const double *theta, double *lp);
+void viv_mcmc_logpost_approx(const viv_mcmc *m, viv_chain *c, int chain, const double *theta,
+                             double *lp);
 void viv_gauss_clear(viv_gauss *g);
 
 /* cholesky.c: lower factor L of the d*d matrix a + jitter diag(a) (L must

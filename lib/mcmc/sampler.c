@@ -2,7 +2,15 @@
  * proposal, optionally followed by a second, shrunk, delayed-rejection
  * stage (Tierney & Mira 1999; Mira 2001), and the adaptive-Metropolis
  * update of the proposal covariance (Haario, Saksman & Tamminen 2001);
- * both together are DRAM (Haario, Laine, Mira & Saksman 2006). */
+ * both together are DRAM (Haario, Laine, Mira & Saksman 2006).
+ *
+ * Delayed acceptance (Christen & Fox 2005): with a screening
+ * log-posterior pi*, the whole (DR) kernel K* above runs on pi* instead of
+ * pi; K* is reversible with respect to pi*, so a move x -> y it makes is
+ * then accepted with min(1, pi(y) pi*(x) / (pi(x) pi*(y))), which makes
+ * the composite kernel reversible with respect to the exact pi:
+ * pi(x) K*(x,y) a(x,y) = K*(x,y) pi*(x) min(pi(x)/pi*(x), pi(y)/pi*(y)),
+ * symmetric in x, y.  Every iteration K* leaves at x costs no exact run. */
 #include <string.h>
 
 #include <gsl/gsl_randist.h>
@@ -41,6 +49,11 @@ double viv_mcmc_dr_alpha2(double lp_x, double lp_y1, double lp_y2, double lq1_x_
     return r < 1.0 ? r : 1.0;
 }
 
+double viv_mcmc_da_alpha(double lp_x, double lp_y, double lpa_x, double lpa_y)
+{
+    return lp_y > -INFINITY ? min1exp((lp_y - lp_x) - (lpa_y - lpa_x)) : 0.0;
+}
+
 /* -|L^-1 v|^2 / 2: the log of the Gaussian proposal density of a step v,
  * up to the constant that cancels in every ratio. */
 static double log_q(const double *L, int d, const double *v, double *w)
@@ -72,22 +85,22 @@ static void draw_normals(gsl_rng *rng, int d, double *z)
 /* The second stage from x after y1 (value lp1) was rejected: y2 = x +
  * scale L z.  Both proposals are symmetric, so q2's ratio is 1, and
  * q1(x, y1) is exp(-|z1|^2 / 2). */
-static int second_stage(const viv_mcmc *m, viv_chain *c, int chain, double lp1, double lq_x_y1,
-                        double *lp2)
+static int second_stage(const viv_mcmc *m, viv_chain *c, int chain, viv_logpost_fn eval,
+                        double lp_x, double lp1, double lq_x_y1, double *lp2)
 {
     int d = m->d;
     double *y1 = c->work, *y2 = c->work + d, *z = c->work + 2 * d, *w = c->work + 3 * d;
     draw_normals(c->rng, d, z);
     viv_chol_apply(c->chol, d, m->dr_scale, c->x, z, y2);
     c->s.counts[VIV_MCMC_PROPOSED2]++;
-    viv_mcmc_logpost(m, c, chain, y2, lp2);
+    eval(m, c, chain, y2, lp2);
     if (!(*lp2 > -INFINITY))
         return 0;
     for (int i = 0; i < d; i++)
         z[i] = y1[i] - y2[i];
     double lq_y2_y1 = log_q(c->chol, d, z, w);
     double a2 =
-        viv_mcmc_dr_alpha2(c->s.logpost, lp1, *lp2, lq_x_y1, lq_x_y1, lq_y2_y1, lq_y2_y1, 0.0, 0.0);
+        viv_mcmc_dr_alpha2(lp_x, lp1, *lp2, lq_x_y1, lq_x_y1, lq_y2_y1, lq_y2_y1, 0.0, 0.0);
     return a2 >= 1.0 || gsl_rng_uniform(c->rng) < a2;
 }
 
@@ -145,29 +158,57 @@ void viv_mcmc_cov0(const viv_mcmc *m, double *cov)
         cov[i * d + i] = cov0_diag(m, i);
 }
 
-void viv_mcmc_step(const viv_mcmc *m, viv_chain *c, int chain, long it)
+/* The (DR) kernel on the log-posterior `eval`, whose value at x is
+ * `lp_x`: the stage (1 or 2) whose candidate (work y1 or y2) it accepted,
+ * with its value in *lp, or 0 when it stays at x. */
+static int kernel(const viv_mcmc *m, viv_chain *c, int chain, viv_logpost_fn eval, double lp_x,
+                  double *lp)
 {
     int d = m->d;
-    double *y1 = c->work, *y2 = c->work + d, *z = c->work + 2 * d;
+    double *y1 = c->work, *z = c->work + 2 * d;
     draw_normals(c->rng, d, z);
     viv_chol_apply(c->chol, d, 1.0, c->x, z, y1);
     c->s.counts[VIV_MCMC_PROPOSED]++;
-    double lp1, lp2;
-    viv_mcmc_logpost(m, c, chain, y1, &lp1);
-    double la = lp1 - c->s.logpost;
-    if (lp1 > -INFINITY && (la >= 0 || gsl_rng_uniform(c->rng) < exp(la))) {
-        c->s.counts[VIV_MCMC_ACCEPTED1]++;
-        copy(c->x, y1, d);
-        c->s.logpost = lp1;
-    } else if (delayed_rejection(m)) {
-        double lq_x_y1 = 0;
-        for (int i = 0; i < d; i++)
-            lq_x_y1 -= 0.5 * z[i] * z[i];
-        if (second_stage(m, c, chain, lp1, lq_x_y1, &lp2)) {
-            c->s.counts[VIV_MCMC_ACCEPTED2]++;
-            copy(c->x, y2, d);
-            c->s.logpost = lp2;
-        }
+    eval(m, c, chain, y1, lp);
+    double la = *lp - lp_x;
+    if (*lp > -INFINITY && (la >= 0 || gsl_rng_uniform(c->rng) < exp(la)))
+        return 1;
+    if (!delayed_rejection(m))
+        return 0;
+    double lq_x_y1 = 0, lp1 = *lp;
+    for (int i = 0; i < d; i++)
+        lq_x_y1 -= 0.5 * z[i] * z[i];
+    return second_stage(m, c, chain, eval, lp_x, lp1, lq_x_y1, lp) ? 2 : 0;
+}
+
+/* Delayed acceptance's exact stage for the candidate y that passed the
+ * screen with screening value lpa: its exact value into *lp, and whether
+ * it is accepted. */
+static int exact_stage(const viv_mcmc *m, viv_chain *c, int chain, const double *y, double lpa,
+                       double *lp)
+{
+    c->s.screen[VIV_MCMC_SCREEN_PASSED]++;
+    viv_mcmc_logpost(m, c, chain, y, lp);
+    double a = viv_mcmc_da_alpha(c->s.logpost, *lp, c->s.logpost_approx, lpa);
+    return a >= 1.0 || gsl_rng_uniform(c->rng) < a;
+}
+
+void viv_mcmc_step(const viv_mcmc *m, viv_chain *c, int chain, long it)
+{
+    int d = m->d, screen = m->screen != NULL;
+    double lp = -INFINITY, lpa = -INFINITY;
+    int stage = screen ? kernel(m, c, chain, viv_mcmc_logpost_approx, c->s.logpost_approx, &lpa)
+                       : kernel(m, c, chain, viv_mcmc_logpost, c->s.logpost, &lp);
+    const double *y = stage == 2 ? c->work + d : c->work;
+    if (screen && stage == 0)
+        c->s.screen[VIV_MCMC_SCREENED_OUT]++;
+    if (screen && stage != 0 && !exact_stage(m, c, chain, y, lpa, &lp))
+        stage = 0;
+    if (stage != 0) {
+        c->s.counts[stage == 1 ? VIV_MCMC_ACCEPTED1 : VIV_MCMC_ACCEPTED2]++;
+        copy(c->x, y, d);
+        c->s.logpost = lp;
+        c->s.logpost_approx = lpa;
     }
     double *row = c->samples + (size_t)it * (d + 1);
     row[0] = c->s.logpost;

@@ -229,7 +229,8 @@ int viv_mcmc_get_chain(const viv_mcmc *m, int chain, double *theta, double *logp
     return VIV_OK;
 }
 
-int viv_mcmc_get_counts(const viv_mcmc *m, int chain, long counts[VIV_MCMC_NCOUNTS])
+/* The counters of a chain after a run: `screen` picks the delayed-acceptance ones. */
+static int chain_counters(const viv_mcmc *m, int chain, int screen, long *counts)
 {
     if (!m || !counts)
         return VIV_EINVAL;
@@ -238,6 +239,20 @@ int viv_mcmc_get_counts(const viv_mcmc *m, int chain, long counts[VIV_MCMC_NCOUN
         rc = check_chain(m, chain, 0);
     if (rc != 0)
         return rc;
-    memcpy(counts, m->chains[chain].s.counts, sizeof m->chains[chain].s.counts);
+    const viv_chain_scalars *s = &m->chains[chain].s;
+    if (screen)
+        memcpy(counts, s->screen, sizeof s->screen);
+    else
+        memcpy(counts, s->counts, sizeof s->counts);
     return VIV_OK;
+}
+
+int viv_mcmc_get_counts(const viv_mcmc *m, int chain, long counts[VIV_MCMC_NCOUNTS])
+{
+    return chain_counters(m, chain, 0, counts);
+}
+
+int viv_mcmc_get_screen_counts(const viv_mcmc *m, int chain, long counts[VIV_MCMC_NSCREEN])
+{
+    return chain_counters(m, chain, 1, counts);
 }
