@@ -15,6 +15,7 @@ static const viv_study_part *const parts[] = {
     &viv_study_fig4,
     &viv_study_fig5,
     &viv_study_fig6,
+    &viv_study_da,
 };
 #define NPARTS (sizeof parts / sizeof parts[0])
 

@@ -37,6 +37,7 @@ extern const viv_study_part viv_study_fig3; /* viv_study_fig3.c */
 extern const viv_study_part viv_study_fig4; /* viv_study_fig4.c */
 extern const viv_study_part viv_study_fig5; /* viv_study_fig5.c */
 extern const viv_study_part viv_study_fig6; /* viv_study_fig6.c: figures 6 and 7 */
+extern const viv_study_part viv_study_da;   /* viv_study_da.c: delayed acceptance */
 
 /**
  * Open DIR/<file>.csv for writing (a temporary name, renamed on close).

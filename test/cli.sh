@@ -305,11 +305,21 @@ expect_eq "fig6 summary params" "$(sed 1d "$T/study/fig6_summary.csv" | cut -d, 
 shift=$(sed -n 2p "$T/study/fig6_tolerance.csv" | cut -d, -f8)
 awk -v s="$shift" 'BEGIN { exit !(s < 0.1) }' || fail "fig6 tolerance check: CD0 mean moves by $shift sd"
 expect_eq "fig7 header" "$(head -n 1 "$T/study/fig7_chains.csv")" "chain,iter,logpost,CD0,CL0,relerr_CD0,relerr_CL0"
+# Delayed acceptance: same posterior (|z| < 3 for means and sds), fewer exact model runs.
+expect_eq "da header" "$(head -n 1 "$T/study/da_compare.csv")" \
+    "param,mean_exact,sd_exact,mcse_exact,ess_exact,mean_da,sd_da,mcse_da,ess_da,z_mean,z_sd,runs_exact,runs_da,runs_saved,surrogate_points,exact_stage_accept"
+expect_eq "da params" "$(sed 1d "$T/study/da_compare.csv" | cut -d, -f1 | tr '\n' ' ')" "CD0 CL0 "
+[ -s "$T/study/da_surrogate.sgc" ] || fail "study --quick did not write da_surrogate.sgc"
+tests=$((tests + 1))
+sed 1d "$T/study/da_compare.csv" | awk -F, '{ if (!($10 > -3 && $10 < 3 && $11 > -3 && $11 < 3 &&
+    $13 < $12 && $14 > 0.5)) bad = 1 } END { exit bad }' ||
+    fail "delayed acceptance: posterior off or no model runs saved: $(cat "$T/study/da_compare.csv")"
+grep -q "delayed-acceptance DRAM" "$T/study/index.md" || fail "index.md does not list da_compare"
 grep -q fig2_amplitude "$T/study/index.md" && grep -q fig3_trajectories "$T/study/index.md" ||
     fail "index.md does not list the figures"
 if command -v gnuplot >/dev/null 2>&1; then
     for f in fig2_amplitude.png fig3_trajectories.png fig4_uq.png fig5_data.png fig6_posterior.png \
-        fig7_chains.png; do
+        fig7_chains.png da_compare.png; do
         [ -s "$T/study/$f" ] || fail "study did not draw $f although gnuplot is installed"
     done
 else
