@@ -102,7 +102,8 @@ static int run_uq(const char *cmd, const viv_uq *uq, const viv_model *model,
 int viv_uq_at(const char *cmd, const viv_uq *uq, const viv_model *model,
               const viv_response *response, double ur, viv_uq_result *res, viv_sgc **keep)
 {
-    return run_uq(cmd, uq, model, response, ur, DEFAULT_BUDGET, res, keep);
+    return run_uq(cmd, uq, model, response, ur, uq->budget > 0 ? uq->budget : DEFAULT_BUDGET,
+                  res, keep);
 }
 
 void viv_uq_header(FILE *fp, const viv_uq *uq)

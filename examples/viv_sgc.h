@@ -21,6 +21,7 @@ typedef struct viv_uq {
     int grid;                              /**< VIV_UQ_* */
     long level;                            /**< VIV_UQ_LEVEL */
     double tol;                            /**< adaptive modes */
+    long budget;                           /**< adaptive modes: points (0: viv sgc's default) */
 } viv_uq;
 
 /** Results at one U_r, per measure (row-major: measure, then parameter). */

@@ -13,6 +13,7 @@ static const viv_study_part *const parts[] = {
     &viv_study_fig2,
     &viv_study_fig3,
     &viv_study_fig4,
+    &viv_study_fig4b,
     &viv_study_fig5,
     &viv_study_fig6,
     &viv_study_da,

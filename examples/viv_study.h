@@ -35,6 +35,7 @@ typedef struct viv_study_part {
 extern const viv_study_part viv_study_fig2; /* viv_study_fig2.c */
 extern const viv_study_part viv_study_fig3; /* viv_study_fig3.c */
 extern const viv_study_part viv_study_fig4; /* viv_study_fig4.c */
+extern const viv_study_part viv_study_fig4b; /* viv_study_fig4b.c: 9-parameter screening */
 extern const viv_study_part viv_study_fig5; /* viv_study_fig5.c */
 extern const viv_study_part viv_study_fig6; /* viv_study_fig6.c: figures 6 and 7 */
 extern const viv_study_part viv_study_da;   /* viv_study_da.c: delayed acceptance */
