@@ -241,9 +241,10 @@ static void rows(FILE *fp, const void *data)
                names[i], d[VIV_MCMC_MEAN], e[VIV_MCMC_MEAN], zm, d[VIV_MCMC_SD], e[VIV_MCMC_SD],
                zs, fabs(zm) < 3 && fabs(zs) < 3 ? "" : "  NOT within 3 MC errors");
     }
-    printf("  delayed acceptance: %ld exact model runs against %ld (%.0f %% saved), surrogate "
-           "of %zu runs, exact stage keeps %.0f %% of the screened moves\n",
-           rd, re, 100.0 * (1.0 - (double)rd / (double)re), c->npts,
+    printf("  delayed acceptance: %ld exact model runs against %ld (%.0f %% saved; %.0f %% with "
+           "the surrogate's %zu), exact stage keeps %.0f %% of the screened moves\n",
+           rd, re, 100.0 * (1.0 - (double)rd / (double)re),
+           100.0 * (1.0 - (double)(rd + (long)c->npts) / (double)re), c->npts,
            100.0 * (double)total(c->da, -1) / pass);
 }
 

@@ -305,6 +305,15 @@ expect_eq "fig6 summary params" "$(sed 1d "$T/study/fig6_summary.csv" | cut -d, 
 shift=$(sed -n 2p "$T/study/fig6_tolerance.csv" | cut -d, -f8)
 awk -v s="$shift" 'BEGIN { exit !(s < 0.1) }' || fail "fig6 tolerance check: CD0 mean moves by $shift sd"
 expect_eq "fig7 header" "$(head -n 1 "$T/study/fig7_chains.csv")" "chain,iter,logpost,CD0,CL0,relerr_CD0,relerr_CL0"
+# Figure 4b: nine total indices per measure, in [0, 1] (up to rounding), 4 rows per U_r (1, 5, 9 in --quick).
+expect_eq "fig4b header" "$(head -n 1 "$T/study/fig4b_screening.csv")" \
+    "ur,measure,mean,sd,points,S1_St,S1_CL0,S1_CD0,S1_CDfl,S1_Ax,S1_Ay,S1_ex,S1_ey,S1_K,ST_St,ST_CL0,ST_CD0,ST_CDfl,ST_Ax,ST_Ay,ST_ex,ST_ey,ST_K"
+expect_eq "fig4b U_r values" "$(sed 1d "$T/study/fig4b_screening.csv" | cut -d, -f1 | uniq | tr '\n' ' ')" "1 5 9 "
+tests=$((tests + 1))
+sed 1d "$T/study/fig4b_screening.csv" | awk -F, '$2 == "ax_d" || $2 == "ay_d" { s = 0
+    for (i = 15; i <= 23; i++) { if ($i < -1e-9 || $i > 1 + 1e-9) bad = 1; s += $i }
+    if (s < 0.99) bad = 1 } END { exit bad }' ||
+    fail "fig4b: total Sobol indices outside [0, 1] or summing below 1"
 # Delayed acceptance: same posterior (|z| < 3 for means and sds), fewer exact model runs.
 expect_eq "da header" "$(head -n 1 "$T/study/da_compare.csv")" \
     "param,mean_exact,sd_exact,mcse_exact,ess_exact,mean_da,sd_da,mcse_da,ess_da,z_mean,z_sd,runs_exact,runs_da,runs_saved,surrogate_points,exact_stage_accept"
@@ -319,7 +328,7 @@ grep -q fig2_amplitude "$T/study/index.md" && grep -q fig3_trajectories "$T/stud
     fail "index.md does not list the figures"
 if command -v gnuplot >/dev/null 2>&1; then
     for f in fig2_amplitude.png fig3_trajectories.png fig4_uq.png fig5_data.png fig6_posterior.png \
-        fig7_chains.png da_compare.png; do
+        fig7_chains.png fig4b_screening.png da_compare.png; do
         [ -s "$T/study/$f" ] || fail "study did not draw $f although gnuplot is installed"
     done
 else

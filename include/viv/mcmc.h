@@ -9,9 +9,11 @@
  *    four samplers -- random-walk Metropolis, adaptive Metropolis (Haario,
  *    Saksman & Tamminen 2001), delayed rejection (Tierney & Mira 1999;
  *    Mira 2001) or both, DRAM (Haario, Laine, Mira & Saksman 2006, the
- *    default) -- run as several chains in parallel threads, each with its
- *    own random stream, so that the results never depend on the number of
- *    threads.  Samples can be streamed to CSV while they are made and the
+ *    default), optionally screened by a cheap approximation of the
+ *    likelihood (delayed acceptance, Christen & Fox 2005, which keeps the
+ *    exact posterior) -- run as several chains in parallel threads, each
+ *    with its own random stream, so that the results never depend on the
+ *    number of threads.  Samples can be streamed to CSV while they are made and the
  *    whole sampler state checkpointed; a resumed run gives exactly the
  *    numbers of an uninterrupted one.  Diagnostics (acceptance per stage,
  *    integrated autocorrelation time, ESS, split-R-hat, MCSE, Geweke z)
