@@ -26,12 +26,13 @@
 #define UR 6.4
 #define SIGMA 0.05 /* the noise of the synthetic data (study.md) */
 /* Surrogate: relative tolerance of the dimension-adaptive run on log SS_q,
- * largest 1-D level, and point budget (each point is one model run; the
- * full budget gives an exact-stage acceptance near 99 %, --quick's less). */
+ * largest 1-D level, and point budget (each point is one 10 s likelihood
+ * run, ~1200 in all: under a second).  The exact stage then keeps ~99 % of
+ * the screened moves; a 300-point surrogate kept 20 %, too few for
+ * --quick's short chains to mix, so --quick builds the same one. */
 #define SUR_TOL 1e-6
 #define SUR_LEVEL 8
 #define SUR_BUDGET 1500
-#define SUR_BUDGET_QUICK 300
 #define MAX_CHAINS 16
 
 static const char *const names[2] = {"CD0", "CL0"};
@@ -103,7 +104,7 @@ static int make_screen(const viv_study *st, int chains, screen_ctx *sc, size_t *
     for (int i = 0; rc == VIV_CLI_OK && i < 2; i++)
         if (viv_sgc_set_input_range(g, i, lo[i], hi[i]))
             rc = viv_cli_fail("study", "surrogate: %s", viv_sgc_errmsg(g));
-    if (rc == VIV_CLI_OK && (viv_sgc_set_budget(g, st->quick ? SUR_BUDGET_QUICK : SUR_BUDGET) ||
+    if (rc == VIV_CLI_OK && (viv_sgc_set_budget(g, SUR_BUDGET) ||
                              viv_sgc_grid_adapt_dimension(g, SUR_TOL, SUR_LEVEL)))
         rc = viv_cli_fail("study", "surrogate: %s", viv_sgc_errmsg(g));
     if (rc == VIV_CLI_OK)
