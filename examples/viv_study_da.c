@@ -42,6 +42,7 @@ static const char plot[] =
     "set multiplot layout 1,2 title 'U_r = 6.4: posterior mean +- sd, exact DRAM against "
     "delayed acceptance with the collocation surrogate'\n"
     "set xrange [-0.5:1.5]\n"
+    "set key bottom center\n"
     "set xtics ('exact DRAM' 0, 'delayed acceptance' 1)\n"
     "set ylabel 'C_{D0} [-]'\n"
     "plot csv every ::0::0 using (0):2:3 with yerrorbars pt 7 title 'exact', "

@@ -48,12 +48,13 @@ static const char plot[] =
     "set ylabel 'total Sobol index S_T [-]'\n"
     "set yrange [-0.05:1.05]\n"
     "set key top left font ',11'\n"
-    "set title 'in-line a_x/D'\n"
-    "plot for [i = 15:23] csv every 4::0 using 1:i with linespoints pt (i - 14) ps 0.8 "
-    "title columnhead(i)\n"
-    "set title 'cross-flow a_y/D'\n"
-    "plot for [i = 15:23] csv every 4::1 using 1:i with linespoints pt (i - 14) ps 0.8 "
-    "title columnhead(i)\n"
+    "names = 'St C_{L0} C_{D0} C_{Dfl} A_x A_y e_x e_y K'\n"
+    "colors = '#9400d3 #009e73 #56b4e9 #e69f00 #f0e442 #0072b2 #e51e10 #000000 #a0522d'\n"
+    "do for [k = 0:1] {\n"
+    "    set title (k == 0 ? 'in-line a_x/D' : 'cross-flow a_y/D')\n"
+    "    plot for [i = 15:23] csv every 4::k using 1:i with linespoints pt (i - 14) ps 0.8 "
+    "lc rgb word(colors, i - 14) title word(names, i - 14)\n"
+    "}\n"
     "unset multiplot\n";
 
 /* The collocation at one U_r on its own model and response handles. */
