@@ -1,5 +1,7 @@
 /* viv study: run every part of the seed study, time it, write DIR/index.md. */
 #include <errno.h>
+#include <math.h>
+#include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -15,6 +17,9 @@ static const viv_study_part *const parts[] = {
     &viv_study_fig4,
     &viv_study_fig5,
     &viv_study_fig6,
+    &viv_study_fig8,
+    &viv_study_fig9,
+    &viv_study_fig10,
 };
 #define NPARTS (sizeof parts / sizeof parts[0])
 
@@ -135,6 +140,10 @@ int viv_study_plot(const viv_study *st, const char *file, const char *script)
     gnuplot_string(gp, tmp);
     fputs("\ncsv = ", gp);
     gnuplot_string(gp, csv);
+    fputs("\ndir = ", gp);
+    char dir[4200];
+    snprintf(dir, sizeof dir, "%s/", st->dir);
+    gnuplot_string(gp, dir);
     fputs("\nset datafile separator ','\nset key autotitle columnhead\nset grid\n", gp);
     fputs(script, gp);
     fputs("\nunset output\n", gp);
@@ -160,6 +169,93 @@ int viv_study_model(viv_model **model, viv_response **response)
     return VIV_CLI_OK;
 }
 
+/* ------------------------------------------------------- shared results */
+
+void viv_study_shared_free(viv_study_shared *sh)
+{
+    free(sh->sweep_ur);
+    free(sh->sweep_out);
+    for (size_t i = 0; i < sh->npoints; i++)
+        viv_mcmc_free(sh->points[i].m);
+    free(sh->pred);
+    memset(sh, 0, sizeof *sh);
+}
+
+const double *viv_study_nominal(const viv_study *st, double ur)
+{
+    const viv_study_shared *sh = st->shared;
+    for (size_t i = 0; i < sh->nsweep; i++)
+        if (fabs(sh->sweep_ur[i] - ur) < 1e-9)
+            return sh->sweep_out + i * VIV_NMEASURES;
+    return NULL;
+}
+
+/* What each verification line is about, for the ones never recorded. */
+static const char *const check_names[VIV_STUDY_NCHECKS] = {
+    "forward UQ against Monte Carlo at U_r = 3, 6.4, 10 (figure 4, not in this build)",
+    "likelihood tolerance (figure 6)",
+    "calibration truth coverage (figure 8)",
+    "calibration R-hat and ESS (figure 8)",
+    "posterior-predictive tolerance (figure 9)",
+};
+
+void viv_study_check(const viv_study *st, int check, int pass, const char *fmt, ...)
+{
+    if (check < 0 || check >= VIV_STUDY_NCHECKS)
+        return;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(st->shared->checks[check].text, sizeof st->shared->checks[check].text, fmt, ap);
+    va_end(ap);
+    st->shared->checks[check].done = 1;
+    st->shared->checks[check].pass = pass;
+}
+
+/* "PASS", "FAIL" or "not run" and the line's text. */
+static const char *check_line(const viv_study_shared *sh, int i, const char **text)
+{
+    *text = sh->checks[i].done ? sh->checks[i].text : check_names[i];
+    return !sh->checks[i].done ? "not run" : sh->checks[i].pass ? "PASS" : "FAIL";
+}
+
+/* The calibration points made, by U_r. */
+static size_t sorted_points(const viv_study_shared *sh, const viv_study_point **p)
+{
+    size_t n = sh->npoints;
+    for (size_t i = 0; i < n; i++) {
+        size_t k = i;
+        for (; k > 0 && p[k - 1]->ur > sh->points[i].ur; k--)
+            p[k] = p[k - 1];
+        p[k] = &sh->points[i];
+    }
+    return n;
+}
+
+/* study.md's report per calibration point, as a table. */
+static void calibration_table(FILE *fp, const viv_study_shared *sh)
+{
+    static const char *const names[2] = {"CD0", "CL0"};
+    const viv_study_point *p[VIV_STUDY_MAX_POINTS];
+    size_t n = sorted_points(sh, p);
+    if (n == 0)
+        return;
+    fputs("\n## Calibration per point\n\nDRAM on the synthetic data (study.md); pooled chains "
+          "after burn-in. Time: wall-clock seconds of the point's run on its thread.\n\n"
+          "| U_r | param | truth | mean | sd | 95 % interval | ESS | R-hat | accept | truth "
+          "inside | time [s] |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
+          fp);
+    for (size_t k = 0; k < n; k++)
+        for (int i = 0; i < 2; i++) {
+            const double *s = p[k]->stats[i];
+            fprintf(fp,
+                    "| %g | %s | %.4f | %.4f | %.2g | [%.4f, %.4f] | %.0f | %.4f | %.3f | %s | "
+                    "%.1f |\n",
+                    p[k]->ur, names[i], p[k]->truth[i], s[VIV_MCMC_MEAN], s[VIV_MCMC_SD],
+                    s[VIV_MCMC_Q025], s[VIV_MCMC_Q975], s[VIV_MCMC_ESS], s[VIV_MCMC_RHAT],
+                    p[k]->accept, p[k]->inside[i] ? "yes" : "**no**", p[k]->seconds);
+        }
+}
+
 static int write_index(const viv_study *st, const double *seconds, double total)
 {
     viv_cli_output o;
@@ -176,16 +272,33 @@ static int write_index(const viv_study *st, const double *seconds, double total)
                 st->gnuplot ? ", `.png`" : "", parts[i]->title, seconds[i]);
     fprintf(fp, "\nTotal: %.2f s.%s\n", total,
             st->gnuplot ? "" : " gnuplot is not installed: the plots were skipped.");
+    fputs("\n## Verification\n\n", fp);
+    for (int i = 0; i < VIV_STUDY_NCHECKS; i++) {
+        const char *text, *verdict = check_line(st->shared, i, &text);
+        fprintf(fp, "- **%s** %s\n", verdict, text);
+    }
+    calibration_table(fp, st->shared);
     for (size_t i = 0; st->gnuplot && i < NPARTS; i++)
         fprintf(fp, "\n## Figure %s\n\n![Figure %s](%s.png)\n", parts[i]->figure, parts[i]->figure,
                 parts[i]->file);
     return viv_cli_output_close(CMD, &o, VIV_CLI_OK);
 }
 
+/* The verification lines on stdout; a failed one also on stderr. */
+static void print_checks(const viv_study_shared *sh)
+{
+    for (int i = 0; i < VIV_STUDY_NCHECKS; i++) {
+        const char *text, *verdict = check_line(sh, i, &text);
+        printf("%-7s %s\n", verdict, text);
+        if (sh->checks[i].done && !sh->checks[i].pass)
+            fprintf(stderr, "viv study: verification failed: %s\n", text);
+    }
+}
+
 static int study(const viv_cli_command *cmd, int argc, char **argv)
 {
     viv_cli_output o;
-    viv_study st = {"out/study", 0, 0, &o};
+    viv_study st = {"out/study", 0, 0, &o, NULL};
     const viv_cli_option own[] = {
         {"--out", VIV_CLI_STRING, &st.dir, "DIR", "output directory (default out/study)", NULL,
          NULL},
@@ -202,21 +315,28 @@ static int study(const viv_cli_command *cmd, int argc, char **argv)
     if ((rc = make_dir(st.dir)))
         return rc;
     st.gnuplot = on_path("gnuplot");
+    viv_study_shared shared;
+    memset(&shared, 0, sizeof shared);
+    st.shared = &shared;
     double seconds[NPARTS], start = now();
-    for (size_t i = 0; i < NPARTS; i++) {
+    for (size_t i = 0; i < NPARTS && rc == VIV_CLI_OK; i++) {
         double t0 = now();
-        if ((rc = parts[i]->run(&st, parts[i])))
-            return viv_cli_fail(CMD, "figure %s (%s) failed", parts[i]->figure, parts[i]->file);
+        if ((rc = parts[i]->run(&st, parts[i]))) {
+            rc = viv_cli_fail(CMD, "figure %s (%s) failed", parts[i]->figure, parts[i]->file);
+            break;
+        }
         seconds[i] = now() - t0;
-        printf("figure %-3s %-20s %7.2f s\n", parts[i]->figure, parts[i]->file, seconds[i]);
+        printf("figure %-5s %-20s %7.2f s\n", parts[i]->figure, parts[i]->file, seconds[i]);
         fflush(stdout);
     }
     double total = now() - start;
-    if ((rc = write_index(&st, seconds, total)))
-        return rc;
-    printf("total %31.2f s; wrote %s/index.md%s\n", total, st.dir,
-           st.gnuplot ? "" : " (gnuplot not found: plots skipped)");
-    return VIV_CLI_OK;
+    if (rc == VIV_CLI_OK && (rc = write_index(&st, seconds, total)) == VIV_CLI_OK) {
+        print_checks(&shared);
+        printf("total %33.2f s; wrote %s/index.md%s\n", total, st.dir,
+               st.gnuplot ? "" : " (gnuplot not found: plots skipped)");
+    }
+    viv_study_shared_free(&shared);
+    return rc;
 }
 
 const viv_cli_command viv_cmd_study = {

@@ -14,12 +14,16 @@
 
 #include "viv_cli.h"
 
+struct viv_study_shared; /* below */
+
 /** What every part gets. */
 typedef struct viv_study {
     const char *dir;           /**< output directory (exists) */
     int quick;                 /**< --quick: reduced version */
     int gnuplot;               /**< 1 when gnuplot is on PATH */
     const viv_cli_output *out; /**< --quiet / --progress, for progress bars */
+    /** What one part computes and later parts reuse (owned by `viv study`). */
+    struct viv_study_shared *shared;
 } viv_study;
 
 /** One part of the study. */
@@ -37,6 +41,9 @@ extern const viv_study_part viv_study_fig3; /* viv_study_fig3.c */
 extern const viv_study_part viv_study_fig4; /* viv_study_fig4.c */
 extern const viv_study_part viv_study_fig5; /* viv_study_fig5.c */
 extern const viv_study_part viv_study_fig6; /* viv_study_fig6.c: figures 6 and 7 */
+extern const viv_study_part viv_study_fig8;  /* viv_study_fig8.c */
+extern const viv_study_part viv_study_fig9;  /* viv_study_fig9.c */
+extern const viv_study_part viv_study_fig10; /* viv_study_fig10.c */
 
 /**
  * Open DIR/<file>.csv for writing (a temporary name, renamed on close).
@@ -58,8 +65,9 @@ int viv_study_write(const viv_study *st, const viv_study_part *part, const char 
 /**
  * Draw DIR/<file>.png with gnuplot when it is installed (otherwise do
  * nothing and return VIV_CLI_OK).  `script` is gnuplot code that plots
- * from the variable `csv` (the CSV's path); the terminal, the output,
- * the CSV separator and the header line are already set.
+ * from the variable `csv` (the CSV's path; `dir` is the output directory
+ * with a trailing slash, for the CSVs of other figures); the terminal, the
+ * output, the CSV separator and the header line are already set.
  */
 int viv_study_plot(const viv_study *st, const char *file, const char *script);
 
@@ -105,17 +113,48 @@ typedef struct viv_study_calib {
     int chains;
     long samples;
     double rtol, atol;
+    int pilot; /**< the starts: the best cells of a pilot x pilot grid on the prior box */
 } viv_study_calib;
 
-/** study.md's settings at `ur` (4 chains x 10000, or 2 x 1000 with --quick). */
+/** study.md's settings at `ur` (4 chains x 10000, pilot 16; --quick 2 x 1000, pilot 8). */
 void viv_study_calib_default(viv_study_calib *c, const viv_study *st, double ur);
 
+/** Calibration points: U_r = 1, 2, ..., 12 and 6.4 (--quick: 2, 6.4, 10). */
+#define VIV_STUDY_MAX_POINTS 13
+/** The calibration points of the run, ascending, into `ur`; returns how many. */
+size_t viv_study_calib_points(const viv_study *st, double ur[VIV_STUDY_MAX_POINTS]);
+
+/** One calibrated point: the sampler with its samples and study.md's report. */
+typedef struct viv_study_point {
+    double ur;
+    viv_mcmc *m;                         /**< DRAM run, samples kept */
+    long burn;                           /**< first half of each chain */
+    double nominal[2], truth[2];         /**< CD0, CL0: seed defaults, synthetic truth */
+    double stats[2][VIV_MCMC_NSTATS];    /**< pooled chains after burn-in */
+    double accept;                       /**< accepted (either stage) per iteration */
+    int inside[2];                       /**< truth inside the 95 % interval */
+    double seconds;                      /**< CPU-thread time of the run */
+} viv_study_point;
+
 /**
- * Calibrate CD0 in [0.06, 0.24], CL0 in [0.15, 0.60] (uniform priors) on
- * the synthetic data at `c->ur` with DRAM from starts drawn from the prior;
- * `*out` gets the sampler with its samples (the caller frees it).
+ * The calibrations at the `n` reduced velocities `ur` (CD0 in [0.06,
+ * 0.24], CL0 in [0.15, 0.60], uniform priors; DRAM on the synthetic data
+ * from dispersed starts: the best cells of a pilot grid over the prior): `out[i]` points at the point of
+ * `ur[i]`, owned by `st->shared`.  Each point is calibrated once per
+ * study; the missing ones run in parallel (one point per thread, the
+ * costliest first), so that figure 8 reuses the U_r = 6.4 run of figure 6.
+ * Returns a VIV_CLI_* code (message printed).
  */
-int viv_study_calibrate(const viv_study *st, const viv_study_calib *c, viv_mcmc **out);
+int viv_study_calibrations(const viv_study *st, const double *ur, size_t n,
+                           const viv_study_point **out);
+
+/** The pooled samples after burn-in, `ndraw` of them evenly spread, into `theta` (pairs). */
+void viv_study_draws(const viv_study_point *p, size_t ndraw, double *theta);
+
+/** Header and rows of the per-point report (`fig6_summary.csv`, `fig8_parameters.csv`). */
+#define VIV_STUDY_REPORT_HEADER \
+    "ur,param,nominal,truth,mean,sd,q025,q975,ess,rhat,accept,truth_inside"
+void viv_study_report_rows(FILE *fp, const viv_study_point *const *p, size_t n);
 
 /**
  * The Gaussian log-likelihood (up to its constant) of the synthetic data at
@@ -124,5 +163,98 @@ int viv_study_calibrate(const viv_study *st, const viv_study_calib *c, viv_mcmc 
  */
 int viv_study_loglik(double ur, double rtol, double atol, const double *theta, size_t n,
                      double *logl);
+
+/* ------------------- model runs, figures 9-10 (viv_study_predict.c) */
+
+/**
+ * The steady measures of 200 s runs (window 50 s, seed defaults
+ * otherwise) at `n` points `p` (rows U_r, CD0, CL0) with the tolerances
+ * `rtol`, `atol`, in parallel, into `out` (n rows of VIV_NMEASURES),
+ * moving `bar` (may be NULL) by one per run.  Returns a VIV_CLI_* code
+ * (message printed, naming the first failed point).
+ */
+int viv_study_runs(const double *p, size_t n, double rtol, double atol, double *out,
+                   viv_cli_progress *bar);
+
+/**
+ * The posterior-predictive tolerance: the 200 posterior draws per point
+ * of figures 9 and 10 run with rtol 1e-5, atol 1e-8; figure 9 measures the
+ * error against the 1e-8 run at the posterior mean and states it against
+ * the band width (index.md).
+ */
+#define VIV_STUDY_PRED_RTOL 1e-5
+#define VIV_STUDY_PRED_ATOL 1e-8
+
+/** Figures 9 and 10 at the calibration points (rows as viv_study_calib_points()). */
+typedef struct viv_study_predictive {
+    size_t n, draws;
+    double ur[VIV_STUDY_MAX_POINTS];
+    /** Rows of VIV_NMEASURES per point: the nominal model (figure 2's
+     *  sweep), the synthetic experiment (true parameters), the calibrated
+     *  model (posterior mean), the 2.5 % and 97.5 % quantiles of the
+     *  posterior draws, and the posterior mean at the draws' tolerance. */
+    double nominal[VIV_STUDY_MAX_POINTS][VIV_NMEASURES], truth[VIV_STUDY_MAX_POINTS][VIV_NMEASURES],
+        calibrated[VIV_STUDY_MAX_POINTS][VIV_NMEASURES], lo[VIV_STUDY_MAX_POINTS][VIV_NMEASURES],
+        hi[VIV_STUDY_MAX_POINTS][VIV_NMEASURES], loose[VIV_STUDY_MAX_POINTS][VIV_NMEASURES];
+} viv_study_predictive;
+
+/**
+ * Figures 9 and 10's runs, made once per study (the calibrations first if
+ * they are not made yet); `*out` is owned by `st->shared`.  Returns a
+ * VIV_CLI_* code.
+ */
+int viv_study_predictions(const viv_study *st, const viv_study_predictive **out);
+
+/**
+ * Figures 9 and 10's CSV: `ur`, then for each of the `nm` measures
+ * `<m>_nominal,<m>_truth,<m>_calibrated,<m>_q025,<m>_q975`.
+ */
+int viv_study_write_predictive(const viv_study *st, const viv_study_part *part,
+                               const int *measures, int nm, const char *plot);
+
+/* ------------------------------------------ shared results (viv_study.c) */
+
+/** The verification lines of index.md, in this order. */
+enum viv_study_check {
+    VIV_STUDY_CHECK_UQ_MC,      /**< figure 4 (the hook): forward UQ against Monte Carlo */
+    VIV_STUDY_CHECK_TOLERANCE,  /**< figure 6: the likelihood's tolerance */
+    VIV_STUDY_CHECK_COVERAGE,   /**< figure 8: truth inside the 95 % intervals */
+    VIV_STUDY_CHECK_RHAT,       /**< figure 8: R-hat (and the smallest ESS) */
+    VIV_STUDY_CHECK_PREDICTIVE, /**< figure 9: tolerance of the posterior-predictive runs */
+    VIV_STUDY_NCHECKS
+};
+
+/**
+ * Record verification line `check` for index.md and stdout: passed or
+ * not, with the formatted numbers.  A check that is never recorded shows
+ * as "not run" (figure 4's, until that part calls this).
+ */
+void viv_study_check(const viv_study *st, int check, int pass, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
+
+/** What parts leave for later parts; zeroed by `viv study`, freed with viv_study_shared_free(). */
+typedef struct viv_study_shared {
+    /** Figure 2's nominal sweep: `nsweep` U_r values and their measures. */
+    double *sweep_ur, *sweep_out;
+    size_t nsweep;
+    viv_study_point points[VIV_STUDY_MAX_POINTS]; /**< calibrations, in the order made */
+    size_t npoints;
+    viv_study_predictive *pred; /**< figures 9-10 */
+    struct {
+        int done, pass;
+        char text[480];
+    } checks[VIV_STUDY_NCHECKS];
+} viv_study_shared;
+
+void viv_study_shared_free(viv_study_shared *sh);
+
+/**
+ * The nominal measures at `ur`: figure 2's sweep when it has that U_r,
+ * else NULL.
+ */
+const double *viv_study_nominal(const viv_study *st, double ur);
 
 #endif /* VIV_STUDY_H */

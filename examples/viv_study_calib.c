@@ -3,6 +3,11 @@
  * calibration of CD0, CL0 at one U_r, shared by the figure parts. */
 #include <math.h>
 #include <stdlib.h>
+#include <time.h>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "viv_study.h"
 
@@ -59,13 +64,28 @@ void viv_study_series_free(viv_study_series *s)
     s->t = s->x = s->y = NULL;
 }
 
+/* One point's calibration while it is set up and run. */
+typedef struct {
+    viv_study_series s;
+    viv_mcmc_obs *obs;
+    viv_mcmc *m;
+    viv_cli_progress *bar; /* shared by the points of one batch */
+    long last;             /* iterations of this point already on the bar */
+} job;
+
+/* The sampler's progress (called in the thread running the point). */
 static int progress_cb(long done, long total, void *user)
 {
     (void)total;
-    viv_cli_progress *bar = user;
-    viv_cli_progress_add(bar, (size_t)done - bar->done);
+    job *j = user;
+#pragma omp critical(viv_study_bar)
+    viv_cli_progress_add(j->bar, (size_t)(done - j->last));
+    j->last = done;
     return 0;
 }
+
+/* The uniform priors of CD0 and CL0 (study.md). */
+static const double prior[2][2] = {{0.06, 0.24}, {0.15, 0.60}};
 
 /* Priors, chains and data: study.md's calibration on a ready sampler. */
 static int configure(viv_mcmc *m, const viv_study_calib *c, viv_mcmc_obs *obs,
@@ -73,8 +93,9 @@ static int configure(viv_mcmc *m, const viv_study_calib *c, viv_mcmc_obs *obs,
 {
     static const char *const names[2] = {"CD0", "CL0"};
     double sigma[2] = {SIGMA, SIGMA};
-    return viv_mcmc_set_prior_uniform(m, 0, 0.06, 0.24) ||
-           viv_mcmc_set_prior_uniform(m, 1, 0.15, 0.60) || viv_mcmc_set_chains(m, c->chains) ||
+    return viv_mcmc_set_prior_uniform(m, 0, prior[0][0], prior[0][1]) ||
+           viv_mcmc_set_prior_uniform(m, 1, prior[1][0], prior[1][1]) ||
+           viv_mcmc_set_chains(m, c->chains) ||
            viv_mcmc_set_samples(m, c->samples) || viv_mcmc_set_seed(m, data_seed(c->ur)) ||
            viv_mcmc_obs_set_tolerances(obs, c->rtol, c->atol) ||
            viv_mcmc_obs_set_params(obs, names, 2) ||
@@ -82,70 +103,328 @@ static int configure(viv_mcmc *m, const viv_study_calib *c, viv_mcmc_obs *obs,
            viv_mcmc_obs_attach(obs, m, sigma);
 }
 
-int viv_study_calibrate(const viv_study *st, const viv_study_calib *c, viv_mcmc **out)
+/* The grid cell (of g x g) reached from cell i by steepest ascent over
+ * its eight neighbours: the top of i's basin on the grid. */
+static size_t grid_top(const double *logl, size_t g, size_t i)
 {
-    viv_study_series s;
-    viv_mcmc_obs *obs = NULL;
-    viv_mcmc *m = NULL;
-    *out = NULL;
-    int rc = viv_study_data(c->ur, SIGMA, &s);
+    for (;;) {
+        size_t a = i % g, b = i / g, next = i;
+        for (size_t bb = b ? b - 1 : 0; bb <= b + 1 && bb < g; bb++)
+            for (size_t aa = a ? a - 1 : 0; aa <= a + 1 && aa < g; aa++)
+                if (logl[bb * g + aa] > logl[next])
+                    next = bb * g + aa;
+        if (next == i)
+            return i;
+        i = next;
+    }
+}
+
+/*
+ * Dispersed starts inside the posterior's basin.  The time-series
+ * likelihood has far local modes: at U_r = 8, chains started at CD0 > 0.2
+ * settle at log-posterior -2247 against +1607 at the mode (no posterior
+ * mass there, but no escape either), which is what R-hat then reports.
+ * So a pilot grid of c->pilot x c->pilot cell centres over the prior box
+ * (256 runs, 0.5 % of the calibration) is climbed cell by cell, and the
+ * chains start at the best cells whose climb ends at the best cell: the
+ * global basin (at U_r = 9 the fourth-best cell, CD0 = 0.234, CL0 = 0.192,
+ * tops a basin of its own, 800 below).  Distinct points a cell or more
+ * apart: tens of posterior sd where the data are informative, across the
+ * prior where not.
+ */
+static int pilot_starts(const viv_study_calib *c, viv_mcmc *m)
+{
+    size_t g = (size_t)c->pilot, n = g * g, best = 0;
+    double *pts = malloc(2 * n * sizeof *pts), *logl = malloc(2 * n * sizeof *logl);
+    int rc = pts && logl ? VIV_CLI_OK : viv_cli_fail("study", "out of memory");
+    for (size_t i = 0; rc == VIV_CLI_OK && i < n; i++)
+        for (int d = 0; d < 2; d++) {
+            double u = ((double)(d == 0 ? i % g : i / g) + 0.5) / (double)g;
+            pts[2 * i + d] = prior[d][0] + u * (prior[d][1] - prior[d][0]);
+        }
+    if (rc == VIV_CLI_OK)
+        rc = viv_study_loglik(c->ur, c->rtol, c->atol, pts, n, logl);
+    double *rank = logl + n; /* the basin's cells, -Inf elsewhere */
+    for (size_t i = 0; rc == VIV_CLI_OK && i < n; i++)
+        best = logl[i] > logl[best] ? i : best;
+    for (size_t i = 0; rc == VIV_CLI_OK && i < n; i++)
+        rank[i] = grid_top(logl, g, i) == best ? logl[i] : -INFINITY;
+    for (int k = 0; rc == VIV_CLI_OK && k < c->chains; k++) {
+        size_t top = best; /* in the basin, never taken: reused if the basin is too small */
+        for (size_t i = 0; i < n; i++)
+            if (rank[i] > rank[top])
+                top = i;
+        rank[top] = -INFINITY;
+        if (viv_mcmc_set_start(m, k, pts + 2 * top))
+            rc = viv_cli_fail("study", "start at U_r = %g: %s", c->ur, viv_mcmc_errmsg(m));
+    }
+    free(pts);
+    free(logl);
+    return rc;
+}
+
+static void job_free(job *j)
+{
+    viv_mcmc_obs_free(j->obs);
+    viv_study_series_free(&j->s);
+    viv_mcmc_free(j->m);
+    j->obs = NULL;
+    j->m = NULL;
+}
+
+/* Data, observation model and sampler of the point c->ur. */
+static int job_init(job *j, const viv_study_calib *c, viv_cli_progress *bar)
+{
+    j->obs = NULL;
+    j->m = NULL;
+    j->bar = bar;
+    j->last = 0;
+    int rc = viv_study_data(c->ur, SIGMA, &j->s);
     if (rc != VIV_CLI_OK)
         return rc;
-    rc = truth_obs(c->ur, &obs);
-    if (rc == VIV_CLI_OK && (viv_mcmc_new(&m, 2) || configure(m, c, obs, &s)))
+    rc = truth_obs(c->ur, &j->obs);
+    if (rc == VIV_CLI_OK && (viv_mcmc_new(&j->m, 2) || configure(j->m, c, j->obs, &j->s) ||
+                             viv_mcmc_set_progress(j->m, progress_cb, j)))
         rc = viv_cli_fail("study", "calibration set-up at U_r = %g: %s %s", c->ur,
-                          m ? viv_mcmc_errmsg(m) : "", viv_mcmc_obs_errmsg(obs));
-    if (rc == VIV_CLI_OK) {
-        viv_cli_progress bar;
-        char label[64];
-        snprintf(label, sizeof label, "calibration U_r = %g", c->ur);
-        viv_cli_progress_start(&bar, st->out, label, (size_t)c->samples);
-        viv_mcmc_set_progress(m, progress_cb, &bar);
-        if (viv_mcmc_run(m))
-            rc = viv_cli_fail("study", "calibration at U_r = %g: %s", c->ur, viv_mcmc_errmsg(m));
-        viv_cli_progress_end(&bar);
+                          j->m ? viv_mcmc_errmsg(j->m) : "", viv_mcmc_obs_errmsg(j->obs));
+    if (rc == VIV_CLI_OK)
+        rc = pilot_starts(c, j->m);
+    if (rc != VIV_CLI_OK)
+        job_free(j);
+    return rc;
+}
+
+static double seconds_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int max_threads(void)
+{
+#ifdef _OPENMP
+    return omp_get_max_threads();
+#else
+    return 1;
+#endif
+}
+
+/* study.md's report of a finished run. */
+static void summarize(viv_study_point *p)
+{
+    viv_model *def = NULL;
+    static const char *const names[2] = {"CD0", "CL0"};
+    viv_study_truth(p->ur, &p->truth[0], &p->truth[1]);
+    int nodef = viv_model_new(&def) != VIV_OK;
+    for (int i = 0; i < 2; i++) {
+        if (nodef || viv_model_get(def, names[i], &p->nominal[i]))
+            p->nominal[i] = NAN;
+        double *s = p->stats[i];
+        viv_mcmc_summary(p->m, p->burn, -1, i, s);
+        p->inside[i] = s[VIV_MCMC_Q025] <= p->truth[i] && p->truth[i] <= s[VIV_MCMC_Q975];
     }
-    viv_mcmc_obs_free(obs); /* the run is over: the sampler keeps its samples */
-    viv_study_series_free(&s);
+    viv_model_free(def);
+    long acc = 0, prop = 0;
+    for (int k = 0; k < viv_mcmc_chains(p->m); k++) {
+        long c[VIV_MCMC_NCOUNTS];
+        viv_mcmc_get_counts(p->m, k, c);
+        acc += c[VIV_MCMC_ACCEPTED1] + c[VIV_MCMC_ACCEPTED2];
+        prop += c[VIV_MCMC_PROPOSED];
+    }
+    p->accept = prop ? (double)acc / (double)prop : NAN;
+}
+
+/* Indices of the n points, costliest first: the cost of a likelihood
+ * grows with U_r (the shedding frequency sets the step size). */
+static void by_cost(const double *ur, size_t n, size_t *order)
+{
+    for (size_t i = 0; i < n; i++) {
+        size_t k = i;
+        for (; k > 0 && ur[order[k - 1]] < ur[i]; k--)
+            order[k] = order[k - 1];
+        order[k] = i;
+    }
+}
+
+/* Calibrate the n points ur into the next cache slots: one point per
+ * thread when there are enough points to go round, else each point's
+ * chains in parallel.  The samples never depend on the thread count. */
+static int calibrate_batch(const viv_study *st, const double *ur, size_t n)
+{
+    viv_study_shared *sh = st->shared;
+    job jobs[VIV_STUDY_MAX_POINTS];
+    size_t order[VIV_STUDY_MAX_POINTS];
+    viv_study_calib c;
+    viv_study_calib_default(&c, st, ur[0]);
+    viv_cli_progress bar;
+    char label[64];
+    if (n == 1)
+        snprintf(label, sizeof label, "calibration U_r = %g", ur[0]);
+    else
+        snprintf(label, sizeof label, "calibration at %zu points", n);
+    int rc = VIV_CLI_OK, outer = (int)n >= max_threads() && n > 1;
+    size_t made = 0;
+    for (; made < n && rc == VIV_CLI_OK; made++) {
+        viv_study_calib_default(&c, st, ur[made]);
+        if ((rc = job_init(&jobs[made], &c, &bar)) != VIV_CLI_OK)
+            break;
+        if (outer)
+            viv_mcmc_set_threads(jobs[made].m, 1);
+    }
     if (rc != VIV_CLI_OK) {
-        viv_mcmc_free(m);
+        for (size_t i = 0; i < made; i++)
+            job_free(&jobs[i]);
         return rc;
     }
-    *out = m;
+    by_cost(ur, n, order);
+    int status[VIV_STUDY_MAX_POINTS];
+    double secs[VIV_STUDY_MAX_POINTS];
+    viv_cli_progress_start(&bar, st->out, label, n * (size_t)c.samples);
+    long nn = (long)n;
+#pragma omp parallel for schedule(dynamic, 1) if (outer)
+    for (long k = 0; k < nn; k++) {
+        size_t i = order[k];
+        double t0 = seconds_now();
+        status[i] = viv_mcmc_run(jobs[i].m);
+        secs[i] = seconds_now() - t0;
+    }
+    viv_cli_progress_end(&bar);
+    for (size_t i = 0; i < n; i++) {
+        if (status[i] != VIV_OK && rc == VIV_CLI_OK)
+            rc = viv_cli_fail("study", "calibration at U_r = %g: %s", ur[i],
+                              viv_mcmc_errmsg(jobs[i].m));
+        viv_mcmc_obs_free(jobs[i].obs); /* the run is over: the sampler keeps its samples */
+        jobs[i].obs = NULL;
+        if (rc != VIV_CLI_OK) {
+            job_free(&jobs[i]);
+            continue;
+        }
+        viv_study_point *p = &sh->points[sh->npoints++];
+        p->ur = ur[i];
+        p->m = jobs[i].m;
+        p->burn = c.samples / 2;
+        p->seconds = secs[i];
+        summarize(p);
+        viv_study_series_free(&jobs[i].s);
+    }
+    return rc;
+}
+
+static const viv_study_point *find_point(const viv_study_shared *sh, double ur)
+{
+    for (size_t i = 0; i < sh->npoints; i++)
+        if (fabs(sh->points[i].ur - ur) < 1e-9)
+            return &sh->points[i];
+    return NULL;
+}
+
+int viv_study_calibrations(const viv_study *st, const double *ur, size_t n,
+                           const viv_study_point **out)
+{
+    double missing[VIV_STUDY_MAX_POINTS];
+    size_t nm = 0;
+    for (size_t i = 0; i < n; i++)
+        if (!find_point(st->shared, ur[i])) {
+            if (st->shared->npoints + nm >= VIV_STUDY_MAX_POINTS)
+                return viv_cli_fail("study", "more than %d calibration points",
+                                    VIV_STUDY_MAX_POINTS);
+            missing[nm++] = ur[i];
+        }
+    int rc = nm ? calibrate_batch(st, missing, nm) : VIV_CLI_OK;
+    for (size_t i = 0; i < n && rc == VIV_CLI_OK; i++)
+        out[i] = find_point(st->shared, ur[i]);
+    return rc;
+}
+
+void viv_study_draws(const viv_study_point *p, size_t ndraw, double *theta)
+{
+    long n = viv_mcmc_iterations(p->m), kept = n - p->burn;
+    size_t total = (size_t)viv_mcmc_chains(p->m) * (size_t)kept;
+    double *chain = malloc(2 * (size_t)n * sizeof *chain);
+    int loaded = -1;
+    for (size_t j = 0; chain && j < ndraw; j++) {
+        size_t at = (size_t)(((double)j + 0.5) * (double)total / (double)ndraw);
+        int k = (int)(at / (size_t)kept);
+        if (k != loaded)
+            viv_mcmc_get_chain(p->m, loaded = k, chain, NULL);
+        long t = p->burn + (long)(at % (size_t)kept);
+        theta[2 * j] = chain[2 * t];
+        theta[2 * j + 1] = chain[2 * t + 1];
+    }
+    if (!chain)
+        for (size_t j = 0; j < 2 * ndraw; j++)
+            theta[j] = NAN;
+    free(chain);
+}
+
+void viv_study_report_rows(FILE *fp, const viv_study_point *const *p, size_t n)
+{
+    static const char *const names[2] = {"CD0", "CL0"};
+    for (size_t k = 0; k < n; k++)
+        for (int i = 0; i < 2; i++) {
+            const double *s = p[k]->stats[i];
+            viv_cli_csv_number(fp, p[k]->ur, 1);
+            fprintf(fp, ",%s", names[i]);
+            double row[10] = {p[k]->nominal[i], p[k]->truth[i], s[VIV_MCMC_MEAN],
+                              s[VIV_MCMC_SD],   s[VIV_MCMC_Q025], s[VIV_MCMC_Q975],
+                              s[VIV_MCMC_ESS],  s[VIV_MCMC_RHAT], p[k]->accept,
+                              p[k]->inside[i]};
+            for (int c = 0; c < 10; c++)
+                viv_cli_csv_number(fp, row[c], 0);
+            fputc('\n', fp);
+        }
+}
+
+/* The log-likelihood at theta on the data s, predicting into pred. */
+static int loglik_at(viv_mcmc_obs *obs, const viv_study_series *s, const double *theta,
+                     double *pred, double *logl)
+{
+    if (viv_mcmc_obs_predict(obs, theta, pred))
+        return VIV_CLI_FAIL;
+    double ss = 0;
+    for (size_t k = 0; k < s->n; k++)
+        ss += (s->x[k] - pred[k]) * (s->x[k] - pred[k]) +
+              (s->y[k] - pred[s->n + k]) * (s->y[k] - pred[s->n + k]);
+    *logl = -ss / (2 * SIGMA * SIGMA);
     return VIV_CLI_OK;
+}
+
+/* An observation model of the data s at ur with the given tolerances. */
+static int loglik_obs(double ur, double rtol, double atol, const viv_study_series *s,
+                      viv_mcmc_obs **obs)
+{
+    static const char *const names[2] = {"CD0", "CL0"};
+    int rc = truth_obs(ur, obs);
+    if (rc == VIV_CLI_OK &&
+        (viv_mcmc_obs_set_tolerances(*obs, rtol, atol) || viv_mcmc_obs_set_params(*obs, names, 2) ||
+         viv_mcmc_obs_set_series(*obs, s->t, s->x, s->y, s->n)))
+        rc = viv_cli_fail("study", "log-likelihood at U_r = %g: %s", ur, viv_mcmc_obs_errmsg(*obs));
+    return rc;
 }
 
 int viv_study_loglik(double ur, double rtol, double atol, const double *theta, size_t n,
                      double *logl)
 {
-    static const char *const names[2] = {"CD0", "CL0"};
     viv_study_series s;
-    viv_mcmc_obs *obs = NULL;
-    int rc = viv_study_data(ur, SIGMA, &s);
+    int rc = viv_study_data(ur, SIGMA, &s), failed = 0;
     if (rc != VIV_CLI_OK)
         return rc;
-    double *pred = malloc(2 * s.n * sizeof *pred);
-    rc = pred ? truth_obs(ur, &obs) : viv_cli_fail("study", "out of memory");
-    if (rc == VIV_CLI_OK &&
-        (viv_mcmc_obs_set_tolerances(obs, rtol, atol) || viv_mcmc_obs_set_params(obs, names, 2) ||
-         viv_mcmc_obs_set_series(obs, s.t, s.x, s.y, s.n)))
-        rc = viv_cli_fail("study", "log-likelihood at U_r = %g: %s", ur, viv_mcmc_obs_errmsg(obs));
-    for (size_t i = 0; i < n && rc == VIV_CLI_OK; i++) {
-        if (viv_mcmc_obs_predict(obs, theta + 2 * i, pred)) {
-            rc = viv_cli_fail("study", "log-likelihood at U_r = %g: %s", ur,
-                              viv_mcmc_obs_errmsg(obs));
-            break;
-        }
-        double ss = 0;
-        for (size_t k = 0; k < s.n; k++)
-            ss += (s.x[k] - pred[k]) * (s.x[k] - pred[k]) +
-                  (s.y[k] - pred[s.n + k]) * (s.y[k] - pred[s.n + k]);
-        logl[i] = -ss / (2 * SIGMA * SIGMA);
+    long nn = (long)n;
+#pragma omp parallel reduction(|| : failed)
+    {
+        viv_mcmc_obs *obs = NULL;
+        double *pred = malloc(2 * s.n * sizeof *pred);
+        int bad = !pred || loglik_obs(ur, rtol, atol, &s, &obs) != VIV_CLI_OK;
+#pragma omp for schedule(dynamic, 8)
+        for (long i = 0; i < nn; i++)
+            bad = bad || loglik_at(obs, &s, theta + 2 * i, pred, &logl[i]) != VIV_CLI_OK;
+        failed = failed || bad;
+        free(pred);
+        viv_mcmc_obs_free(obs);
     }
-    free(pred);
-    viv_mcmc_obs_free(obs);
     viv_study_series_free(&s);
-    return rc;
+    return failed ? viv_cli_fail("study", "log-likelihood at U_r = %g failed", ur) : VIV_CLI_OK;
 }
 
 void viv_study_calib_default(viv_study_calib *c, const viv_study *st, double ur)
@@ -153,6 +432,17 @@ void viv_study_calib_default(viv_study_calib *c, const viv_study *st, double ur)
     c->ur = ur;
     c->chains = st->quick ? 2 : 4;
     c->samples = st->quick ? 1000 : 10000;
+    c->pilot = st->quick ? 8 : 16;
     c->rtol = VIV_STUDY_RTOL;
     c->atol = VIV_STUDY_ATOL;
+}
+
+size_t viv_study_calib_points(const viv_study *st, double ur[VIV_STUDY_MAX_POINTS])
+{
+    static const double full[] = {1, 2, 3, 4, 5, 6, 6.4, 7, 8, 9, 10, 11, 12}, quick[] = {2, 6.4, 10};
+    const double *src = st->quick ? quick : full;
+    size_t n = st->quick ? sizeof quick / sizeof *quick : sizeof full / sizeof *full;
+    for (size_t i = 0; i < n; i++)
+        ur[i] = src[i];
+    return n;
 }

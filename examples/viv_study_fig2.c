@@ -1,4 +1,6 @@
-/* Figure 2: ax_d and ay_d vs U_r in [0, 12], step 0.1, seed defaults, acceleration coupling. */
+/* Figure 2: ax_d and ay_d vs U_r in [0, 12], step 0.1, seed defaults,
+ * acceleration coupling.  The CSV also has fy_fn, and the sweep is kept
+ * for figures 9 and 10 (their nominal model). */
 #include <stdlib.h>
 
 #include "viv_study.h"
@@ -24,8 +26,8 @@ static void rows(FILE *fp, const void *data)
     const result *res = data;
     for (size_t i = 0; i < res->n; i++) {
         const double *m = res->out + i * VIV_NMEASURES;
-        double row[3] = {res->ur[i], m[VIV_AX_D], m[VIV_AY_D]};
-        viv_cli_csv_row(fp, row, 3);
+        double row[4] = {res->ur[i], m[VIV_AX_D], m[VIV_AY_D], m[VIV_FY_FN]};
+        viv_cli_csv_row(fp, row, 4);
     }
 }
 
@@ -49,10 +51,16 @@ static int run(const viv_study *st, const viv_study_part *part)
     }
     if (rc == VIV_CLI_OK) {
         result res = {ur, out, n};
-        rc = viv_study_write(st, part, "ur,ax_d,ay_d", rows, &res, plot);
+        rc = viv_study_write(st, part, "ur,ax_d,ay_d,fy_fn", rows, &res, plot);
     }
-    free(ur);
-    free(out);
+    if (rc == VIV_CLI_OK) {
+        st->shared->sweep_ur = ur;
+        st->shared->sweep_out = out;
+        st->shared->nsweep = n;
+    } else {
+        free(ur);
+        free(out);
+    }
     viv_model_free(m);
     viv_response_free(r);
     return rc;

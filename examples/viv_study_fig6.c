@@ -86,34 +86,14 @@ static int write_fig6(const viv_study *st, const viv_mcmc *m, long burn, const d
 }
 
 /* study.md's report for the point: mean, sd, 95 %, ESS, R-hat, acceptance, truth inside. */
-static int write_summary(const viv_study *st, const viv_mcmc *m, long burn, const double *truth)
+static int write_summary(const viv_study *st, const viv_study_point *p)
 {
-    long acc = 0, prop = 0;
-    for (int k = 0; k < viv_mcmc_chains(m); k++) {
-        long c[VIV_MCMC_NCOUNTS];
-        viv_mcmc_get_counts(m, k, c);
-        acc += c[VIV_MCMC_ACCEPTED1] + c[VIV_MCMC_ACCEPTED2];
-        prop += c[VIV_MCMC_PROPOSED];
-    }
     viv_cli_output o;
     int rc = viv_study_open(st, "fig6_summary", &o);
     if (rc != VIV_CLI_OK)
         return rc;
-    fputs("ur,param,truth,mean,sd,q025,q975,ess,rhat,accept,truth_inside\n", o.fp);
-    for (int i = 0; i < 2; i++) {
-        double s[VIV_MCMC_NSTATS];
-        viv_mcmc_summary(m, burn, -1, i, s);
-        int inside = s[VIV_MCMC_Q025] <= truth[i] && truth[i] <= s[VIV_MCMC_Q975];
-        fprintf(o.fp, "%.17g,%s,", UR, names[i]);
-        double row[9] = {truth[i],         s[VIV_MCMC_MEAN],           s[VIV_MCMC_SD],
-                         s[VIV_MCMC_Q025], s[VIV_MCMC_Q975],           s[VIV_MCMC_ESS],
-                         s[VIV_MCMC_RHAT], (double)acc / (double)prop, inside};
-        viv_cli_csv_row(o.fp, row, 9);
-        printf("  U_r = %g %s: mean %.5g sd %.3g 95%% [%.5g, %.5g] ESS %.0f R-hat %.4f truth %.5g "
-               "(%s)\n",
-               UR, names[i], s[VIV_MCMC_MEAN], s[VIV_MCMC_SD], s[VIV_MCMC_Q025], s[VIV_MCMC_Q975],
-               s[VIV_MCMC_ESS], s[VIV_MCMC_RHAT], truth[i], inside ? "inside" : "OUTSIDE");
-    }
+    fputs(VIV_STUDY_REPORT_HEADER "\n", o.fp);
+    viv_study_report_rows(o.fp, &p, 1);
     return viv_study_close(&o, VIV_CLI_OK);
 }
 
@@ -212,18 +192,20 @@ static int tolerance_check(const viv_study *st, const viv_mcmc *m, long burn)
     if (rc == VIV_CLI_OK && (rc = viv_study_open(st, "fig6_tolerance", &o)) == VIV_CLI_OK) {
         fputs("param,points,rtol,mean,rtol_tight,mean_tight,sd,shift_in_sd,max_abs_dloglik\n",
               o.fp);
+        double shift[2];
         for (int p = 0; p < 2; p++) {
-            double shift = fabs(wmean[p] / wsum - mean[p]) / sqrt(var[p]);
+            shift[p] = fabs(wmean[p] / wsum - mean[p]) / sqrt(var[p]);
             fprintf(o.fp, "%s,", names[p]);
-            double row[8] = {(double)n,        VIV_STUDY_RTOL, mean[p], VIV_STUDY_RTOL / 10,
-                             wmean[p] / wsum, sqrt(var[p]),    shift,   dmax};
+            double row[8] = {(double)n,        VIV_STUDY_RTOL, mean[p],  VIV_STUDY_RTOL / 10,
+                             wmean[p] / wsum, sqrt(var[p]),    shift[p], dmax};
             viv_cli_csv_row(o.fp, row, 8);
-            printf("  tolerance check %s: rtol %g -> %g moves the posterior mean by %.2g sd "
-                   "(%s 0.1; max |d log L| = %.2g on %zu draws)\n",
-                   names[p], VIV_STUDY_RTOL, VIV_STUDY_RTOL / 10, shift,
-                   shift < 0.1 ? "<" : "NOT <", dmax, n);
         }
         rc = viv_study_close(&o, VIV_CLI_OK);
+        viv_study_check(st, VIV_STUDY_CHECK_TOLERANCE, shift[0] < 0.1 && shift[1] < 0.1,
+                        "likelihood tolerance rtol %g, atol %g: tightening it tenfold moves the "
+                        "posterior means at U_r = %g by %.2g (CD0) and %.2g (CL0) posterior sd "
+                        "(< 0.1 required; max |d log L| = %.2g over %zu draws)",
+                        VIV_STUDY_RTOL, VIV_STUDY_ATOL, UR, shift[0], shift[1], dmax, n);
     }
     free(pts);
     free(l1);
@@ -234,22 +216,17 @@ static int tolerance_check(const viv_study *st, const viv_mcmc *m, long burn)
 static int run(const viv_study *st, const viv_study_part *part)
 {
     (void)part;
-    viv_study_calib c;
-    viv_study_calib_default(&c, st, UR);
-    double truth[2];
-    viv_study_truth(UR, &truth[0], &truth[1]);
-    viv_mcmc *m = NULL;
-    long burn = c.samples / 2;
-    int rc = viv_study_calibrate(st, &c, &m);
+    const double ur = UR;
+    const viv_study_point *p;
+    int rc = viv_study_calibrations(st, &ur, 1, &p);
     if (rc == VIV_CLI_OK)
-        rc = write_fig6(st, m, burn, truth);
+        rc = write_fig6(st, p->m, p->burn, p->truth);
     if (rc == VIV_CLI_OK)
-        rc = write_summary(st, m, burn, truth);
+        rc = write_summary(st, p);
     if (rc == VIV_CLI_OK)
-        rc = write_fig7(st, m, burn, truth);
+        rc = write_fig7(st, p->m, p->burn, p->truth);
     if (rc == VIV_CLI_OK)
-        rc = tolerance_check(st, m, burn);
-    viv_mcmc_free(m);
+        rc = tolerance_check(st, p->m, p->burn);
     return rc;
 }
 

@@ -285,8 +285,8 @@ expect_exit 0 "" study --quick --quiet --out "$T/study"
 for f in fig2_amplitude.csv fig3_trajectories.csv fig4_uq.csv fig4_uq_mc.csv index.md; do
     [ -s "$T/study/$f" ] || fail "study --quick did not write $f"
 done
-expect_eq "fig2 header" "$(head -n 1 "$T/study/fig2_amplitude.csv")" "ur,ax_d,ay_d"
-expect_eq "fig2 columns" "$(columns "$T/study/fig2_amplitude.csv")" 3
+expect_eq "fig2 header" "$(head -n 1 "$T/study/fig2_amplitude.csv")" "ur,ax_d,ay_d,fy_fn"
+expect_eq "fig2 columns" "$(columns "$T/study/fig2_amplitude.csv")" 4
 expect_eq "fig3 header" "$(head -n 1 "$T/study/fig3_trajectories.csv")" "ur,t,x_d,y_d"
 expect_eq "fig4 header" "$(head -n 1 "$T/study/fig4_uq.csv")" \
     "ur,measure,mean,sd,points,S1_CD0,S1_CL0,ST_CD0,ST_CL0"
@@ -317,7 +317,7 @@ else
 fi
 # The study's figures are the tool's own results: figure 2 is viv sweep, figure 3 the
 # history of viv simulate (sampled at other times on the same dense output).
-"$VIV" sweep --ur 0:12:1 | cut -d, -f1-3 | sed 1d >"$T/f2"
+"$VIV" sweep --ur 0:12:1 | cut -d, -f1-4 | sed 1d >"$T/f2"
 expect_eq "fig2 = viv sweep" "$(sed 1d "$T/study/fig2_amplitude.csv")" "$(cat "$T/f2")"
 "$VIV" simulate --ur 6.4 --dt-out 0.05 >"$T/f3sim"
 tests=$((tests + 1))

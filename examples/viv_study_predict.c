@@ -1,0 +1,211 @@
+/* The model runs of figures 9 and 10, shared by both: at every calibration
+ * point the nominal model (figure 2's sweep), the synthetic experiment
+ * (true parameters), the calibrated model (posterior mean) and the
+ * posterior-predictive band (200 posterior draws, each a 200 s run). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "viv_study.h"
+
+/* Posterior draws per point (study.md), fewer with --quick. */
+#define DRAWS 200
+#define DRAWS_QUICK 20
+
+/* The accurate runs use viv_response's default tolerances, as figure 2. */
+#define TIGHT_RTOL 1e-8
+#define TIGHT_ATOL 1e-10
+
+static const char *const names[2] = {"CD0", "CL0"};
+
+/* One run per thread at a time; a thread's model and response live for the loop. */
+int viv_study_runs(const double *p, size_t n, double rtol, double atol, double *out,
+                   viv_cli_progress *bar)
+{
+    long nn = (long)n, first_bad = nn;
+#pragma omp parallel
+    {
+        viv_model *m = NULL;
+        viv_response *r = NULL;
+        int ready = viv_model_new(&m) == VIV_OK && viv_response_new(&r) == VIV_OK &&
+                    viv_response_set_tolerances(r, rtol, atol) == VIV_OK &&
+                    viv_response_set_threads(r, 1) == VIV_OK;
+#pragma omp for schedule(dynamic, 1)
+        for (long i = 0; i < nn; i++) {
+            const double *q = p + 3 * i;
+            double *o = out + i * VIV_NMEASURES;
+            int ok = ready && viv_model_set_ur(m, q[0]) == VIV_OK &&
+                     viv_model_set(m, names[0], q[1]) == VIV_OK &&
+                     viv_model_set(m, names[1], q[2]) == VIV_OK &&
+                     viv_response_compute(r, m, o, NULL) == VIV_OK;
+#pragma omp critical(viv_study_bar)
+            {
+                if (!ok && i < first_bad)
+                    first_bad = i;
+                if (bar)
+                    viv_cli_progress_add(bar, 1);
+            }
+        }
+        viv_model_free(m);
+        viv_response_free(r);
+    }
+    if (first_bad < nn)
+        return viv_cli_fail("study", "the 200 s run at U_r = %g, CD0 = %g, CL0 = %g failed",
+                            p[3 * first_bad], p[3 * first_bad + 1], p[3 * first_bad + 2]);
+    return VIV_CLI_OK;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* Quantile q of the n values v (sorted here), Hyndman & Fan type 7. */
+static double quantile(double *v, size_t n, double q)
+{
+    qsort(v, n, sizeof *v, cmp_double);
+    double h = (double)(n - 1) * q;
+    size_t i = (size_t)h;
+    return i + 1 < n ? v[i] + (h - (double)i) * (v[i + 1] - v[i]) : v[n - 1];
+}
+
+/* Rows of the runs: loose = per point its draws then its posterior mean;
+ * tight = per point the truth, the posterior mean and (when figure 2's
+ * sweep lacks that U_r) the nominal model. */
+static size_t fill_runs(const viv_study *st, const viv_study_point *const *pts, size_t n,
+                        size_t draws, double *loose, double *tight)
+{
+    size_t nt = 0;
+    for (size_t k = 0; k < n; k++) {
+        const viv_study_point *p = pts[k];
+        double *row = loose + 3 * k * (draws + 1), th[2 * DRAWS];
+        viv_study_draws(p, draws, th);
+        for (size_t j = 0; j < draws; j++) {
+            row[3 * j] = p->ur;
+            row[3 * j + 1] = th[2 * j];
+            row[3 * j + 2] = th[2 * j + 1];
+        }
+        double mean[3] = {p->ur, p->stats[0][VIV_MCMC_MEAN], p->stats[1][VIV_MCMC_MEAN]};
+        memcpy(row + 3 * draws, mean, sizeof mean);
+        double truth[3] = {p->ur, p->truth[0], p->truth[1]};
+        double nominal[3] = {p->ur, p->nominal[0], p->nominal[1]};
+        memcpy(tight + 3 * nt++, truth, sizeof truth);
+        memcpy(tight + 3 * nt++, mean, sizeof mean);
+        if (!viv_study_nominal(st, p->ur))
+            memcpy(tight + 3 * nt++, nominal, sizeof nominal);
+    }
+    return nt;
+}
+
+/* Collect the runs' measures into pr. */
+static void collect(const viv_study *st, viv_study_predictive *pr, const double *yl,
+                    const double *yt)
+{
+    double v[DRAWS];
+    size_t at = 0;
+    for (size_t k = 0; k < pr->n; k++) {
+        const double *draws = yl + k * (pr->draws + 1) * VIV_NMEASURES;
+        const double *nom = viv_study_nominal(st, pr->ur[k]);
+        memcpy(pr->truth[k], yt + VIV_NMEASURES * at++, sizeof pr->truth[k]);
+        memcpy(pr->calibrated[k], yt + VIV_NMEASURES * at++, sizeof pr->calibrated[k]);
+        memcpy(pr->nominal[k], nom ? nom : yt + VIV_NMEASURES * at++, sizeof pr->nominal[k]);
+        memcpy(pr->loose[k], draws + pr->draws * VIV_NMEASURES, sizeof pr->loose[k]);
+        for (int q = 0; q < VIV_NMEASURES; q++) {
+            for (size_t j = 0; j < pr->draws; j++)
+                v[j] = draws[j * VIV_NMEASURES + q];
+            pr->lo[k][q] = quantile(v, pr->draws, 0.025);
+            pr->hi[k][q] = quantile(v, pr->draws, 0.975);
+        }
+    }
+}
+
+static int predict(const viv_study *st, viv_study_predictive *pr)
+{
+    const viv_study_point *pts[VIV_STUDY_MAX_POINTS];
+    pr->n = viv_study_calib_points(st, pr->ur);
+    pr->draws = st->quick ? DRAWS_QUICK : DRAWS;
+    int rc = viv_study_calibrations(st, pr->ur, pr->n, pts);
+    if (rc != VIV_CLI_OK)
+        return rc;
+    size_t nl = pr->n * (pr->draws + 1), nt_max = 3 * pr->n;
+    double *pl = malloc(3 * nl * sizeof *pl), *pt = malloc(3 * nt_max * sizeof *pt);
+    double *yl = malloc(nl * VIV_NMEASURES * sizeof *yl),
+           *yt = malloc(nt_max * VIV_NMEASURES * sizeof *yt);
+    rc = pl && pt && yl && yt ? VIV_CLI_OK : viv_cli_fail("study", "out of memory");
+    if (rc == VIV_CLI_OK) {
+        size_t nt = fill_runs(st, pts, pr->n, pr->draws, pl, pt);
+        viv_cli_progress bar;
+        viv_cli_progress_start(&bar, st->out, "figures 9-10: 200 s runs", nl + nt);
+        rc = viv_study_runs(pl, nl, VIV_STUDY_PRED_RTOL, VIV_STUDY_PRED_ATOL, yl, &bar);
+        if (rc == VIV_CLI_OK)
+            rc = viv_study_runs(pt, nt, TIGHT_RTOL, TIGHT_ATOL, yt, &bar);
+        viv_cli_progress_end(&bar);
+    }
+    if (rc == VIV_CLI_OK)
+        collect(st, pr, yl, yt);
+    free(pl);
+    free(pt);
+    free(yl);
+    free(yt);
+    return rc;
+}
+
+int viv_study_predictions(const viv_study *st, const viv_study_predictive **out)
+{
+    viv_study_shared *sh = st->shared;
+    if (!sh->pred) {
+        viv_study_predictive *pr = calloc(1, sizeof *pr);
+        int rc = pr ? predict(st, pr) : viv_cli_fail("study", "out of memory");
+        if (rc != VIV_CLI_OK) {
+            free(pr);
+            return rc;
+        }
+        sh->pred = pr;
+    }
+    *out = sh->pred;
+    return VIV_CLI_OK;
+}
+
+/* The measures a CSV shows, for the row writer. */
+typedef struct {
+    const viv_study_predictive *pr;
+    const int *measures;
+    int nm;
+} table;
+
+static void rows(FILE *fp, const void *data)
+{
+    const table *t = data;
+    const viv_study_predictive *pr = t->pr;
+    for (size_t k = 0; k < pr->n; k++) {
+        viv_cli_csv_number(fp, pr->ur[k], 1);
+        for (int i = 0; i < t->nm; i++) {
+            int q = t->measures[i];
+            double v[5] = {pr->nominal[k][q], pr->truth[k][q], pr->calibrated[k][q], pr->lo[k][q],
+                           pr->hi[k][q]};
+            for (int c = 0; c < 5; c++)
+                viv_cli_csv_number(fp, v[c], 0);
+        }
+        fputc('\n', fp);
+    }
+}
+
+int viv_study_write_predictive(const viv_study *st, const viv_study_part *part,
+                               const int *measures, int nm, const char *plot)
+{
+    static const char *const cols[5] = {"nominal", "truth", "calibrated", "q025", "q975"};
+    const viv_study_predictive *pr;
+    int rc = viv_study_predictions(st, &pr);
+    if (rc != VIV_CLI_OK)
+        return rc;
+    char header[512] = "ur";
+    for (int i = 0; i < nm; i++)
+        for (int c = 0; c < 5; c++) {
+            size_t len = strlen(header);
+            snprintf(header + len, sizeof header - len, ",%s_%s", viv_measure_name(measures[i]),
+                     cols[c]);
+        }
+    table t = {pr, measures, nm};
+    return viv_study_write(st, part, header, rows, &t, plot);
+}
