@@ -82,13 +82,14 @@ int viv_study_model(viv_model **model, viv_response **response);
 /**
  * Integration tolerances inside the likelihood, chosen against sigma =
  * 0.05: against a 1e-12 reference no predicted x/D, y/D is off by more
- * than 8.8e-5 = sigma / 570 over U_r = 1, 3, ..., 12, 6.4 and the corners
- * of the prior box (worst at U_r = 3); rtol 1e-4 would give sigma / 50
- * there.  bench_mcmc prints the table; figure 6 checks that tightening
- * tenfold moves the posterior means by less than 0.1 sd.
+ * than 3.0e-4 = sigma / 166 over U_r = 1, 2, ..., 12, 6.4 at the corners
+ * of the prior box (worst at U_r = 3).  rtol 1e-5 would give sigma / 568
+ * for 1.2 times the cost, 5e-5 sigma / 125, 1e-4 only sigma / 50.  bench_mcmc prints the table;
+ * figure 6 checks that tightening tenfold moves the posterior means by
+ * less than 0.1 posterior sd.
  */
-#define VIV_STUDY_RTOL 1e-5
-#define VIV_STUDY_ATOL 1e-8
+#define VIV_STUDY_RTOL 3e-5
+#define VIV_STUDY_ATOL 3e-8
 
 /** The true parameters of the synthetic experiment at `ur` (study.md). */
 void viv_study_truth(double ur, double *cd0, double *cl0);
@@ -119,7 +120,7 @@ typedef struct viv_study_calib {
 /** study.md's settings at `ur` (4 chains x 10000, pilot 16; --quick 2 x 1000, pilot 8). */
 void viv_study_calib_default(viv_study_calib *c, const viv_study *st, double ur);
 
-/** Calibration points: U_r = 1, 2, ..., 12 and 6.4 (--quick: 2, 6.4, 10). */
+/** Calibration points: U_r = 1, 2, ..., 12 and 6.4 (--quick: 2, 4, 6.4). */
 #define VIV_STUDY_MAX_POINTS 13
 /** The calibration points of the run, ascending, into `ur`; returns how many. */
 size_t viv_study_calib_points(const viv_study *st, double ur[VIV_STUDY_MAX_POINTS]);
@@ -133,15 +134,15 @@ typedef struct viv_study_point {
     double stats[2][VIV_MCMC_NSTATS];    /**< pooled chains after burn-in */
     double accept;                       /**< accepted (either stage) per iteration */
     int inside[2];                       /**< truth inside the 95 % interval */
-    double seconds;                      /**< CPU-thread time of the run */
+    double seconds;                      /**< wall-clock time of the run on its thread */
 } viv_study_point;
 
 /**
  * The calibrations at the `n` reduced velocities `ur` (CD0 in [0.06,
  * 0.24], CL0 in [0.15, 0.60], uniform priors; DRAM on the synthetic data
- * from dispersed starts: the best cells of a pilot grid over the prior): `out[i]` points at the point of
- * `ur[i]`, owned by `st->shared`.  Each point is calibrated once per
- * study; the missing ones run in parallel (one point per thread, the
+ * from dispersed starts: the best cells of a pilot grid over the prior):
+ * `out[i]` points at the point of `ur[i]`, owned by `st->shared`.  Each
+ * point is calibrated once per study; the missing ones run in parallel (one point per thread, the
  * costliest first), so that figure 8 reuses the U_r = 6.4 run of figure 6.
  * Returns a VIV_CLI_* code (message printed).
  */

@@ -95,8 +95,8 @@ static int configure(viv_mcmc *m, const viv_study_calib *c, viv_mcmc_obs *obs,
     double sigma[2] = {SIGMA, SIGMA};
     return viv_mcmc_set_prior_uniform(m, 0, prior[0][0], prior[0][1]) ||
            viv_mcmc_set_prior_uniform(m, 1, prior[1][0], prior[1][1]) ||
-           viv_mcmc_set_chains(m, c->chains) ||
-           viv_mcmc_set_samples(m, c->samples) || viv_mcmc_set_seed(m, data_seed(c->ur)) ||
+           viv_mcmc_set_chains(m, c->chains) || viv_mcmc_set_samples(m, c->samples) ||
+           viv_mcmc_set_seed(m, data_seed(c->ur)) ||
            viv_mcmc_obs_set_tolerances(obs, c->rtol, c->atol) ||
            viv_mcmc_obs_set_params(obs, names, 2) ||
            viv_mcmc_obs_set_series(obs, s->t, s->x, s->y, s->n) ||
@@ -366,7 +366,7 @@ void viv_study_report_rows(FILE *fp, const viv_study_point *const *p, size_t n)
             const double *s = p[k]->stats[i];
             viv_cli_csv_number(fp, p[k]->ur, 1);
             fprintf(fp, ",%s", names[i]);
-            double row[10] = {p[k]->nominal[i], p[k]->truth[i], s[VIV_MCMC_MEAN],
+            double row[10] = {p[k]->nominal[i], p[k]->truth[i],   s[VIV_MCMC_MEAN],
                               s[VIV_MCMC_SD],   s[VIV_MCMC_Q025], s[VIV_MCMC_Q975],
                               s[VIV_MCMC_ESS],  s[VIV_MCMC_RHAT], p[k]->accept,
                               p[k]->inside[i]};
@@ -439,7 +439,8 @@ void viv_study_calib_default(viv_study_calib *c, const viv_study *st, double ur)
 
 size_t viv_study_calib_points(const viv_study *st, double ur[VIV_STUDY_MAX_POINTS])
 {
-    static const double full[] = {1, 2, 3, 4, 5, 6, 6.4, 7, 8, 9, 10, 11, 12}, quick[] = {2, 6.4, 10};
+    static const double full[] = {1, 2, 3, 4, 5, 6, 6.4, 7, 8, 9, 10, 11, 12},
+                        quick[] = {2, 4, 6.4};
     const double *src = st->quick ? quick : full;
     size_t n = st->quick ? sizeof quick / sizeof *quick : sizeof full / sizeof *full;
     for (size_t i = 0; i < n; i++)

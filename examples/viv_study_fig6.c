@@ -135,39 +135,21 @@ static int write_fig7(const viv_study *st, const viv_mcmc *m, long burn, const d
     return rc == VIV_CLI_OK ? viv_study_plot(st, "fig7_chains", script) : rc;
 }
 
-/* Posterior points for the tolerance check, at most this many. */
+/* Posterior draws for the tolerance check (--quick: fewer). */
 #define NCHECK 2000
-
-/* The pooled samples after burn-in, thinned to at most NCHECK points. */
-static double *thinned_samples(const viv_mcmc *m, long burn, size_t *npts)
-{
-    long n = viv_mcmc_iterations(m);
-    int nch = viv_mcmc_chains(m);
-    size_t total = (size_t)nch * (size_t)(n - burn), step = total / NCHECK + 1, k = 0;
-    double *all = malloc(2 * (size_t)n * sizeof *all), *pts = malloc(2 * NCHECK * sizeof *pts);
-    for (int c = 0; all && pts && c < nch; c++) {
-        viv_mcmc_get_chain(m, c, all, NULL);
-        for (long t = burn; t < n; t++, k++)
-            if (k % step == 0) {
-                size_t j = k / step;
-                pts[2 * j] = all[2 * t];
-                pts[2 * j + 1] = all[2 * t + 1];
-            }
-    }
-    free(all);
-    *npts = (k + step - 1) / step;
-    return pts;
-}
+#define NCHECK_QUICK 250
 
 /* study.md: tightening the tolerances tenfold moves the posterior means by
  * less than a tenth of a posterior sd.  The posterior under the tight
  * tolerances is the loose one reweighted by exp(logL_tight - logL_loose)
  * (importance sampling on the same draws: no new chains, and no Monte
  * Carlo noise between two separate runs). */
-static int tolerance_check(const viv_study *st, const viv_mcmc *m, long burn)
+static int tolerance_check(const viv_study *st, const viv_study_point *pt)
 {
-    size_t n = 0;
-    double *pts = thinned_samples(m, burn, &n);
+    size_t n = st->quick ? NCHECK_QUICK : NCHECK;
+    double *pts = malloc(2 * n * sizeof *pts);
+    if (pts)
+        viv_study_draws(pt, n, pts);
     double *l1 = malloc(n * sizeof *l1), *l2 = malloc(n * sizeof *l2);
     int rc = pts && l1 && l2 ? VIV_CLI_OK : viv_cli_fail("study", "out of memory");
     if (rc == VIV_CLI_OK)
@@ -196,8 +178,8 @@ static int tolerance_check(const viv_study *st, const viv_mcmc *m, long burn)
         for (int p = 0; p < 2; p++) {
             shift[p] = fabs(wmean[p] / wsum - mean[p]) / sqrt(var[p]);
             fprintf(o.fp, "%s,", names[p]);
-            double row[8] = {(double)n,        VIV_STUDY_RTOL, mean[p],  VIV_STUDY_RTOL / 10,
-                             wmean[p] / wsum, sqrt(var[p]),    shift[p], dmax};
+            double row[8] = {(double)n,       VIV_STUDY_RTOL, mean[p],  VIV_STUDY_RTOL / 10,
+                             wmean[p] / wsum, sqrt(var[p]),   shift[p], dmax};
             viv_cli_csv_row(o.fp, row, 8);
         }
         rc = viv_study_close(&o, VIV_CLI_OK);
@@ -226,7 +208,7 @@ static int run(const viv_study *st, const viv_study_part *part)
     if (rc == VIV_CLI_OK)
         rc = write_fig7(st, p->m, p->burn, p->truth);
     if (rc == VIV_CLI_OK)
-        rc = tolerance_check(st, p->m, p->burn);
+        rc = tolerance_check(st, p);
     return rc;
 }
 

@@ -91,7 +91,7 @@ static int run(const viv_study *st, const viv_study_part *part)
 
 const viv_study_part viv_study_fig8 = {
     "8", "fig8_parameters",
-    "calibrated CD0 and CL0 vs U_r at U_r = 1, 2, ..., 12 and 6.4 (--quick: 2, 6.4, 10): "
+    "calibrated CD0 and CL0 vs U_r at U_r = 1, 2, ..., 12 and 6.4 (--quick: 2, 4, 6.4): "
     "nominal, truth and the posterior mean with its 95 % interval (DRAM, 4 x 10000, half "
     "burn-in); the CSV is the per-point report (mean, sd, interval, ESS, R-hat, acceptance, "
     "truth inside); at low U_r the data say little and the posterior stays near the prior",

@@ -191,8 +191,8 @@ static void rows(FILE *fp, const void *data)
     }
 }
 
-int viv_study_write_predictive(const viv_study *st, const viv_study_part *part,
-                               const int *measures, int nm, const char *plot)
+int viv_study_write_predictive(const viv_study *st, const viv_study_part *part, const int *measures,
+                               int nm, const char *plot)
 {
     static const char *const cols[5] = {"nominal", "truth", "calibrated", "q025", "q975"};
     const viv_study_predictive *pr;

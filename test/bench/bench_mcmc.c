@@ -145,6 +145,8 @@ static void ess_per_eval(const char *name, viv_mcmc_loglik_fn f, double box, con
 
 /* An observation model of the time series (10 s at 50 Hz) at U_r with CD0, CL0 calibrated. */
 enum { NT = 501 };
+/* The likelihood's tolerance in the study (VIV_STUDY_RTOL, examples/viv_study.h). */
+#define STUDY_RTOL 3e-5
 static viv_mcmc_obs *series_obs(double ur, double *t)
 {
     viv_model *model = NULL;
@@ -179,15 +181,16 @@ static double prediction_error(viv_mcmc_obs *o, const double *th, double rtol, d
  * ..., 12 and 6.4 and the four corners of the study's prior box. */
 static void viv_likelihood_cost(void)
 {
-    static const double tol[][2] = {{1e-4, 1e-7}, {1e-5, 1e-8}, {1e-6, 1e-9}, {1e-8, 1e-10}};
-    static const double urs[] = {1, 3, 5, 6.4, 8, 10, 12};
+    static const double tol[][2] = {{1e-4, 1e-7}, {5e-5, 5e-8}, {3e-5, 3e-8},
+                                    {1e-5, 1e-8}, {1e-6, 1e-9}, {1e-8, 1e-10}};
+    static const double urs[] = {1, 2, 3, 4, 5, 6, 6.4, 7, 8, 9, 10, 11, 12};
     static const double box[4][2] = {{0.06, 0.15}, {0.06, 0.60}, {0.24, 0.15}, {0.24, 0.60}};
     double t[NT], g = exp(-pow((6.4 - 6.5) / 1.5, 2));
     double th[2] = {0.12 * (1 + 0.3 * g), 0.3 * (1 + 0.6 * g)};
     static double pred[2 * NT];
     printf("VIV likelihood: time series, 10 s simulated, 2 x 501 samples (CPU time, best of %d);\n"
-           "  error = max |x/D, y/D - reference at rtol 1e-12|, worst over U_r in {1,3,5,6.4,8,"
-           "10,12} x prior corners\n",
+           "  error = max |x/D, y/D - reference at rtol 1e-12|, worst over U_r in {1,2,...,12,"
+           "6.4} x prior corners\n",
            REPS);
     printf("  %-8s %-8s %10s %10s %14s %12s\n", "rtol", "atol", "ms/eval", "vs 0.2 ms", "worst err",
            "sigma/err");
@@ -209,7 +212,7 @@ static void viv_likelihood_cost(void)
             viv_mcmc_obs_free(o);
         }
         printf("  %-8g %-8g %10.3f %10.2f %14.2e %12.0f%s\n", tol[i][0], tol[i][1], dt * 1e3,
-               dt / 2e-4, worst, 0.05 / worst, i == 1 ? "   <- used in calibration" : "");
+               dt / 2e-4, worst, 0.05 / worst, tol[i][0] == STUDY_RTOL ? "   <- used in calibration" : "");
     }
 }
 
