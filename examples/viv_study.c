@@ -192,7 +192,7 @@ const double *viv_study_nominal(const viv_study *st, double ur)
 
 /* What each verification line is about, for the ones never recorded. */
 static const char *const check_names[VIV_STUDY_NCHECKS] = {
-    "forward UQ against Monte Carlo at U_r = 3, 6.4, 10 (figure 4, not in this build)",
+    "forward UQ against Monte Carlo at U_r = 3, 6.4, 10 (figure 4)",
     "likelihood tolerance (figure 6)",
     "calibration truth coverage (figure 8)",
     "calibration R-hat and ESS (figure 8)",

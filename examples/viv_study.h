@@ -217,7 +217,7 @@ int viv_study_write_predictive(const viv_study *st, const viv_study_part *part,
 
 /** The verification lines of index.md, in this order. */
 enum viv_study_check {
-    VIV_STUDY_CHECK_UQ_MC,      /**< figure 4 (the hook): forward UQ against Monte Carlo */
+    VIV_STUDY_CHECK_UQ_MC,      /**< figure 4: forward UQ against Monte Carlo */
     VIV_STUDY_CHECK_TOLERANCE,  /**< figure 6: the likelihood's tolerance */
     VIV_STUDY_CHECK_COVERAGE,   /**< figure 8: truth inside the 95 % intervals */
     VIV_STUDY_CHECK_RHAT,       /**< figure 8: R-hat (and the smallest ESS) */
@@ -228,7 +228,7 @@ enum viv_study_check {
 /**
  * Record verification line `check` for index.md and stdout: passed or
  * not, with the formatted numbers.  A check that is never recorded shows
- * as "not run" (figure 4's, until that part calls this).
+ * as "not run".
  */
 void viv_study_check(const viv_study *st, int check, int pass, const char *fmt, ...)
 #if defined(__GNUC__)

@@ -131,6 +131,7 @@ static int mc_check(const viv_study *st, const viv_model *m, const viv_response 
     size_t n = st->quick ? 100 : 1000;
     viv_cli_output o;
     int rc = viv_study_open(st, "fig4_uq_mc", &o), agree = 1;
+    double worst = 0; /* largest |collocation - Monte Carlo| in Monte Carlo standard errors */
     if (rc)
         return rc;
     double *y = malloc(n * VIV_NMEASURES * sizeof *y);
@@ -149,6 +150,8 @@ static int mc_check(const viv_study *st, const viv_model *m, const viv_response 
             int ok = fabs(res.mean[q] - mc[0]) <= 3 * mc[1] + 1e-15 &&
                      fabs(res.sd[q] - mc[2]) <= 3 * mc[3] + 1e-15;
             agree &= ok;
+            worst = fmax(worst,
+                         fmax(fabs(res.mean[q] - mc[0]) / mc[1], fabs(res.sd[q] - mc[2]) / mc[3]));
             double row[] = {res.mean[q], mc[0], mc[1], res.sd[q], mc[2], mc[3]};
             viv_cli_csv_number(o.fp, mc_urs[i], 1);
             fprintf(o.fp, ",%s", viv_measure_name(q));
@@ -158,9 +161,12 @@ static int mc_check(const viv_study *st, const viv_model *m, const viv_response 
         }
     }
     rc = viv_study_close(&o, rc);
-    if (rc == VIV_CLI_OK && !agree)
-        fprintf(stderr, "viv study: figure 4: collocation and Monte Carlo disagree by more than "
-                        "3 standard errors (see fig4_uq_mc.csv)\n");
+    if (rc == VIV_CLI_OK)
+        viv_study_check(st, VIV_STUDY_CHECK_UQ_MC, agree,
+                        "forward UQ: at U_r = 3, 6.4, 10 the collocation mean and sd of ax_d, "
+                        "ay_d agree with %zu-sample Monte Carlo within %.2g of its standard "
+                        "errors (within 3 required; fig4_uq_mc.csv)",
+                        n, worst);
     free(y);
     return rc;
 }
