@@ -25,12 +25,17 @@ static const viv_study_part *const parts[] = {
 
 #define CMD "study"
 
-static double now(void)
+static double clock_of(clockid_t id)
 {
     struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
+    clock_gettime(id, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
+
+/* Wall-clock time, and the CPU time of all threads (the work, whatever
+ * else the machine runs). */
+static double now(void) { return clock_of(CLOCK_MONOTONIC); }
+static double cpu_now(void) { return clock_of(CLOCK_PROCESS_CPUTIME_ID); }
 
 /* mkdir -p */
 static int make_dir(const char *dir)
@@ -256,7 +261,8 @@ static void calibration_table(FILE *fp, const viv_study_shared *sh)
         }
 }
 
-static int write_index(const viv_study *st, const double *seconds, double total)
+static int write_index(const viv_study *st, const double *seconds, const double *cpu,
+                       double total, double total_cpu)
 {
     viv_cli_output o;
     int rc = open_file(st, "index", ".md", &o);
@@ -266,11 +272,14 @@ static int write_index(const viv_study *st, const double *seconds, double total)
     fprintf(fp, "# The seed study, reproduced with libviv %s%s\n\n", viv_version_string(),
             st->quick ? " (quick version: coarser grids)" : "");
     fputs("CSV numbers are written with %.17g; a missing value is `nan`.\n\n", fp);
-    fputs("| figure | files | what it shows | time [s] |\n|---|---|---|---|\n", fp);
+    fputs("Time: wall clock; CPU: of all threads (on a machine shared with other work the wall "
+          "clock grows, the CPU time hardly).\n\n",
+          fp);
+    fputs("| figure | files | what it shows | time [s] | CPU [s] |\n|---|---|---|---|---|\n", fp);
     for (size_t i = 0; i < NPARTS; i++)
-        fprintf(fp, "| %s | `%s.csv`%s | %s | %.2f |\n", parts[i]->figure, parts[i]->file,
-                st->gnuplot ? ", `.png`" : "", parts[i]->title, seconds[i]);
-    fprintf(fp, "\nTotal: %.2f s.%s\n", total,
+        fprintf(fp, "| %s | `%s.csv`%s | %s | %.2f | %.2f |\n", parts[i]->figure, parts[i]->file,
+                st->gnuplot ? ", `.png`" : "", parts[i]->title, seconds[i], cpu[i]);
+    fprintf(fp, "\nTotal: %.2f s (CPU %.2f s).%s\n", total, total_cpu,
             st->gnuplot ? "" : " gnuplot is not installed: the plots were skipped.");
     fputs("\n## Verification\n\n", fp);
     for (int i = 0; i < VIV_STUDY_NCHECKS; i++) {
@@ -318,21 +327,24 @@ static int study(const viv_cli_command *cmd, int argc, char **argv)
     viv_study_shared shared;
     memset(&shared, 0, sizeof shared);
     st.shared = &shared;
-    double seconds[NPARTS], start = now();
+    double seconds[NPARTS], cpu[NPARTS], start = now(), start_cpu = cpu_now();
     for (size_t i = 0; i < NPARTS && rc == VIV_CLI_OK; i++) {
-        double t0 = now();
+        double t0 = now(), c0 = cpu_now();
         if ((rc = parts[i]->run(&st, parts[i]))) {
             rc = viv_cli_fail(CMD, "figure %s (%s) failed", parts[i]->figure, parts[i]->file);
             break;
         }
         seconds[i] = now() - t0;
-        printf("figure %-5s %-20s %7.2f s\n", parts[i]->figure, parts[i]->file, seconds[i]);
+        cpu[i] = cpu_now() - c0;
+        printf("figure %-5s %-20s %7.2f s (CPU %.2f s)\n", parts[i]->figure, parts[i]->file,
+               seconds[i], cpu[i]);
         fflush(stdout);
     }
-    double total = now() - start;
-    if (rc == VIV_CLI_OK && (rc = write_index(&st, seconds, total)) == VIV_CLI_OK) {
+    double total = now() - start, total_cpu = cpu_now() - start_cpu;
+    if (rc == VIV_CLI_OK &&
+        (rc = write_index(&st, seconds, cpu, total, total_cpu)) == VIV_CLI_OK) {
         print_checks(&shared);
-        printf("total %33.2f s; wrote %s/index.md%s\n", total, st.dir,
+        printf("total %33.2f s (CPU %.2f s); wrote %s/index.md%s\n", total, total_cpu, st.dir,
                st.gnuplot ? "" : " (gnuplot not found: plots skipped)");
     }
     viv_study_shared_free(&shared);

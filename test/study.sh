@@ -132,7 +132,7 @@ expect_eq "index.md calibration table rows" \
     "$(sed -n '/^## Calibration per point/,/^## Figure/p' "$S/index.md" | grep -c '^| [0-9]')" 6
 for f in $(cat "$T/listed"); do
     tests=$((tests + 1))
-    grep -Eq "^figure [0-9a-z, ]+ +$f +[0-9.]+ s$" "$T/stdout" || fail "stdout: no time for $f"
+    grep -Eq "^figure [0-9a-z, ]+ +$f +[0-9.]+ s \(CPU [0-9.]+ s\)$" "$T/stdout" || fail "stdout: no time for $f"
 done
 
 # ------------------------------------------------------------ threads
