@@ -221,7 +221,9 @@ static void summarize(viv_study_point *p)
         if (nodef || viv_model_get(def, names[i], &p->nominal[i]))
             p->nominal[i] = NAN;
         double *s = p->stats[i];
-        viv_mcmc_summary(p->m, p->burn, -1, i, s);
+        if (viv_mcmc_summary(p->m, p->burn, -1, i, s))
+            for (int k = 0; k < VIV_MCMC_NSTATS; k++)
+                s[k] = NAN;
         p->inside[i] = s[VIV_MCMC_Q025] <= p->truth[i] && p->truth[i] <= s[VIV_MCMC_Q975];
     }
     viv_model_free(def);

@@ -17,7 +17,9 @@ static const char plot[] =
     "     dir . 'fig2_amplitude.csv' using 1:4 with lines lc rgb 'gray' "
     "title 'nominal (figure 2)', \\\n"
     "     csv using 1:3 with points pt 6 ps 2 lc rgb 'red' title 'synthetic experiment', \\\n"
-    "     csv using 1:4 with linespoints pt 7 lc rgb 'blue' title 'calibrated (posterior mean)'\n";
+    "     csv using 1:4 with linespoints pt 7 lc rgb 'blue' title 'calibrated (posterior mean)', "
+    "\\\n"
+    "     csv using 1:4:5:6 with yerrorbars pt 0 lc rgb 'blue' notitle\n";
 
 static int run(const viv_study *st, const viv_study_part *part)
 {

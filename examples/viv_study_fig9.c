@@ -23,13 +23,17 @@ static const char plot[] =
     "do for [m = 0:1] {\n"
     "    c = 2 + 5 * m\n"
     "    set ylabel (m == 0 ? 'in-line a_x/D [-]' : 'cross-flow a_y/D [-]')\n"
+    "    if (m == 0) { set yrange [0:0.3]; set label 1 'clipped at 0.3: the nominal in-line resonance near U_r = "
+    "2.7 peaks above' at graph 0.98, graph 0.72 right } else { set yrange [*:*]; "
+    "unset label 1 }\n"
     "    plot csv using 1:c+3:c+4 with filledcurves fc rgb '#9fbfef' fs transparent solid 0.6 "
     "title '95 % posterior predictive', \\\n"
     "         nominal using 1:(column(2 + m)) with lines lc rgb 'gray' title 'nominal (figure 2)', "
     "\\\n"
     "         csv using 1:c+1 with points pt 6 ps 2 lc rgb 'red' title 'synthetic experiment', \\\n"
     "         csv using 1:c+2 with linespoints pt 7 lc rgb 'blue' title 'calibrated (posterior "
-    "mean)'\n"
+    "mean)', \\\n"
+    "         csv using 1:c+2:c+3:c+4 with yerrorbars pt 0 lc rgb 'blue' notitle\n"
     "}\n"
     "unset multiplot\n";
 
