@@ -6,10 +6,10 @@
  *     saved to DIR/da_surrogate.sgc, one loaded copy per chain (a grid
  *     handle is used by one thread at a time);
  *  2. DRAM with the surrogate as the screening stage of delayed acceptance
- *     (viv_mcmc_set_screening; the posterior stays the exact one), and the
- *     same DRAM without it: the same data, priors, chains, iterations and
- *     seed as figure 6's calibration (viv_study_calib_default), the DA
- *     chains started where the exact ones started;
+ *     (viv_mcmc_set_screening; the posterior stays the exact one), against
+ *     figure 6's exact DRAM (the study's shared calibration at 6.4, not run
+ *     again): the same data, priors, chains and iterations, the DA chains
+ *     started where the exact ones started, with their own seed;
  *  3. da_compare.csv, one row per parameter:
  *     param,mean_exact,sd_exact,mcse_exact,ess_exact,mean_da,sd_da,mcse_da,ess_da,
  *     z_mean,z_sd,runs_exact,runs_da,runs_saved,surrogate_points,exact_stage_accept
@@ -160,8 +160,8 @@ static int same_starts(viv_mcmc *m, const viv_mcmc *from)
     return bad;
 }
 
-/* DRAM at U_r = 6.4 with figure 6's settings; with sc, screened by it and
- * started where the chains of `exact` started. */
+/* DRAM at U_r = 6.4 with figure 6's settings, screened by sc and started
+ * where the chains of `exact` started. */
 static int calibrate(const viv_study *st, const viv_study_calib *c, screen_ctx *sc,
                      const viv_mcmc *exact, unsigned long seed, viv_mcmc **out)
 {
@@ -173,14 +173,13 @@ static int calibrate(const viv_study *st, const viv_study_calib *c, screen_ctx *
         (viv_mcmc_set_prior_uniform(m, 0, lo[0], hi[0]) ||
          viv_mcmc_set_prior_uniform(m, 1, lo[1], hi[1]) || viv_mcmc_set_chains(m, c->chains) ||
          viv_mcmc_set_samples(m, c->samples) || viv_mcmc_set_seed(m, seed) ||
-         viv_mcmc_set_screening(m, sc ? screen_loglik : NULL, sc) ||
-         (exact && same_starts(m, exact))))
+         viv_mcmc_set_screening(m, screen_loglik, sc) || same_starts(m, exact)))
         rc = viv_cli_fail("study", "delayed acceptance: %s", viv_mcmc_errmsg(m));
     if (rc == VIV_CLI_OK)
         rc = attach_data(m, &obs, &s);
     if (rc == VIV_CLI_OK) {
         viv_cli_progress bar;
-        viv_cli_progress_start(&bar, st->out, sc ? "delayed acceptance" : "exact DRAM",
+        viv_cli_progress_start(&bar, st->out, "delayed acceptance",
                                (size_t)c->samples);
         viv_mcmc_set_progress(m, progress_cb, &bar);
         if (viv_mcmc_run(m))
@@ -257,23 +256,26 @@ static int run(const viv_study *st, const viv_study_part *part)
     if (c.chains > MAX_CHAINS)
         return viv_cli_fail("study", "delayed acceptance: at most %d chains", MAX_CHAINS);
     screen_ctx sc = {{NULL}};
-    viv_mcmc *exact = NULL, *da = NULL;
-    const unsigned long seed = 2090; /* figure 6's (viv_study_calib.c: 2026 + 10 U_r) */
+    const double ur = UR;
+    const viv_study_point *exact = NULL; /* figure 6's calibration, shared */
+    viv_mcmc *da = NULL;
+    const unsigned long seed = 2090;
     compare cmp = {NULL, NULL, c.samples / 2, 0};
-    int rc = make_screen(st, c.chains, &sc, &cmp.npts);
+    int rc = viv_study_calibrations(st, &ur, 1, &exact);
     if (rc == VIV_CLI_OK)
-        rc = calibrate(st, &c, NULL, NULL, seed, &exact);
+        rc = make_screen(st, c.chains, &sc, &cmp.npts);
     if (rc == VIV_CLI_OK)
-        rc = calibrate(st, &c, &sc, exact, seed, &da);
-    cmp.exact = exact;
-    cmp.da = da;
-    if (rc == VIV_CLI_OK)
+        rc = calibrate(st, &c, &sc, exact->m, seed, &da);
+    if (rc == VIV_CLI_OK) {
+        cmp.exact = exact->m;
+        cmp.da = da;
+        cmp.burn = exact->burn;
         rc = viv_study_write(st, part,
                              "param,mean_exact,sd_exact,mcse_exact,ess_exact,mean_da,sd_da,"
                              "mcse_da,ess_da,z_mean,z_sd,runs_exact,runs_da,runs_saved,"
                              "surrogate_points,exact_stage_accept",
                              rows, &cmp, plot);
-    viv_mcmc_free(exact);
+    }
     viv_mcmc_free(da);
     for (int k = 0; k < MAX_CHAINS; k++)
         viv_sgc_grid_free(sc.g[k]);
@@ -284,6 +286,6 @@ const viv_study_part viv_study_da = {
     "DA", "da_compare",
     "surrogate-accelerated calibration at U_r = 6.4 (beyond the seed): delayed-acceptance DRAM "
     "screened by a dimension-adaptive collocation surrogate of log SS_q over the prior box "
-    "(da_surrogate.sgc) against exact DRAM with the same seed and starts; posterior means and "
+    "(da_surrogate.sgc) against figure 6's exact DRAM from the same starts; posterior means and "
     "sds agree within Monte Carlo error (z columns) at a fraction of the exact model runs",
     run};
