@@ -52,18 +52,19 @@ static void collect(viv_sgc *s, viv_uq_result *res)
     viv_sgc_variance(s, var);
     viv_sgc_sobol(s, res->s1, res->st);
     viv_sgc_grid_size(s, &res->points);
+    viv_sgc_grid_status(s, &res->status);
     for (int k = 0; k < VIV_NMEASURES; k++)
         res->sd[k] = sqrt(var[k]);
 }
 
-/* An adaptive run that stopped short of its tolerance says so. */
-static void report_stop(const char *cmd, viv_sgc *s, double ur)
+/* viv sgc: an adaptive run that stopped short of its tolerance says so.
+ * (The study's screening documents its budget stops instead.) */
+static void report_stop(const char *cmd, const viv_uq_result *res)
 {
-    int status;
-    viv_sgc_grid_status(s, &status);
-    if (status == VIV_SGC_MAX_LEVEL || status == VIV_SGC_BUDGET)
+    if (res->status == VIV_SGC_MAX_LEVEL || res->status == VIV_SGC_BUDGET)
         fprintf(stderr, "viv %s: at ur = %g the adaptive run stopped at the %s before reaching "
-                        "--tol\n", cmd, ur, status == VIV_SGC_BUDGET ? "budget" : "maximum level");
+                        "--tol\n",
+                cmd, res->ur, res->status == VIV_SGC_BUDGET ? "budget" : "maximum level");
 }
 
 static int run_uq(const char *cmd, const viv_uq *uq, const viv_model *model,
@@ -87,7 +88,6 @@ static int run_uq(const char *cmd, const viv_uq *uq, const viv_model *model,
     if (rc == VIV_CLI_OK) {
         res->ur = ur;
         collect(s, res);
-        report_stop(cmd, s, ur);
     }
     if (rc == VIV_CLI_OK && keep) {
         *keep = s;
@@ -216,6 +216,8 @@ static int run_sgc(const char *cmd, viv_cli_model *m, const viv_uq *uq, long bud
         viv_sgc *grid = NULL;
         rc = run_uq(cmd, uq, m->model, m->response, m->ur[i], budget, &res[i],
                     save ? &grid : NULL);
+        if (rc == VIV_CLI_OK)
+            report_stop(cmd, &res[i]);
         if (rc == VIV_CLI_OK && save && viv_sgc_save(grid, save))
             rc = viv_cli_fail(cmd, "--save: %s", viv_sgc_errmsg(grid));
         viv_sgc_grid_free(grid);

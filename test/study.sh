@@ -37,7 +37,7 @@ tests=$((tests + 1))
 # Every figure of index.md's table, its CSV and (with gnuplot) its PNG.
 sed -n 's/^| [0-9][0-9a-z, ]* | `\([a-z0-9_]*\)\.csv`.*/\1/p' "$S/index.md" >"$T/listed"
 expect_eq "figures listed in index.md" "$(tr '\n' ' ' <"$T/listed")" \
-    "$(for f in fig2_amplitude fig3_trajectories fig4_uq fig5_data fig6_posterior fig8_parameters \
+    "$(for f in fig2_amplitude fig3_trajectories fig4_uq fig4b_screening fig5_data fig6_posterior fig8_parameters \
         fig9_calibrated fig10_frequency; do grep -qx "$f" "$T/listed" && printf '%s ' "$f"; done)"
 for f in $(cat "$T/listed") fig6_summary fig6_tolerance fig7_chains; do
     [ -s "$S/$f.csv" ] || fail "study --quick did not write $f.csv"
@@ -45,7 +45,7 @@ for f in $(cat "$T/listed") fig6_summary fig6_tolerance fig7_chains; do
         [ -s "$S/$f.png" ] || fail "study --quick did not draw $f.png"
     fi
 done
-for f in fig8_parameters fig9_calibrated fig10_frequency; do
+for f in fig4b_screening fig8_parameters fig9_calibrated fig10_frequency; do
     grep -qx "$f" "$T/listed" || fail "index.md does not list $f"
 done
 # Every CSV rectangular: as many fields on each line as in its header.
