@@ -14,6 +14,13 @@
 
 #define UR_STOP 12.0
 #define LEVEL 2 /* 13 points: at U_r = 6.4 level 2 and 5 agree to 8 digits */
+/* Model runs at rtol 1e-6 (collocation and Monte Carlo alike): the measures
+ * are then within about 1e-6 relative of a tight reference (make bench,
+ * table 1: ay_d error 4.4e-7 at rtol 3.2e-6), four orders below the sd the
+ * +-5 % inputs cause (1.6 % of ax_d, 3 % of ay_d at U_r = 6.4), at half
+ * the cost of the default 1e-8. */
+#define RTOL 1e-6
+#define ATOL 1e-10
 static const double mc_urs[] = {3, 6.4, 10};
 #define NMC (sizeof mc_urs / sizeof mc_urs[0])
 
@@ -182,6 +189,8 @@ static int run(const viv_study *st, const viv_study_part *part)
     viv_model *m;
     viv_response *r;
     int rc = viv_study_model(&m, &r);
+    if (rc == VIV_CLI_OK && viv_response_set_tolerances(r, RTOL, ATOL))
+        rc = viv_cli_fail("study", "figure 4: %s", viv_response_errmsg(r));
     if (rc == VIV_CLI_OK && !res)
         rc = viv_cli_fail("study", "out of memory");
     viv_cli_progress bar;
