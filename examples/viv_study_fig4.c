@@ -14,13 +14,12 @@
 
 #define UR_STOP 12.0
 #define LEVEL 2 /* 13 points: at U_r = 6.4 level 2 and 5 agree to 8 digits */
-/* Model runs at rtol 1e-6 (collocation and Monte Carlo alike): the measures
- * are then within about 1e-6 relative of a tight reference (make bench,
- * table 1: ay_d error 4.4e-7 at rtol 3.2e-6), four orders below the sd the
- * +-5 % inputs cause (1.6 % of ax_d, 3 % of ay_d at U_r = 6.4), at half
- * the cost of the default 1e-8. */
+/* Model runs at rtol 1e-6, atol 1e-12 (collocation and Monte Carlo alike),
+ * at half the cost of the default 1e-8.  Against the default, the means of
+ * ax_d, ay_d move by at most 0.05 % of their sd for U_r >= 1 and by 1.2 %
+ * at U_r = 0.25, where the amplitudes are 1e-4 D; the sds by 0.05 %. */
 #define RTOL 1e-6
-#define ATOL 1e-10
+#define ATOL 1e-12
 static const double mc_urs[] = {3, 6.4, 10};
 #define NMC (sizeof mc_urs / sizeof mc_urs[0])
 
