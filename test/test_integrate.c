@@ -53,6 +53,15 @@ static double fitted_slope(const double *h, const double *err, int n)
     return (n * sxy - sx * sy) / (n * sxx - sx * sx);
 }
 
+/* The fitted log-log slope of err against h is want +- tol. */
+static void assert_slope(const double *h, const double *err, int n, double want, double tol,
+                         const char *what)
+{
+    double slope = fitted_slope(h, err, n);
+    if (fabs(slope - want) > tol)
+        fail_msg("%s: fitted slope %.3f not within %g +- %g", what, slope, want, tol);
+}
+
 static void test_fixed_step_global_error_is_fifth_order(void **state)
 {
     (void)state;
@@ -72,10 +81,7 @@ static void test_fixed_step_global_error_is_fifth_order(void **state)
         err[k] = hypot(y[0] - sin(T), y[1] - cos(T));
         viv_integrator_free(ig);
     }
-    double slope = fitted_slope(h, err, 5);
-    /* integrate.md: fitted slope 5 +- 0.3 */
-    if (fabs(slope - 5) > 0.3)
-        fail_msg("fitted slope %.3f not within 5 +- 0.3", slope);
+    assert_slope(h, err, 5, 5.0, 0.3, "fixed-step global error"); /* integrate.md: 5 +- 0.3 */
 }
 
 /* The achieved error follows rtol: it falls with rtol (slope near 1 in
@@ -95,9 +101,7 @@ static void test_adaptive_error_tracks_rtol(void **state)
         assert_true(err[k] < 100 * rtol[k]);
         viv_integrator_free(ig);
     }
-    double slope = fitted_slope(rtol, err, 5);
-    if (slope < 0.8 || slope > 1.2)
-        fail_msg("error vs rtol slope %.3f not within [0.8, 1.2]", slope);
+    assert_slope(rtol, err, 5, 1.0, 0.2, "error against rtol");
 }
 
 /* One step from the exact value; the dense output inside it is 4th order:
@@ -129,9 +133,7 @@ static void test_dense_output_is_fourth_order(void **state)
         assert_true(y[0] == 0 && y[1] == 1);
         viv_integrator_free(ig);
     }
-    double slope = fitted_slope(h, err, 5);
-    if (fabs(slope - 5) > 0.3)
-        fail_msg("dense output local error slope %.3f not within 5 +- 0.3", slope);
+    assert_slope(h, err, 5, 5.0, 0.3, "dense output local error");
 }
 
 static void test_dense_output_tracks_solution_on_adaptive_steps(void **state)
