@@ -245,19 +245,24 @@ static int record(int event, double t, const double *y, int direction, void *use
     return log->stop_at && log->n == log->stop_at;
 }
 
+/* sin t from (0, 1) at rtol 1e-10, watching g in the given direction,
+ * every event recorded in log. */
+static viv_integrator *new_watched_harmonic(viv_event_fn g, int direction, event_log *log)
+{
+    viv_integrator *ig = new_harmonic(1e-10, 1e-12);
+    assert_int_equal(viv_integrator_add_event(ig, g, direction, NULL), 0);
+    assert_int_equal(viv_integrator_set_event_handler(ig, record, log), 0);
+    const double y0[2] = {0, 1};
+    assert_int_equal(viv_integrator_reset(ig, 0, y0), 0); /* events are evaluated at reset */
+    return ig;
+}
+
 /* Zeros of sin t are k pi; upward at even k, downward at odd k. */
 static void test_events_located_at_zeros_of_sine(void **state)
 {
     (void)state;
-    viv_integrator *ig;
     event_log log = {0};
-    assert_int_equal(viv_integrator_new(&ig, 2), 0);
-    viv_integrator_set_rhs(ig, harmonic, NULL);
-    viv_integrator_set_tolerances(ig, 1e-10, 1e-12);
-    assert_int_equal(viv_integrator_add_event(ig, g_position, 0, NULL), 0);
-    viv_integrator_set_event_handler(ig, record, &log);
-    const double y0[2] = {0, 1};
-    assert_int_equal(viv_integrator_reset(ig, 0, y0), 0);
+    viv_integrator *ig = new_watched_harmonic(g_position, 0, &log);
     assert_int_equal(viv_integrator_evolve(ig, 20), 0);
     assert_int_equal(log.n, 6); /* pi ... 6 pi; not t = 0 itself */
     for (int k = 0; k < log.n; k++) {
@@ -274,15 +279,8 @@ static void test_events_located_at_zeros_of_sine(void **state)
 static void test_event_direction_filters_crossings(void **state)
 {
     (void)state;
-    viv_integrator *ig;
     event_log log = {0};
-    assert_int_equal(viv_integrator_new(&ig, 2), 0);
-    viv_integrator_set_rhs(ig, harmonic, NULL);
-    viv_integrator_set_tolerances(ig, 1e-10, 1e-12);
-    assert_int_equal(viv_integrator_add_event(ig, g_velocity, 1, NULL), 0);
-    viv_integrator_set_event_handler(ig, record, &log);
-    const double y0[2] = {0, 1};
-    viv_integrator_reset(ig, 0, y0);
+    viv_integrator *ig = new_watched_harmonic(g_velocity, 1, &log);
     assert_int_equal(viv_integrator_evolve(ig, 20), 0);
     assert_int_equal(log.n, 3);
     for (int k = 0; k < log.n; k++) {
@@ -297,15 +295,8 @@ static void test_event_direction_filters_crossings(void **state)
 static void test_event_handler_stops_and_run_resumes(void **state)
 {
     (void)state;
-    viv_integrator *ig;
     event_log log = {.stop_at = 2};
-    assert_int_equal(viv_integrator_new(&ig, 2), 0);
-    viv_integrator_set_rhs(ig, harmonic, NULL);
-    viv_integrator_set_tolerances(ig, 1e-10, 1e-12);
-    viv_integrator_add_event(ig, g_position, 0, NULL);
-    viv_integrator_set_event_handler(ig, record, &log);
-    const double y0[2] = {0, 1};
-    viv_integrator_reset(ig, 0, y0);
+    viv_integrator *ig = new_watched_harmonic(g_position, 0, &log);
     assert_int_equal(viv_integrator_evolve(ig, 20), VIV_INTEGRATOR_STOPPED);
     double t, y[2];
     viv_integrator_get_state(ig, &t, y);
