@@ -13,15 +13,15 @@
 #define VIV_ERRMSG_SIZE 256
 
 /* Format a message into buf (size VIV_ERRMSG_SIZE) and return code, so
- * that `return viv_fail(h->err, VIV_EINVAL, "rtol = %g ...", rtol);` reads
+ * that `return vivp_fail(h->err, VIV_EINVAL, "rtol = %g ...", rtol);` reads
  * as one statement. */
-int viv_fail(char *buf, int code, const char *fmt, ...)
+int vivp_fail(char *buf, int code, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
 
 /* 1 when x is neither NaN nor infinite. */
-static inline int viv_finite(double x) { return isfinite(x); }
+static inline int vivp_finite(double x) { return isfinite(x); }
 
 /* 1 when all n values are finite. */
-int viv_all_finite(const double *x, size_t n);
+int vivp_all_finite(const double *x, size_t n);
 
 #endif

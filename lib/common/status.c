@@ -38,7 +38,7 @@ const char *viv_version_string(void)
 
 int viv_version_number(void) { return VIV_VERSION_NUMBER; }
 
-int viv_fail(char *buf, int code, const char *fmt, ...)
+int vivp_fail(char *buf, int code, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
@@ -47,10 +47,10 @@ int viv_fail(char *buf, int code, const char *fmt, ...)
     return code;
 }
 
-int viv_all_finite(const double *x, size_t n)
+int vivp_all_finite(const double *x, size_t n)
 {
     for (size_t i = 0; i < n; i++)
-        if (!viv_finite(x[i]))
+        if (!vivp_finite(x[i]))
             return 0;
     return 1;
 }

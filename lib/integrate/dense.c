@@ -8,7 +8,7 @@ static const double D1 = -12715105075.0 / 11282082432.0, D3 = 87487479700.0 / 32
 
 /* Called before the step is committed: y is the start, y_new the end,
  * dydt = k1 and k[6] = f(y_new). */
-void viv_dense_build(viv_integrator *ig, double h)
+void vivp_dense_build(viv_integrator *ig, double h)
 {
     int n = ig->n;
     double *r = ig->rcont, *const *k = ig->k;
@@ -31,16 +31,16 @@ int viv_integrator_dense(const viv_integrator *ig, double t, double *y)
         return VIV_EINVAL;
     char *err = ((viv_integrator *)ig)->err;
     if (!y)
-        return viv_fail(err, VIV_EINVAL, "viv_integrator_dense: output is NULL");
+        return vivp_fail(err, VIV_EINVAL, "viv_integrator_dense: output is NULL");
     if (ig->naccept == 0)
-        return viv_fail(err, VIV_ESTATE, "viv_integrator_dense: no step taken yet");
+        return vivp_fail(err, VIV_ESTATE, "viv_integrator_dense: no step taken yet");
     double a = ig->dense_t0, b = ig->step_t1;
-    if (!viv_finite(t) || t < fmin(a, b) || t > fmax(a, b))
-        return viv_fail(err, VIV_EINVAL,
+    if (!vivp_finite(t) || t < fmin(a, b) || t > fmax(a, b))
+        return vivp_fail(err, VIV_EINVAL,
                         "viv_integrator_dense: t = %.17g outside the last step [%.17g, %.17g]", t,
                         fmin(a, b), fmax(a, b));
     double theta = (t - a) / ig->dense_h;
     for (int i = 0; i < ig->n; i++)
-        y[i] = viv_dense_component(ig->rcont, ig->n, i, theta);
+        y[i] = vivp_dense_component(ig->rcont, ig->n, i, theta);
     return VIV_OK;
 }

@@ -28,12 +28,12 @@ static const double SAFETY = 0.9, GROW_MAX = 10.0, SHRINK_MAX = 0.2, BETA = 0.04
 static const double EXPO1 = 0.2 - 0.75 * 0.04;
 #define ERR_PREV_MIN 1e-4
 
-int viv_integrator_call_f(viv_integrator *ig, double t, const double *y, double *dydt)
+int vivp_integrator_call_f(viv_integrator *ig, double t, const double *y, double *dydt)
 {
     ig->nfev++;
     int rc = ig->f(t, y, dydt, ig->user);
     if (rc < 0)
-        return viv_fail(ig->err, VIV_ECALLBACK, "right-hand side returned %d at t = %.17g", rc,
+        return vivp_fail(ig->err, VIV_ECALLBACK, "right-hand side returned %d at t = %.17g", rc,
                         t);
     return rc; /* 0, or > 0: retry with a smaller step */
 }
@@ -75,7 +75,7 @@ static double initial_step(viv_integrator *ig, double dir, int *rc)
     h = fmin(h, ig->hmax);
     for (int i = 0; i < n; i++)
         ig->y_stage[i] = ig->y[i] + dir * h * ig->dydt[i];
-    *rc = viv_integrator_call_f(ig, ig->t + dir * h, ig->y_stage, ig->k[1]);
+    *rc = vivp_integrator_call_f(ig, ig->t + dir * h, ig->y_stage, ig->k[1]);
     if (*rc != 0)
         return h * 1e-3;
     for (int i = 0; i < n; i++) {
@@ -87,7 +87,7 @@ static double initial_step(viv_integrator *ig, double dir, int *rc)
     double dmax = fmax(d1, d2);
     double h1 = dmax <= 1e-15 ? fmax(1e-6, h * 1e-3) : pow(0.01 / dmax, 1.0 / 5.0);
     h = fmin(fmin(100 * h, h1), ig->hmax);
-    return viv_finite(h) && h > 0 ? h : 1e-6;
+    return vivp_finite(h) && h > 0 ? h : 1e-6;
 }
 
 /* Stages 2..7 and the trial solution y_new for step h; k[0] is dydt. */
@@ -100,7 +100,7 @@ static int stages(viv_integrator *ig, double h)
     do {                                                                                         \
         for (int i = 0; i < n; i++)                                                              \
             ys[i] = y[i] + h * (EXPR);                                                           \
-        if ((rc = viv_integrator_call_f(ig, t + (C) * h, ys, OUT)) != 0)                        \
+        if ((rc = vivp_integrator_call_f(ig, t + (C) * h, ys, OUT)) != 0)                        \
             return rc;                                                                           \
     } while (0)
     STAGE(C2, A21 * k1[i], k[1]);
@@ -113,7 +113,7 @@ static int stages(viv_integrator *ig, double h)
     for (int i = 0; i < n; i++)
         ig->y_new[i] = y[i] + h * (A71 * k1[i] + A73 * k[2][i] + A74 * k[3][i] +
                                    A75 * k[4][i] + A76 * k[5][i]);
-    return viv_integrator_call_f(ig, t + h, ig->y_new, k[6]);
+    return vivp_integrator_call_f(ig, t + h, ig->y_new, k[6]);
 }
 
 /* RMS of the scaled error estimate: NaN when the stages or the solution
@@ -128,7 +128,7 @@ static double error_norm(const viv_integrator *ig, double h)
     for (int i = 0; i < n; i++) {
         double e = h * (E1 * k1[i] + E3 * k[2][i] + E4 * k[3][i] + E5 * k[4][i] +
                         E6 * k[5][i] + E7 * k[6][i]);
-        if (!viv_finite(e) || !viv_finite(ig->y_new[i]))
+        if (!vivp_finite(e) || !vivp_finite(ig->y_new[i]))
             return NAN;
         double r = scaled(e, scale(ig, i, ig->y[i], ig->y_new[i]));
         sum += r * r;
@@ -140,7 +140,7 @@ static double error_norm(const viv_integrator *ig, double h)
 static void accept(viv_integrator *ig, double h)
 {
     if (!ig->dense_off || ig->nevents > 0)
-        viv_dense_build(ig, h);
+        vivp_dense_build(ig, h);
     ig->dense_t0 = ig->t;
     ig->dense_h = h;
     ig->t += h;
@@ -156,7 +156,7 @@ static void accept(viv_integrator *ig, double h)
 
 static int nonfinite(viv_integrator *ig, double t)
 {
-    return viv_fail(ig->err, VIV_ENONFINITE,
+    return vivp_fail(ig->err, VIV_ENONFINITE,
                     "non-finite state or derivative in the step from t = %.17g", t);
 }
 
@@ -171,7 +171,7 @@ static void accept_step(viv_integrator *ig, double hs, int last, double t_end)
 
 static int too_many_steps(viv_integrator *ig)
 {
-    return viv_fail(ig->err, VIV_EMAXSTEPS, "maximum of %ld steps reached at t = %.17g",
+    return vivp_fail(ig->err, VIV_EMAXSTEPS, "maximum of %ld steps reached at t = %.17g",
                     ig->max_steps, ig->t);
 }
 
@@ -185,18 +185,18 @@ static int fixed_step(viv_integrator *ig, double t_end)
         return too_many_steps(ig);
     int rc = stages(ig, hs);
     if (rc > 0)
-        return viv_fail(ig->err, VIV_ECALLBACK,
+        return vivp_fail(ig->err, VIV_ECALLBACK,
                         "right-hand side asked for a smaller step at t = %.17g in fixed-step mode",
                         ig->t);
     if (rc < 0)
         return rc;
-    if (!viv_all_finite(ig->y_new, ig->n) || !viv_all_finite(ig->k[6], ig->n))
+    if (!vivp_all_finite(ig->y_new, ig->n) || !vivp_all_finite(ig->k[6], ig->n))
         return nonfinite(ig, ig->t);
     accept_step(ig, hs, last, t_end);
     return VIV_OK;
 }
 
-int viv_dopri5_step(viv_integrator *ig, double t_end)
+int vivp_dopri5_step(viv_integrator *ig, double t_end)
 {
     if (ig->h_fixed > 0)
         return fixed_step(ig, t_end);
@@ -215,11 +215,11 @@ int viv_dopri5_step(viv_integrator *ig, double t_end)
         h = fmin(h, ig->hmax);
         int last = h >= span * (1 - 1e-12);
         if (h < ig->hmin && !last)
-            return viv_fail(ig->err, VIV_ESTEP, "step size %.3g below hmin = %.3g at t = %.17g",
+            return vivp_fail(ig->err, VIV_ESTEP, "step size %.3g below hmin = %.3g at t = %.17g",
                             h, ig->hmin, ig->t);
         double hs = last ? t_end - ig->t : dir * h;
         if (ig->t + hs == ig->t)
-            return viv_fail(ig->err, VIV_ESTEP, "step size %.3g too small at t = %.17g", h,
+            return vivp_fail(ig->err, VIV_ESTEP, "step size %.3g too small at t = %.17g", h,
                             ig->t);
         rc = stages(ig, hs);
         if (rc < 0)

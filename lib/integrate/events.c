@@ -16,7 +16,7 @@ static double g_at(double theta, void *ctx)
     event_probe *p = ctx;
     viv_integrator *ig = p->ig;
     for (int i = 0; i < ig->n; i++)
-        p->y[i] = viv_dense_component(ig->rcont, ig->n, i, theta);
+        p->y[i] = vivp_dense_component(ig->rcont, ig->n, i, theta);
     return p->ev->g(ig->dense_t0 + theta * ig->dense_h, p->y, p->ev->user);
 }
 
@@ -27,16 +27,16 @@ static double locate(viv_integrator *ig, const viv_event *ev, double a, double g
 {
     event_probe p = {ig, ev, ig->y_stage};
     double tol = 1e-12 * fmax(1.0, fabs(ig->dense_t0 / ig->dense_h));
-    return viv_root_illinois(g_at, &p, a, ga, b, gb, tol);
+    return vivp_root_illinois(g_at, &p, a, ga, b, gb, tol);
 }
 
-int viv_events_init(viv_integrator *ig)
+int vivp_events_init(viv_integrator *ig)
 {
     for (int j = 0; j < ig->nevents; j++) {
         viv_event *ev = &ig->events[j];
         ev->g_prev = ev->g(ig->t, ig->y, ev->user);
-        if (!viv_finite(ev->g_prev))
-            return viv_fail(ig->err, VIV_ENONFINITE, "event %d is not finite at t = %.17g", j,
+        if (!vivp_finite(ev->g_prev))
+            return vivp_fail(ig->err, VIV_ENONFINITE, "event %d is not finite at t = %.17g", j,
                             ig->t);
     }
     return VIV_OK;
@@ -58,15 +58,15 @@ static int stop_at(viv_integrator *ig, double theta, const double *y_event)
     for (int i = 0; i < ig->n; i++)
         ig->y[i] = y_event[i];
     ig->t = ig->step_t1 = ig->dense_t0 + theta * ig->dense_h;
-    int rc = viv_integrator_call_f(ig, ig->t, ig->y, ig->dydt);
+    int rc = vivp_integrator_call_f(ig, ig->t, ig->y, ig->dydt);
     if (rc != 0)
-        return rc < 0 ? rc : viv_fail(ig->err, VIV_ECALLBACK,
+        return rc < 0 ? rc : vivp_fail(ig->err, VIV_ECALLBACK,
                                       "right-hand side refused the event state at t = %.17g",
                                       ig->t);
     return VIV_OK;
 }
 
-int viv_events_after_step(viv_integrator *ig)
+int vivp_events_after_step(viv_integrator *ig)
 {
     if (ig->nevents == 0)
         return VIV_OK;
@@ -82,8 +82,8 @@ int viv_events_after_step(viv_integrator *ig)
             viv_event *ev = &ig->events[j];
             double ga = done == 0.0 ? ev->g_prev : g_at(done, &(event_probe){ig, ev, y});
             double gb = ev->g(ig->t, ig->y, ev->user);
-            if (!viv_finite(gb) || !viv_finite(ga))
-                return viv_fail(ig->err, VIV_ENONFINITE, "event %d is not finite near t = %.17g",
+            if (!vivp_finite(gb) || !vivp_finite(ga))
+                return vivp_fail(ig->err, VIV_ENONFINITE, "event %d is not finite near t = %.17g",
                                 j, ig->t);
             int dir = crossing(ev, ga, gb);
             if (!dir)
@@ -100,10 +100,10 @@ int viv_events_after_step(viv_integrator *ig)
         ig->nevent_hits++;
         double te = ig->dense_t0 + first_theta * ig->dense_h;
         for (int i = 0; i < ig->n; i++)
-            y[i] = viv_dense_component(ig->rcont, ig->n, i, first_theta);
+            y[i] = vivp_dense_component(ig->rcont, ig->n, i, first_theta);
         int act = ig->handler ? ig->handler(first, te, y, first_dir, ig->handler_user) : 0;
         if (act < 0)
-            return viv_fail(ig->err, VIV_ECALLBACK, "event handler returned %d at t = %.17g", act,
+            return vivp_fail(ig->err, VIV_ECALLBACK, "event handler returned %d at t = %.17g", act,
                             te);
         if (act > 0) {
             int rc = stop_at(ig, first_theta, y);

@@ -53,20 +53,20 @@ int viv_integrator_set_rhs(viv_integrator *ig, viv_rhs_fn f, void *user)
     if (!ig)
         return VIV_EINVAL;
     if (!f)
-        return viv_fail(ig->err, VIV_EINVAL, "right-hand side function is NULL");
+        return vivp_fail(ig->err, VIV_EINVAL, "right-hand side function is NULL");
     ig->f = f;
     ig->user = user;
     ig->started = 0;
     return VIV_OK;
 }
 
-int viv_check_tolerances(char *err, double rtol, double atol)
+int vivp_check_tolerances(char *err, double rtol, double atol)
 {
-    if (!viv_finite(rtol) || rtol < VIV_RTOL_MIN)
-        return viv_fail(err, VIV_EINVAL, "rtol = %g is invalid: must be finite and >= %.3g", rtol,
+    if (!vivp_finite(rtol) || rtol < VIV_RTOL_MIN)
+        return vivp_fail(err, VIV_EINVAL, "rtol = %g is invalid: must be finite and >= %.3g", rtol,
                         VIV_RTOL_MIN);
-    if (!viv_finite(atol) || atol < 0)
-        return viv_fail(err, VIV_EINVAL, "atol = %g is invalid: must be finite and >= 0", atol);
+    if (!vivp_finite(atol) || atol < 0)
+        return vivp_fail(err, VIV_EINVAL, "atol = %g is invalid: must be finite and >= 0", atol);
     return VIV_OK;
 }
 
@@ -74,7 +74,7 @@ int viv_integrator_set_tolerances(viv_integrator *ig, double rtol, double atol)
 {
     if (!ig)
         return VIV_EINVAL;
-    int rc = viv_check_tolerances(ig->err, rtol, atol);
+    int rc = vivp_check_tolerances(ig->err, rtol, atol);
     if (rc)
         return rc;
     ig->rtol = rtol;
@@ -89,13 +89,13 @@ int viv_integrator_set_atol_vector(viv_integrator *ig, const double *atol)
     if (!ig)
         return VIV_EINVAL;
     if (!atol)
-        return viv_fail(ig->err, VIV_EINVAL, "atol vector is NULL");
+        return vivp_fail(ig->err, VIV_EINVAL, "atol vector is NULL");
     for (int i = 0; i < ig->n; i++)
-        if (!viv_finite(atol[i]) || atol[i] < 0)
-            return viv_fail(ig->err, VIV_EINVAL,
+        if (!vivp_finite(atol[i]) || atol[i] < 0)
+            return vivp_fail(ig->err, VIV_EINVAL,
                             "atol[%d] = %g is invalid: must be finite and >= 0", i, atol[i]);
     if (!ig->atol_vec && !(ig->atol_vec = malloc((size_t)ig->n * sizeof *atol)))
-        return viv_fail(ig->err, VIV_ENOMEM, "out of memory");
+        return vivp_fail(ig->err, VIV_ENOMEM, "out of memory");
     memcpy(ig->atol_vec, atol, (size_t)ig->n * sizeof *atol);
     return VIV_OK;
 }
@@ -104,8 +104,8 @@ int viv_integrator_set_step_bounds(viv_integrator *ig, double hmin, double hmax)
 {
     if (!ig)
         return VIV_EINVAL;
-    if (!viv_finite(hmin) || hmin < 0 || isnan(hmax) || hmax <= hmin)
-        return viv_fail(ig->err, VIV_EINVAL,
+    if (!vivp_finite(hmin) || hmin < 0 || isnan(hmax) || hmax <= hmin)
+        return vivp_fail(ig->err, VIV_EINVAL,
                         "step bounds hmin = %g, hmax = %g are invalid: need 0 <= hmin < hmax",
                         hmin, hmax);
     ig->hmin = hmin;
@@ -117,8 +117,8 @@ int viv_integrator_set_initial_step(viv_integrator *ig, double h0)
 {
     if (!ig)
         return VIV_EINVAL;
-    if (!viv_finite(h0) || h0 < 0)
-        return viv_fail(ig->err, VIV_EINVAL, "initial step %g is invalid: must be > 0, or 0", h0);
+    if (!vivp_finite(h0) || h0 < 0)
+        return vivp_fail(ig->err, VIV_EINVAL, "initial step %g is invalid: must be > 0, or 0", h0);
     ig->h_initial = h0;
     return VIV_OK;
 }
@@ -128,7 +128,7 @@ int viv_integrator_set_max_steps(viv_integrator *ig, long max_steps)
     if (!ig)
         return VIV_EINVAL;
     if (max_steps < 1)
-        return viv_fail(ig->err, VIV_EINVAL, "max_steps = %ld is invalid: must be >= 1",
+        return vivp_fail(ig->err, VIV_EINVAL, "max_steps = %ld is invalid: must be >= 1",
                         max_steps);
     ig->max_steps = max_steps;
     return VIV_OK;
@@ -138,8 +138,8 @@ int viv_integrator_set_fixed_step(viv_integrator *ig, double h)
 {
     if (!ig)
         return VIV_EINVAL;
-    if (!viv_finite(h) || h < 0)
-        return viv_fail(ig->err, VIV_EINVAL, "fixed step %g is invalid: must be > 0, or 0", h);
+    if (!vivp_finite(h) || h < 0)
+        return vivp_fail(ig->err, VIV_EINVAL, "fixed step %g is invalid: must be > 0, or 0", h);
     ig->h_fixed = h;
     return VIV_OK;
 }
@@ -149,13 +149,13 @@ int viv_integrator_add_event(viv_integrator *ig, viv_event_fn g, int direction, 
     if (!ig)
         return VIV_EINVAL;
     if (!g || direction < -1 || direction > 1)
-        return viv_fail(ig->err, VIV_EINVAL,
+        return vivp_fail(ig->err, VIV_EINVAL,
                         "event function is NULL or direction %d is not -1, 0 or 1", direction);
     if (ig->nevents == ig->events_cap) {
         int cap = ig->events_cap ? 2 * ig->events_cap : 4;
         viv_event *ev = realloc(ig->events, (size_t)cap * sizeof *ev);
         if (!ev)
-            return viv_fail(ig->err, VIV_ENOMEM, "out of memory");
+            return vivp_fail(ig->err, VIV_ENOMEM, "out of memory");
         ig->events = ev;
         ig->events_cap = cap;
     }
@@ -191,14 +191,14 @@ int viv_integrator_reset(viv_integrator *ig, double t0, const double *y0)
         return VIV_EINVAL;
     ig->started = 0;
     if (!ig->f)
-        return viv_fail(ig->err, VIV_ESTATE, "no right-hand side set");
+        return vivp_fail(ig->err, VIV_ESTATE, "no right-hand side set");
     if (!y0)
-        return viv_fail(ig->err, VIV_EINVAL, "initial state is NULL");
-    if (!viv_finite(t0))
-        return viv_fail(ig->err, VIV_EINVAL, "initial time %g is not finite", t0);
+        return vivp_fail(ig->err, VIV_EINVAL, "initial state is NULL");
+    if (!vivp_finite(t0))
+        return vivp_fail(ig->err, VIV_EINVAL, "initial time %g is not finite", t0);
     for (int i = 0; i < ig->n; i++)
-        if (!viv_finite(y0[i]))
-            return viv_fail(ig->err, VIV_EINVAL, "initial state y[%d] = %g is not finite", i,
+        if (!vivp_finite(y0[i]))
+            return vivp_fail(ig->err, VIV_EINVAL, "initial state y[%d] = %g is not finite", i,
                             y0[i]);
     memmove(ig->y, y0, (size_t)ig->n * sizeof *y0);
     ig->t = ig->dense_t0 = ig->step_t1 = t0;
@@ -208,13 +208,13 @@ int viv_integrator_reset(viv_integrator *ig, double t0, const double *y0)
     ig->rejected = 0;
     ig->dense_off = 0;
     ig->nfev = ig->naccept = ig->nreject = ig->nevent_hits = 0;
-    int rc = viv_integrator_call_f(ig, t0, ig->y, ig->dydt);
+    int rc = vivp_integrator_call_f(ig, t0, ig->y, ig->dydt);
     if (rc > 0)
-        rc = viv_fail(ig->err, VIV_ECALLBACK, "right-hand side refused the initial state");
-    if (rc == 0 && !viv_all_finite(ig->dydt, ig->n))
-        rc = viv_fail(ig->err, VIV_ENONFINITE, "derivative not finite at t = %.17g", t0);
+        rc = vivp_fail(ig->err, VIV_ECALLBACK, "right-hand side refused the initial state");
+    if (rc == 0 && !vivp_all_finite(ig->dydt, ig->n))
+        rc = vivp_fail(ig->err, VIV_ENONFINITE, "derivative not finite at t = %.17g", t0);
     if (rc == 0)
-        rc = viv_events_init(ig);
+        rc = vivp_events_init(ig);
     if (rc)
         return rc;
     ig->started = 1;
@@ -225,19 +225,19 @@ int viv_integrator_reset(viv_integrator *ig, double t0, const double *y0)
 static int check_run(viv_integrator *ig, double t_end)
 {
     if (!ig->started)
-        return viv_fail(ig->err, VIV_ESTATE,
+        return vivp_fail(ig->err, VIV_ESTATE,
                         "integrator not started: call viv_integrator_reset() first");
-    if (!viv_finite(t_end))
-        return viv_fail(ig->err, VIV_EINVAL, "end time %g is not finite", t_end);
+    if (!vivp_finite(t_end))
+        return vivp_fail(ig->err, VIV_EINVAL, "end time %g is not finite", t_end);
     return VIV_OK;
 }
 
 /* One step and its events; an error stops the run until the next reset. */
 static int step_once(viv_integrator *ig, double t_end)
 {
-    int rc = viv_dopri5_step(ig, t_end);
+    int rc = vivp_dopri5_step(ig, t_end);
     if (rc == 0)
-        rc = viv_events_after_step(ig);
+        rc = vivp_events_after_step(ig);
     if (rc < 0)
         ig->started = 0;
     return rc;

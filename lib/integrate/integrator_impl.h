@@ -60,10 +60,10 @@ struct viv_integrator {
 #define VIV_RTOL_MIN (10 * DBL_EPSILON)
 
 /* 0, or VIV_EINVAL with a message in err, for a tolerance pair. */
-int viv_check_tolerances(char *err, double rtol, double atol);
+int vivp_check_tolerances(char *err, double rtol, double atol);
 
 /* One component of the dense output at theta in [0, 1] (dense.c). */
-static inline double viv_dense_component(const double *rcont, int n, int i, double theta)
+static inline double vivp_dense_component(const double *rcont, int n, int i, double theta)
 {
     double s1 = 1.0 - theta;
     return rcont[i] +
@@ -77,24 +77,24 @@ typedef double (*viv_root_fn)(double theta, void *ctx);
 /* A zero of f between a and b, where f(a) = fa and f(b) = fb have opposite
  * signs, to within tol in theta (root.c).  Returns the end of the final
  * bracket on b's side, where f already has b's sign (or is zero). */
-double viv_root_illinois(viv_root_fn f, void *ctx, double a, double fa, double b, double fb,
+double vivp_root_illinois(viv_root_fn f, void *ctx, double a, double fa, double b, double fb,
                          double tol);
 
 /* Build the dense coefficients of the step just taken (dense.c). */
-void viv_dense_build(viv_integrator *ig, double h);
+void vivp_dense_build(viv_integrator *ig, double h);
 
 /* Check every event over the step just accepted; may shorten it to an
  * event where the handler asked to stop (events.c).  Returns 0,
  * VIV_INTEGRATOR_STOPPED or an error. */
-int viv_events_after_step(viv_integrator *ig);
+int vivp_events_after_step(viv_integrator *ig);
 
 /* Evaluate every event function at the current point (events.c). */
-int viv_events_init(viv_integrator *ig);
+int vivp_events_init(viv_integrator *ig);
 
 /* One accepted Dormand-Prince step towards t_end != t (dopri5.c). */
-int viv_dopri5_step(viv_integrator *ig, double t_end);
+int vivp_dopri5_step(viv_integrator *ig, double t_end);
 
 /* Call f, count it, and map its return to a status (dopri5.c). */
-int viv_integrator_call_f(viv_integrator *ig, double t, const double *y, double *dydt);
+int vivp_integrator_call_f(viv_integrator *ig, double t, const double *y, double *dydt);
 
 #endif

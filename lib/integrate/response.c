@@ -16,17 +16,17 @@ enum { WIN_REC = 7 };
 static int model_rhs(double t, const double *s, double *ds, void *coeffs)
 {
     (void)t;
-    viv_model_coeffs_rhs(coeffs, s, ds);
+    vivp_model_coeffs_rhs(coeffs, s, ds);
     return 0;
 }
 
-int viv_worker_init(viv_worker *w)
+int vivp_worker_init(viv_worker *w)
 {
     memset(w, 0, sizeof *w);
     return viv_integrator_new(&w->ig, N);
 }
 
-void viv_worker_free(viv_worker *w)
+void vivp_worker_free(viv_worker *w)
 {
     viv_integrator_free(w->ig);
     free(w->win);
@@ -36,7 +36,7 @@ void viv_worker_free(viv_worker *w)
 static int start(viv_worker *w, const viv_response *r, const viv_model *m, const double *s0,
                  viv_model_coeffs *c)
 {
-    viv_model_coeffs_init(m, c);
+    vivp_model_coeffs_init(m, c);
     viv_integrator *ig = w->ig;
     int rc = viv_integrator_set_tolerances(ig, r->rtol, r->atol);
     if (rc == 0)
@@ -55,7 +55,7 @@ typedef struct {
 static double component_minus_target(double theta, void *ctx)
 {
     const component_probe *p = ctx;
-    return viv_dense_component(p->rcont, p->n, p->i, theta) - p->target;
+    return vivp_dense_component(p->rcont, p->n, p->i, theta) - p->target;
 }
 
 /* Where dense component i (of n) crosses target inside the step, given
@@ -63,7 +63,7 @@ static double component_minus_target(double theta, void *ctx)
 static double dense_root(const double *rc, int n, int i, double target, double ga, double gb)
 {
     component_probe p = {rc, n, i, target};
-    return viv_root_illinois(component_minus_target, &p, 0.0, ga, 1.0, gb, 1e-14);
+    return vivp_root_illinois(component_minus_target, &p, 0.0, ga, 1.0, gb, 1e-14);
 }
 
 /* Extend [lo, hi] of component i by its extrema inside the step: zeros of
@@ -77,7 +77,7 @@ static void extrema(const viv_integrator *ig, int i, double *lo, double *hi)
     if ((va < 0) == (vb < 0) || va == 0 || vb == 0)
         return;
     double theta = dense_root(ig->rcont, N, i + 1, 0.0, va, vb);
-    double v = viv_dense_component(ig->rcont, N, i, theta);
+    double v = vivp_dense_component(ig->rcont, N, i, theta);
     *lo = fmin(*lo, v);
     *hi = fmax(*hi, v);
 }
@@ -132,10 +132,10 @@ static double crossing_frequency(const viv_worker *w, double ymean)
 
 static int fail_at(char *err, const viv_model *m, const viv_integrator *ig, int rc)
 {
-    return viv_fail(err, rc, "U_r = %g: %s", m->ur, viv_integrator_errmsg(ig));
+    return vivp_fail(err, rc, "U_r = %g: %s", m->ur, viv_integrator_errmsg(ig));
 }
 
-int viv_worker_measure(viv_worker *w, const viv_response *r, const viv_model *m,
+int vivp_worker_measure(viv_worker *w, const viv_response *r, const viv_model *m,
                        const double *s0, double out[VIV_NMEASURES], double *final, char *err)
 {
     viv_model_coeffs c;
@@ -161,7 +161,7 @@ int viv_worker_measure(viv_worker *w, const viv_response *r, const viv_model *m,
         xint += step_integral(ig, X);
         yint += step_integral(ig, Y);
         if ((rc = keep_step(w)) != 0) {
-            viv_fail(ig->err, rc, "out of memory at t = %g", ig->t);
+            vivp_fail(ig->err, rc, "out of memory at t = %g", ig->t);
             break;
         }
     }
@@ -171,14 +171,14 @@ int viv_worker_measure(viv_worker *w, const viv_response *r, const viv_model *m,
     double D = m->p[P_D];
     out[VIV_AX_D] = (xhi - xlo) / (2 * D);
     out[VIV_AY_D] = (yhi - ylo) / (2 * D);
-    out[VIV_FY_FN] = crossing_frequency(w, yint / r->window) / viv_model_natural_frequency(m);
+    out[VIV_FY_FN] = crossing_frequency(w, yint / r->window) / vivp_model_natural_frequency(m);
     out[VIV_XMEAN_D] = xint / r->window / D;
     if (final)
         memcpy(final, ig->y, N * sizeof *final);
     return VIV_OK;
 }
 
-int viv_worker_sample(viv_worker *w, const viv_response *r, const viv_model *m,
+int vivp_worker_sample(viv_worker *w, const viv_response *r, const viv_model *m,
                       const double *times, size_t n, double *states, char *err)
 {
     viv_model_coeffs c;
@@ -193,7 +193,7 @@ int viv_worker_sample(viv_worker *w, const viv_response *r, const viv_model *m,
         while (k < n && times[k] <= ig->t) {
             double theta = (times[k] - ig->dense_t0) / ig->dense_h;
             for (int i = 0; i < N; i++)
-                states[N * k + i] = viv_dense_component(ig->rcont, N, i, theta);
+                states[N * k + i] = vivp_dense_component(ig->rcont, N, i, theta);
             k++;
         }
     }

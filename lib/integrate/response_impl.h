@@ -24,15 +24,15 @@ struct viv_response {
     char err[VIV_ERRMSG_SIZE];
 };
 
-int viv_worker_init(viv_worker *w);
-void viv_worker_free(viv_worker *w);
+int vivp_worker_init(viv_worker *w);
+void vivp_worker_free(viv_worker *w);
 
 /* One run from s0 and its measures; on failure a message naming U_r in err. */
-int viv_worker_measure(viv_worker *w, const viv_response *r, const viv_model *m,
+int vivp_worker_measure(viv_worker *w, const viv_response *r, const viv_model *m,
                        const double *s0, double out[VIV_NMEASURES], double *final, char *err);
 
 /* The time history from the model's initial state at the given times. */
-int viv_worker_sample(viv_worker *w, const viv_response *r, const viv_model *m,
+int vivp_worker_sample(viv_worker *w, const viv_response *r, const viv_model *m,
                       const double *times, size_t n, double *states, char *err);
 
 #endif

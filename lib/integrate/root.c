@@ -5,7 +5,7 @@
 
 #include "integrator_impl.h"
 
-double viv_root_illinois(viv_root_fn f, void *ctx, double a, double fa, double b, double fb,
+double vivp_root_illinois(viv_root_fn f, void *ctx, double a, double fa, double b, double fb,
                          double tol)
 {
     int side = 0;
@@ -14,7 +14,7 @@ double viv_root_illinois(viv_root_fn f, void *ctx, double a, double fa, double b
         if (!(c > fmin(a, b) && c < fmax(a, b)))
             c = 0.5 * (a + b);
         double fc = f(c, ctx);
-        if (!viv_finite(fc))
+        if (!vivp_finite(fc))
             break;
         if (fc == 0)
             return c;

@@ -25,7 +25,7 @@ int viv_response_new(viv_response **out)
     viv_response *r = calloc(1, sizeof *r);
     if (!r)
         return VIV_ENOMEM;
-    if (viv_worker_init(&r->main)) {
+    if (vivp_worker_init(&r->main)) {
         free(r);
         return VIV_ENOMEM;
     }
@@ -41,7 +41,7 @@ void viv_response_free(viv_response *r)
 {
     if (!r)
         return;
-    viv_worker_free(&r->main);
+    vivp_worker_free(&r->main);
     free(r);
 }
 
@@ -51,7 +51,7 @@ int viv_response_set_tolerances(viv_response *r, double rtol, double atol)
 {
     if (!r)
         return VIV_EINVAL;
-    int rc = viv_check_tolerances(r->err, rtol, atol);
+    int rc = vivp_check_tolerances(r->err, rtol, atol);
     if (rc)
         return rc;
     r->rtol = rtol;
@@ -63,8 +63,8 @@ int viv_response_set_times(viv_response *r, double t_end, double window)
 {
     if (!r)
         return VIV_EINVAL;
-    if (!viv_finite(t_end) || !viv_finite(window) || window <= 0 || window > t_end)
-        return viv_fail(r->err, VIV_EINVAL,
+    if (!vivp_finite(t_end) || !vivp_finite(window) || window <= 0 || window > t_end)
+        return vivp_fail(r->err, VIV_EINVAL,
                         "times t_end = %g, window = %g are invalid: need 0 < window <= t_end",
                         t_end, window);
     r->t_end = t_end;
@@ -77,7 +77,7 @@ int viv_response_set_threads(viv_response *r, int threads)
     if (!r)
         return VIV_EINVAL;
     if (threads < 0)
-        return viv_fail(r->err, VIV_EINVAL, "threads = %d is invalid: must be >= 0", threads);
+        return vivp_fail(r->err, VIV_EINVAL, "threads = %d is invalid: must be >= 0", threads);
     r->threads = threads;
     return VIV_OK;
 }
@@ -93,7 +93,7 @@ int viv_response_get_nfev(const viv_response *r, long *nfev)
 static int check_args(viv_response *r, const viv_model *m, const void *a, const void *b)
 {
     if (!m || !a || !b)
-        return viv_fail(r->err, VIV_EINVAL, "model, input or output is NULL");
+        return vivp_fail(r->err, VIV_EINVAL, "model, input or output is NULL");
     return VIV_OK;
 }
 
@@ -107,7 +107,7 @@ int viv_response_compute(viv_response *r, const viv_model *model, double out[VIV
         return rc;
     r->main.nfev = 0;
     double row[VIV_NMEASURES];
-    rc = viv_worker_measure(&r->main, r, model, model->s0, row, final_state, r->err);
+    rc = vivp_worker_measure(&r->main, r, model, model->s0, row, final_state, r->err);
     r->nfev = r->main.nfev;
     if (rc == 0)
         memcpy(out, row, sizeof row);
@@ -118,8 +118,8 @@ int viv_response_compute(viv_response *r, const viv_model *model, double out[VIV
 static int check_ur(viv_response *r, const double *ur, size_t n)
 {
     for (size_t i = 0; i < n; i++)
-        if (!viv_finite(ur[i]) || ur[i] < 0)
-            return viv_fail(r->err, VIV_EINVAL, "ur[%zu] = %g is invalid: must be finite and >= 0",
+        if (!vivp_finite(ur[i]) || ur[i] < 0)
+            return vivp_fail(r->err, VIV_EINVAL, "ur[%zu] = %g is invalid: must be finite and >= 0",
                             i, ur[i]);
     return VIV_OK;
 }
@@ -155,9 +155,9 @@ int viv_response_sweep(viv_response *r, const viv_model *model, const double *ur
     int *status = calloc(n, sizeof *status);
     int ok = w && m && status;
     for (int k = 0; ok && k < nt; k++)
-        ok = viv_worker_init(&w[k]) == 0 && viv_model_copy(&m[k], model) == 0;
+        ok = vivp_worker_init(&w[k]) == 0 && viv_model_copy(&m[k], model) == 0;
     if (!ok) {
-        rc = viv_fail(r->err, VIV_ENOMEM, "out of memory for %d sweep workers", nt);
+        rc = vivp_fail(r->err, VIV_ENOMEM, "out of memory for %d sweep workers", nt);
         goto done;
     }
     /* Each run is independent and deterministic: the thread count
@@ -171,7 +171,7 @@ int viv_response_sweep(viv_response *r, const viv_model *model, const double *ur
 #endif
         char msg[VIV_ERRMSG_SIZE];
         m[k]->ur = ur[i];
-        status[i] = viv_worker_measure(&w[k], r, m[k], m[k]->s0, out + i * VIV_NMEASURES, NULL,
+        status[i] = vivp_worker_measure(&w[k], r, m[k], m[k]->s0, out + i * VIV_NMEASURES, NULL,
                                        msg);
         if (status[i])
             fill_nan(out + i * VIV_NMEASURES, 1);
@@ -183,11 +183,11 @@ int viv_response_sweep(viv_response *r, const viv_model *model, const double *ur
         if (status[i]) { /* run it again, alone, for its message */
             double row[VIV_NMEASURES];
             m[0]->ur = ur[i];
-            rc = viv_worker_measure(&w[0], r, m[0], m[0]->s0, row, NULL, r->err);
+            rc = vivp_worker_measure(&w[0], r, m[0], m[0]->s0, row, NULL, r->err);
         }
 done:
     for (int k = 0; k < nt && w && m; k++) {
-        viv_worker_free(&w[k]);
+        vivp_worker_free(&w[k]);
         viv_model_free(m[k]);
     }
     free(w);
@@ -206,14 +206,14 @@ int viv_response_continuation(viv_response *r, const viv_model *model, const dou
         return rc;
     viv_model *m;
     if (viv_model_copy(&m, model))
-        return viv_fail(r->err, VIV_ENOMEM, "out of memory");
+        return vivp_fail(r->err, VIV_ENOMEM, "out of memory");
     fill_nan(out, n);
     r->main.nfev = 0;
     double s[VIV_MODEL_NSTATE];
     memcpy(s, model->s0, sizeof s);
     for (size_t i = 0; i < n && rc == 0; i++) {
         m->ur = ur[i];
-        rc = viv_worker_measure(&r->main, r, m, s, out + i * VIV_NMEASURES, s, r->err);
+        rc = vivp_worker_measure(&r->main, r, m, s, out + i * VIV_NMEASURES, s, r->err);
     }
     r->nfev = r->main.nfev;
     viv_model_free(m);
@@ -229,12 +229,12 @@ int viv_response_sample(viv_response *r, const viv_model *model, const double *t
     if (rc)
         return rc;
     for (size_t k = 0; k < n; k++)
-        if (!viv_finite(times[k]) || times[k] < 0 || (k > 0 && times[k] < times[k - 1]))
-            return viv_fail(r->err, VIV_EINVAL,
+        if (!vivp_finite(times[k]) || times[k] < 0 || (k > 0 && times[k] < times[k - 1]))
+            return vivp_fail(r->err, VIV_EINVAL,
                             "times[%zu] = %g is invalid: need finite, >= 0, non-decreasing", k,
                             times[k]);
     r->main.nfev = 0;
-    rc = viv_worker_sample(&r->main, r, model, times, n, states, r->err);
+    rc = vivp_worker_sample(&r->main, r, model, times, n, states, r->err);
     r->nfev = r->main.nfev;
     return rc;
 }

@@ -20,7 +20,7 @@ static size_t work_size(const viv_mcmc *m)
     return 4 * d + m->gauss.n + 2 * d * d;
 }
 
-void viv_chains_destroy(viv_chain *c, int n)
+void vivp_chains_destroy(viv_chain *c, int n)
 {
     if (!c)
         return;
@@ -37,21 +37,21 @@ void viv_chains_destroy(viv_chain *c, int n)
     free(c);
 }
 
-void viv_chains_free(viv_mcmc *m)
+void vivp_chains_free(viv_mcmc *m)
 {
-    viv_chains_destroy(m->chains, m->nchains);
+    vivp_chains_destroy(m->chains, m->nchains);
     m->chains = NULL;
     m->done = 0;
 }
 
-void viv_chains_install(viv_mcmc *m, viv_chain *c, long done)
+void vivp_chains_install(viv_mcmc *m, viv_chain *c, long done)
 {
-    viv_chains_free(m);
+    vivp_chains_free(m);
     m->chains = c;
     m->done = done;
 }
 
-viv_chain *viv_chains_alloc(const viv_mcmc *m)
+viv_chain *vivp_chains_alloc(const viv_mcmc *m)
 {
     size_t d = (size_t)m->d;
     viv_chain *c = calloc((size_t)m->nchains, sizeof *c);
@@ -67,7 +67,7 @@ viv_chain *viv_chains_alloc(const viv_mcmc *m)
         ck->samples = malloc(sizeof(double) * (d + 1) * (size_t)m->nsamples);
         ck->rng = gsl_rng_alloc(gsl_rng_mt19937);
         if (!ck->x || !ck->mean || !ck->cov || !ck->chol || !ck->work || !ck->samples || !ck->rng) {
-            viv_chains_destroy(c, m->nchains);
+            vivp_chains_destroy(c, m->nchains);
             return NULL;
         }
     }
@@ -87,10 +87,10 @@ static unsigned long chain_seed(unsigned long seed, int k)
  * whether they are finite. */
 static int start_values(const viv_mcmc *m, viv_chain *c, int k)
 {
-    viv_mcmc_logpost(m, c, k, c->x, &c->s.logpost);
+    vivp_mcmc_logpost(m, c, k, c->x, &c->s.logpost);
     c->s.logpost_approx = 0;
     if (m->screen && c->s.logpost > -INFINITY)
-        viv_mcmc_logpost_approx(m, c, k, c->x, &c->s.logpost_approx);
+        vivp_mcmc_logpost_approx(m, c, k, c->x, &c->s.logpost_approx);
     return c->s.logpost > -INFINITY && c->s.logpost_approx > -INFINITY;
 }
 
@@ -107,12 +107,12 @@ static int chain_init(viv_mcmc *m, viv_chain *c, int k, const double *L0)
     } else {
         for (int t = 0; t < START_DRAWS && !ok; t++) {
             for (int i = 0; i < d; i++)
-                c->x[i] = viv_prior_draw(&m->prior[i], c->rng);
+                c->x[i] = vivp_prior_draw(&m->prior[i], c->rng);
             ok = start_values(m, c, k);
         }
     }
     if (!ok)
-        return viv_fail(m->err, VIV_ENONFINITE,
+        return vivp_fail(m->err, VIV_ENONFINITE,
                         m->start_set[k] ? "chain %d: the log-posterior (or the screening one) at the start is not finite"
                                         : "chain %d: no start drawn from the prior has a finite "
                                           "log-posterior",
@@ -121,7 +121,7 @@ static int chain_init(viv_mcmc *m, viv_chain *c, int k, const double *L0)
     memset(c->s.screen, 0, sizeof c->s.screen);
     c->samples[0] = c->s.logpost;
     memcpy(c->samples + 1, c->x, sizeof *c->x * d);
-    if (viv_mcmc_adaptive(m)) {
+    if (vivp_mcmc_adaptive(m)) {
         memcpy(c->mean, c->x, sizeof *c->x * d);
         c->s.nadapt = 1;
     }
@@ -133,13 +133,13 @@ static int check_config(viv_mcmc *m)
 {
     for (int i = 0; i < m->d; i++)
         if (m->prior[i].kind == PRIOR_NONE)
-            return viv_fail(m->err, VIV_ESTATE, "no prior set for %s", m->names[i]);
+            return vivp_fail(m->err, VIV_ESTATE, "no prior set for %s", m->names[i]);
     if (m->target == TARGET_NONE)
-        return viv_fail(m->err, VIV_ESTATE, "no target set (log-likelihood or Gaussian)");
+        return vivp_fail(m->err, VIV_ESTATE, "no target set (log-likelihood or Gaussian)");
     for (int k = 0; k < m->nchains; k++) {
-        int i = m->start_set[k] ? viv_prior_check(m, m->starts + (size_t)k * m->d) : -1;
+        int i = m->start_set[k] ? vivp_prior_check(m, m->starts + (size_t)k * m->d) : -1;
         if (i >= 0)
-            return viv_fail(m->err, VIV_EINVAL, "start of chain %d: %s = %g outside the prior", k,
+            return vivp_fail(m->err, VIV_EINVAL, "start of chain %d: %s = %g outside the prior", k,
                             m->names[i], m->starts[(size_t)k * m->d + i]);
     }
     return VIV_OK;
@@ -150,21 +150,21 @@ static int init_chains(viv_mcmc *m, viv_chain **out)
     int d = m->d, rc = check_config(m);
     if (rc != 0)
         return rc;
-    viv_chain *c = viv_chains_alloc(m);
+    viv_chain *c = vivp_chains_alloc(m);
     double *cov = malloc(sizeof *cov * d * d * 2);
     if (!c || !cov) {
-        viv_chains_destroy(c, m->nchains);
+        vivp_chains_destroy(c, m->nchains);
         free(cov);
         return VIV_ENOMEM;
     }
-    viv_mcmc_cov0(m, cov);
-    if (viv_cholesky_reg(cov, d, cov + d * d, c[0].work) != 0)
-        rc = viv_fail(m->err, VIV_EINVAL, "initial proposal covariance not positive definite");
+    vivp_mcmc_cov0(m, cov);
+    if (vivp_cholesky_reg(cov, d, cov + d * d, c[0].work) != 0)
+        rc = vivp_fail(m->err, VIV_EINVAL, "initial proposal covariance not positive definite");
     for (int k = 0; k < m->nchains && rc == 0; k++)
         rc = chain_init(m, &c[k], k, cov + d * d);
     free(cov);
     if (rc != 0) {
-        viv_chains_destroy(c, m->nchains);
+        vivp_chains_destroy(c, m->nchains);
         return rc;
     }
     *out = c;
@@ -191,7 +191,7 @@ static void run_block(viv_mcmc *m, long from, long to)
 #pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
     for (int k = 0; k < m->nchains; k++)
         for (long it = from; it < to; it++)
-            viv_mcmc_step(m, &m->chains[k], k, it);
+            vivp_mcmc_step(m, &m->chains[k], k, it);
 }
 
 /* The blocks from m->done to the end, with streaming, checkpoints and progress. */
@@ -206,13 +206,13 @@ static int run_blocks(viv_mcmc *m, FILE *out)
         run_block(m, from, to);
         m->done = to;
         if (out)
-            rc = viv_output_rows(m, out, from, to);
+            rc = vivp_output_rows(m, out, from, to);
         int due = m->ckpt_path && from / m->ckpt_every != to / m->ckpt_every;
         if (rc == 0 && due)
-            rc = viv_checkpoint_write(m);
+            rc = vivp_checkpoint_write(m);
         if (rc == 0 && m->progress && m->progress(to, m->nsamples, m->progress_user) != 0) {
             if (m->ckpt_path && !due)
-                rc = viv_checkpoint_write(m);
+                rc = vivp_checkpoint_write(m);
             if (rc == 0)
                 rc = VIV_MCMC_STOPPED;
         }
@@ -224,13 +224,13 @@ static int run_blocks(viv_mcmc *m, FILE *out)
 static int continue_run(viv_mcmc *m)
 {
     FILE *out = NULL;
-    int rc = m->out_path ? viv_output_open(m, &out) : VIV_OK;
+    int rc = m->out_path ? vivp_output_open(m, &out) : VIV_OK;
     if (rc == 0 && out)
-        rc = viv_output_rows(m, out, 0, m->done);
+        rc = vivp_output_rows(m, out, 0, m->done);
     if (rc == 0)
         rc = run_blocks(m, out);
     if (out && fclose(out) != 0 && rc >= 0)
-        rc = viv_fail(m->err, VIV_EIO, "cannot write %s", m->out_path);
+        rc = vivp_fail(m->err, VIV_EIO, "cannot write %s", m->out_path);
     return rc;
 }
 
@@ -242,16 +242,16 @@ int viv_mcmc_run(viv_mcmc *m)
     int rc = init_chains(m, &c);
     if (rc != 0)
         return rc;
-    viv_chains_install(m, c, 1);
+    vivp_chains_install(m, c, 1);
     return continue_run(m);
 }
 
 int viv_mcmc_resume(viv_mcmc *m, const char *path)
 {
     if (!m || !path)
-        return m ? viv_fail(m->err, VIV_EINVAL, "checkpoint file name is NULL") : VIV_EINVAL;
+        return m ? vivp_fail(m->err, VIV_EINVAL, "checkpoint file name is NULL") : VIV_EINVAL;
     int rc = check_config(m);
     if (rc == 0)
-        rc = viv_checkpoint_read(m, path);
+        rc = vivp_checkpoint_read(m, path);
     return rc == 0 ? continue_run(m) : rc;
 }

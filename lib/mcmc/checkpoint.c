@@ -20,7 +20,7 @@ static uint64_t fnv(uint64_t h, const void *p, size_t n)
 }
 #define FNV_INIT 0xCBF29CE484222325ULL
 
-uint64_t viv_mcmc_config_hash(const viv_mcmc *m)
+uint64_t vivp_mcmc_config_hash(const viv_mcmc *m)
 {
     int d = m->d;
     uint64_t h = fnv(FNV_INIT, &d, sizeof d);
@@ -71,7 +71,7 @@ static int ckpt_writer(FILE *f, const void *ctx)
     const viv_mcmc *m = ctx;
     size_t d = (size_t)m->d;
     sink s = {f, FNV_INIT, 0};
-    uint64_t hash = viv_mcmc_config_hash(m);
+    uint64_t hash = vivp_mcmc_config_hash(m);
     long done = m->done;
     put(&s, MAGIC, sizeof MAGIC);
     put(&s, &hash, sizeof hash);
@@ -93,9 +93,9 @@ static int ckpt_writer(FILE *f, const void *ctx)
     return s.bad ? -1 : 0;
 }
 
-int viv_checkpoint_write(viv_mcmc *m)
+int vivp_checkpoint_write(viv_mcmc *m)
 {
-    return viv_write_atomic(m->err, m->ckpt_path, ckpt_writer, m);
+    return vivp_write_atomic(m->err, m->ckpt_path, ckpt_writer, m);
 }
 
 /* ---------------------------------------------------------------- reading */
@@ -119,7 +119,7 @@ static int read_file(char *err, const char *path, unsigned char **buf, size_t *l
 {
     FILE *f = fopen(path, "rb");
     if (!f)
-        return viv_fail(err, VIV_EIO, "cannot open checkpoint %s", path);
+        return vivp_fail(err, VIV_EIO, "cannot open checkpoint %s", path);
     size_t cap = 1 << 16, n = 0;
     unsigned char *b = malloc(cap);
     while (b) {
@@ -137,7 +137,7 @@ static int read_file(char *err, const char *path, unsigned char **buf, size_t *l
         return VIV_ENOMEM;
     if (bad) {
         free(b);
-        return viv_fail(err, VIV_EIO, "cannot read checkpoint %s", path);
+        return vivp_fail(err, VIV_EIO, "cannot read checkpoint %s", path);
     }
     *buf = b;
     *len = n;
@@ -168,37 +168,37 @@ static int parse(viv_mcmc *m, const char *path, const unsigned char *buf, size_t
     char magic[sizeof MAGIC];
     uint64_t hash, sum;
     if (take(&s, magic, sizeof magic) || memcmp(magic, MAGIC, sizeof MAGIC) != 0)
-        return viv_fail(m->err, VIV_EFORMAT, "%s is not a libviv MCMC checkpoint", path);
+        return vivp_fail(m->err, VIV_EFORMAT, "%s is not a libviv MCMC checkpoint", path);
     if (len < sizeof MAGIC + 3 * sizeof(uint64_t))
-        return viv_fail(m->err, VIV_EFORMAT, "checkpoint %s is truncated", path);
+        return vivp_fail(m->err, VIV_EFORMAT, "checkpoint %s is truncated", path);
     memcpy(&sum, buf + len - sizeof sum, sizeof sum);
     if (fnv(FNV_INIT, buf, len - sizeof sum) != sum)
-        return viv_fail(m->err, VIV_EFORMAT, "checkpoint %s is truncated or damaged", path);
+        return vivp_fail(m->err, VIV_EFORMAT, "checkpoint %s is truncated or damaged", path);
     take(&s, &hash, sizeof hash);
     take(&s, done, sizeof *done);
-    if (hash != viv_mcmc_config_hash(m))
-        return viv_fail(m->err, VIV_EINVAL,
+    if (hash != vivp_mcmc_config_hash(m))
+        return vivp_fail(m->err, VIV_EINVAL,
                         "checkpoint %s was written by a different configuration", path);
     if (*done < 1 || *done > m->nsamples || take_chains(m, &s, c, *done) != 0)
-        return viv_fail(m->err, VIV_EFORMAT, "checkpoint %s is damaged", path);
+        return vivp_fail(m->err, VIV_EFORMAT, "checkpoint %s is damaged", path);
     return VIV_OK;
 }
 
-int viv_checkpoint_read(viv_mcmc *m, const char *path)
+int vivp_checkpoint_read(viv_mcmc *m, const char *path)
 {
     unsigned char *buf = NULL;
     size_t len = 0;
     int rc = read_file(m->err, path, &buf, &len);
     if (rc != 0)
         return rc;
-    viv_chain *c = viv_chains_alloc(m);
+    viv_chain *c = vivp_chains_alloc(m);
     long done = 0;
     rc = c ? parse(m, path, buf, len, c, &done) : VIV_ENOMEM;
     free(buf);
     if (rc != 0) {
-        viv_chains_destroy(c, m->nchains);
+        vivp_chains_destroy(c, m->nchains);
         return rc;
     }
-    viv_chains_install(m, c, done);
+    vivp_chains_install(m, c, done);
     return VIV_OK;
 }

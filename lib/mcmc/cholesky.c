@@ -6,7 +6,7 @@
 
 #include "mcmc_impl.h"
 
-int viv_cholesky(const double *a, int d, double jitter, double *L)
+int vivp_cholesky(const double *a, int d, double jitter, double *L)
 {
     for (int i = 0; i < d; i++) {
         for (int j = 0; j <= i; j++) {
@@ -16,7 +16,7 @@ int viv_cholesky(const double *a, int d, double jitter, double *L)
             for (int k = 0; k < j; k++)
                 s -= L[i * d + k] * L[j * d + k];
             if (i == j) {
-                if (!(s > 0) || !viv_finite(s))
+                if (!(s > 0) || !vivp_finite(s))
                     return -1;
                 L[i * d + i] = sqrt(s);
             } else {
@@ -32,12 +32,12 @@ int viv_cholesky(const double *a, int d, double jitter, double *L)
 /* Jitter relative to the diagonal: none first, then 1e-12 ... 1e-2 (an
  * adapted covariance is only semi-definite when the chain has moved in
  * fewer than d directions, or by rounding). */
-int viv_cholesky_reg(const double *a, int d, double *L, double *scratch)
+int vivp_cholesky_reg(const double *a, int d, double *L, double *scratch)
 {
-    if (viv_cholesky(a, d, 0.0, scratch) != 0) {
+    if (vivp_cholesky(a, d, 0.0, scratch) != 0) {
         int ok = 0;
         for (double jit = 1e-12; jit <= 1e-2 && !ok; jit *= 100)
-            ok = viv_cholesky(a, d, jit, scratch) == 0;
+            ok = vivp_cholesky(a, d, jit, scratch) == 0;
         if (!ok)
             return -1;
     }
@@ -45,7 +45,7 @@ int viv_cholesky_reg(const double *a, int d, double *L, double *scratch)
     return 0;
 }
 
-void viv_chol_apply(const double *L, int d, double scale, const double *x, const double *z,
+void vivp_chol_apply(const double *L, int d, double scale, const double *x, const double *z,
                     double *y)
 {
     for (int i = 0; i < d; i++) {

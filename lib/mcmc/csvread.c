@@ -26,14 +26,14 @@ static int parse_row(char *err, const char *path, long line, char *s, int ncol, 
         while (*end == ' ' || *end == '\t')
             end++;
         if (end == p || (*end != ',' && *end != '\0') || (*end == '\0' && j + 1 < ncol))
-            return viv_fail(err, VIV_EFORMAT, "%s:%ld: field %d is not a number, or too few fields",
+            return vivp_fail(err, VIV_EFORMAT, "%s:%ld: field %d is not a number, or too few fields",
                             path, line, j + 1);
-        if (!viv_finite(v) || errno == ERANGE)
-            return viv_fail(err, VIV_EFORMAT, "%s:%ld: field %d is not finite", path, line, j + 1);
+        if (!vivp_finite(v) || errno == ERANGE)
+            return vivp_fail(err, VIV_EFORMAT, "%s:%ld: field %d is not finite", path, line, j + 1);
         row[j] = v;
         p = end + (*end == ',');
         if (*end == ',' && j + 1 == ncol)
-            return viv_fail(err, VIV_EFORMAT, "%s:%ld: more than %d fields", path, line, ncol);
+            return vivp_fail(err, VIV_EFORMAT, "%s:%ld: more than %d fields", path, line, ncol);
     }
     return VIV_OK;
 }
@@ -65,11 +65,11 @@ static int read_rows(char *err, const char *path, FILE *f, const char *header, i
     while (rc == 0 && fgets(buf, sizeof buf, f)) {
         line++;
         if (!strchr(buf, '\n') && !feof(f))
-            return viv_fail(err, VIV_EFORMAT, "%s:%ld: line too long", path, line);
+            return vivp_fail(err, VIV_EFORMAT, "%s:%ld: line too long", path, line);
         chomp(buf);
         if (!have_header) {
             if (strcmp(buf, header) != 0)
-                return viv_fail(err, VIV_EFORMAT, "%s:%ld: header must be \"%s\"", path, line,
+                return vivp_fail(err, VIV_EFORMAT, "%s:%ld: header must be \"%s\"", path, line,
                                 header);
             have_header = 1;
         } else if (*buf) {
@@ -79,20 +79,20 @@ static int read_rows(char *err, const char *path, FILE *f, const char *header, i
         }
     }
     if (rc == 0 && ferror(f))
-        rc = viv_fail(err, VIV_EIO, "cannot read %s", path);
+        rc = vivp_fail(err, VIV_EIO, "cannot read %s", path);
     if (rc == 0 && !have_header)
-        rc = viv_fail(err, VIV_EFORMAT, "%s: empty file (header \"%s\" expected)", path, header);
+        rc = vivp_fail(err, VIV_EFORMAT, "%s: empty file (header \"%s\" expected)", path, header);
     if (rc == 0 && *nrows == 0)
-        rc = viv_fail(err, VIV_EFORMAT, "%s: no data rows after the header", path);
+        rc = vivp_fail(err, VIV_EFORMAT, "%s: no data rows after the header", path);
     return rc;
 }
 
-int viv_csv_read(char *err, const char *path, const char *header, int ncol, double **rows,
+int vivp_csv_read(char *err, const char *path, const char *header, int ncol, double **rows,
                  size_t *nrows)
 {
     FILE *f = fopen(path, "r");
     if (!f)
-        return viv_fail(err, VIV_EIO, "cannot open %s", path);
+        return vivp_fail(err, VIV_EIO, "cannot open %s", path);
     double *r = NULL;
     size_t n = 0;
     int rc = read_rows(err, path, f, header, ncol, &r, &n);

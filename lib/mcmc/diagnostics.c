@@ -23,7 +23,7 @@ static double autocov(const double *x, size_t n, size_t stride, double mean, siz
     return s / (double)n;
 }
 
-double viv_diag_iact(const double *x, size_t n, size_t stride)
+double vivp_diag_iact(const double *x, size_t n, size_t stride)
 {
     double mean = column_mean(x, n, stride), c0 = autocov(x, n, stride, mean, 0);
     if (!(c0 > 0))
@@ -37,7 +37,7 @@ double viv_diag_iact(const double *x, size_t n, size_t stride)
     return tau > 1.0 / (double)n ? tau : 1.0 / (double)n;
 }
 
-double viv_diag_split_rhat(const double *const *x, int nch, size_t n, size_t stride)
+double vivp_diag_split_rhat(const double *const *x, int nch, size_t n, size_t stride)
 {
     size_t L = n / 2;
     int mh = 2 * nch;
@@ -66,10 +66,10 @@ static double mean_var(const double *x, size_t n, size_t stride, double *mean)
 {
     *mean = column_mean(x, n, stride);
     double c0 = autocov(x, n, stride, *mean, 0) * (double)n / (double)(n - 1);
-    return c0 * viv_diag_iact(x, n, stride) / (double)n;
+    return c0 * vivp_diag_iact(x, n, stride) / (double)n;
 }
 
-double viv_diag_geweke(const double *x, size_t n, size_t stride)
+double vivp_diag_geweke(const double *x, size_t n, size_t stride)
 {
     size_t na = n / 10, nb = n / 2;
     if (na < 2)
@@ -86,9 +86,9 @@ double viv_diag_geweke(const double *x, size_t n, size_t stride)
 
 int viv_mcmc_iact(const double *x, size_t n, double *tau)
 {
-    if (!x || !tau || n < 4 || !viv_all_finite(x, n))
+    if (!x || !tau || n < 4 || !vivp_all_finite(x, n))
         return VIV_EINVAL;
-    *tau = viv_diag_iact(x, n, 1);
+    *tau = vivp_diag_iact(x, n, 1);
     return VIV_OK;
 }
 
@@ -97,16 +97,16 @@ int viv_mcmc_split_rhat(const double *const *chains, int nchains, size_t n, doub
     if (!chains || !rhat || nchains < 1 || n < 4)
         return VIV_EINVAL;
     for (int k = 0; k < nchains; k++)
-        if (!chains[k] || !viv_all_finite(chains[k], n))
+        if (!chains[k] || !vivp_all_finite(chains[k], n))
             return VIV_EINVAL;
-    *rhat = viv_diag_split_rhat(chains, nchains, n, 1);
+    *rhat = vivp_diag_split_rhat(chains, nchains, n, 1);
     return VIV_OK;
 }
 
 int viv_mcmc_geweke(const double *x, size_t n, double *z)
 {
-    if (!x || !z || n < 20 || !viv_all_finite(x, n))
+    if (!x || !z || n < 20 || !vivp_all_finite(x, n))
         return VIV_EINVAL;
-    *z = viv_diag_geweke(x, n, 1);
+    *z = vivp_diag_geweke(x, n, 1);
     return VIV_OK;
 }

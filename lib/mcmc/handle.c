@@ -48,8 +48,8 @@ void viv_mcmc_free(viv_mcmc *m)
 {
     if (!m)
         return;
-    viv_chains_free(m);
-    viv_gauss_clear(&m->gauss);
+    vivp_chains_free(m);
+    vivp_gauss_clear(&m->gauss);
     free(m->names);
     free(m->prior);
     free(m->cov0);
@@ -70,7 +70,7 @@ long viv_mcmc_iterations(const viv_mcmc *m) { return m ? m->done : 0; }
 
 static int bad_index(viv_mcmc *m, int i)
 {
-    return viv_fail(m->err, VIV_EINVAL, "parameter index %d outside 0..%d", i, m->d - 1);
+    return vivp_fail(m->err, VIV_EINVAL, "parameter index %d outside 0..%d", i, m->d - 1);
 }
 
 int viv_mcmc_set_param_name(viv_mcmc *m, int i, const char *name)
@@ -79,7 +79,7 @@ int viv_mcmc_set_param_name(viv_mcmc *m, int i, const char *name)
     if (i < 0 || i >= m->d)
         return bad_index(m, i);
     if (!name || !*name || strlen(name) >= VIV_MCMC_NAME_SIZE || strpbrk(name, ",\"\n\r"))
-        return viv_fail(m->err, VIV_EINVAL,
+        return vivp_fail(m->err, VIV_EINVAL,
                         "parameter %d: name must be 1 to %d characters without comma or quote", i,
                         VIV_MCMC_NAME_SIZE - 1);
     strcpy(m->names[i], name);
@@ -97,16 +97,16 @@ static int set_prior(viv_mcmc *m, int i, int kind, double a, double b, const cha
     CHECK_HANDLE(m);
     if (i < 0 || i >= m->d)
         return bad_index(m, i);
-    if (!viv_finite(a) || !viv_finite(b))
-        return viv_fail(m->err, VIV_EINVAL, "%s prior of %s: values must be finite (%g, %g)", what,
+    if (!vivp_finite(a) || !vivp_finite(b))
+        return vivp_fail(m->err, VIV_EINVAL, "%s prior of %s: values must be finite (%g, %g)", what,
                         m->names[i], a, b);
     if (kind == PRIOR_UNIFORM && !(a < b))
-        return viv_fail(m->err, VIV_EINVAL, "uniform prior of %s: lo = %g must be < hi = %g",
+        return vivp_fail(m->err, VIV_EINVAL, "uniform prior of %s: lo = %g must be < hi = %g",
                         m->names[i], a, b);
     if (kind != PRIOR_UNIFORM && !(b > 0))
-        return viv_fail(m->err, VIV_EINVAL, "%s prior of %s: scale %g must be > 0", what,
+        return vivp_fail(m->err, VIV_EINVAL, "%s prior of %s: scale %g must be > 0", what,
                         m->names[i], b);
-    m->prior[i] = viv_prior_make(kind, a, b);
+    m->prior[i] = vivp_prior_make(kind, a, b);
     return VIV_OK;
 }
 
@@ -129,8 +129,8 @@ int viv_mcmc_set_loglik(viv_mcmc *m, viv_mcmc_loglik_fn f, void *user)
 {
     CHECK_HANDLE(m);
     if (!f)
-        return viv_fail(m->err, VIV_EINVAL, "log-likelihood callback is NULL");
-    viv_gauss_clear(&m->gauss);
+        return vivp_fail(m->err, VIV_EINVAL, "log-likelihood callback is NULL");
+    vivp_gauss_clear(&m->gauss);
     m->target = TARGET_LOGLIK;
     m->loglik = f;
     m->loglik_user = user;
@@ -144,7 +144,7 @@ int viv_mcmc_set_sampler(viv_mcmc *m, int sampler)
 {
     CHECK_HANDLE(m);
     if (sampler < 0 || sampler >= NSAMPLERS)
-        return viv_fail(m->err, VIV_EINVAL, "sampler %d is not one of rwm, am, dr, dram", sampler);
+        return vivp_fail(m->err, VIV_EINVAL, "sampler %d is not one of rwm, am, dr, dram", sampler);
     m->sampler = sampler;
     return VIV_OK;
 }
@@ -170,8 +170,8 @@ int viv_mcmc_set_proposal_cov(viv_mcmc *m, const double *cov)
 {
     CHECK_HANDLE(m);
     int d = m->d;
-    if (!cov || !viv_all_finite(cov, (size_t)d * d))
-        return viv_fail(m->err, VIV_EINVAL, "proposal covariance is NULL or not finite");
+    if (!cov || !vivp_all_finite(cov, (size_t)d * d))
+        return vivp_fail(m->err, VIV_EINVAL, "proposal covariance is NULL or not finite");
     double *copy = malloc(sizeof *copy * d * d), *L = malloc(sizeof *L * d * d);
     if (!copy || !L) {
         free(copy);
@@ -182,12 +182,12 @@ int viv_mcmc_set_proposal_cov(viv_mcmc *m, const double *cov)
     for (int i = 0; i < d && rc == 0; i++)
         for (int j = 0; j < i; j++)
             if (cov[i * d + j] != cov[j * d + i]) {
-                rc = viv_fail(m->err, VIV_EINVAL, "proposal covariance not symmetric at (%d, %d)",
+                rc = vivp_fail(m->err, VIV_EINVAL, "proposal covariance not symmetric at (%d, %d)",
                               i, j);
                 break;
             }
-    if (rc == 0 && viv_cholesky(cov, d, 0.0, L) != 0)
-        rc = viv_fail(m->err, VIV_EINVAL, "proposal covariance not positive definite");
+    if (rc == 0 && vivp_cholesky(cov, d, 0.0, L) != 0)
+        rc = vivp_fail(m->err, VIV_EINVAL, "proposal covariance not positive definite");
     free(L);
     if (rc != 0) {
         free(copy);
@@ -202,8 +202,8 @@ int viv_mcmc_set_proposal_cov(viv_mcmc *m, const double *cov)
 int viv_mcmc_set_adaptation(viv_mcmc *m, long start, long interval, double eps)
 {
     CHECK_HANDLE(m);
-    if (start < 1 || interval < 1 || !(eps >= 0) || !viv_finite(eps))
-        return viv_fail(m->err, VIV_EINVAL,
+    if (start < 1 || interval < 1 || !(eps >= 0) || !vivp_finite(eps))
+        return vivp_fail(m->err, VIV_EINVAL,
                         "adaptation: start = %ld, interval = %ld must be >= 1, eps = %g >= 0",
                         start, interval, eps);
     m->adapt_start = start;
@@ -216,7 +216,7 @@ int viv_mcmc_set_dr_scale(viv_mcmc *m, double scale)
 {
     CHECK_HANDLE(m);
     if (!(scale > 0 && scale < 1))
-        return viv_fail(m->err, VIV_EINVAL, "delayed-rejection scale %g not in (0, 1)", scale);
+        return vivp_fail(m->err, VIV_EINVAL, "delayed-rejection scale %g not in (0, 1)", scale);
     m->dr_scale = scale;
     return VIV_OK;
 }
@@ -225,7 +225,7 @@ int viv_mcmc_set_chains(viv_mcmc *m, int chains)
 {
     CHECK_HANDLE(m);
     if (chains < 1 || chains > 4096)
-        return viv_fail(m->err, VIV_EINVAL, "chains = %d must be in 1..4096", chains);
+        return vivp_fail(m->err, VIV_EINVAL, "chains = %d must be in 1..4096", chains);
     double *starts = calloc((size_t)chains * m->d, sizeof *starts);
     char *set = calloc((size_t)chains, 1);
     if (!starts || !set) {
@@ -233,7 +233,7 @@ int viv_mcmc_set_chains(viv_mcmc *m, int chains)
         free(set);
         return VIV_ENOMEM;
     }
-    viv_chains_free(m);
+    vivp_chains_free(m);
     free(m->starts);
     free(m->start_set);
     m->starts = starts;
@@ -246,7 +246,7 @@ int viv_mcmc_set_samples(viv_mcmc *m, long samples)
 {
     CHECK_HANDLE(m);
     if (samples < 1 || samples > 1000000000L)
-        return viv_fail(m->err, VIV_EINVAL, "samples = %ld must be in 1..1e9", samples);
+        return vivp_fail(m->err, VIV_EINVAL, "samples = %ld must be in 1..1e9", samples);
     m->nsamples = samples;
     return VIV_OK;
 }
@@ -262,12 +262,12 @@ int viv_mcmc_set_start(viv_mcmc *m, int chain, const double *theta)
 {
     CHECK_HANDLE(m);
     if (chain < 0 || chain >= m->nchains)
-        return viv_fail(m->err, VIV_EINVAL, "chain %d outside 0..%d", chain, m->nchains - 1);
-    if (!theta || !viv_all_finite(theta, (size_t)m->d))
-        return viv_fail(m->err, VIV_EINVAL, "start of chain %d is NULL or not finite", chain);
+        return vivp_fail(m->err, VIV_EINVAL, "chain %d outside 0..%d", chain, m->nchains - 1);
+    if (!theta || !vivp_all_finite(theta, (size_t)m->d))
+        return vivp_fail(m->err, VIV_EINVAL, "start of chain %d is NULL or not finite", chain);
     for (int i = 0; i < m->d; i++)
-        if (m->prior[i].kind != PRIOR_NONE && !viv_finite(viv_prior_logpdf(&m->prior[i], theta[i])))
-            return viv_fail(m->err, VIV_EINVAL, "start of chain %d: %s = %g outside the prior",
+        if (m->prior[i].kind != PRIOR_NONE && !vivp_finite(vivp_prior_logpdf(&m->prior[i], theta[i])))
+            return vivp_fail(m->err, VIV_EINVAL, "start of chain %d: %s = %g outside the prior",
                             chain, m->names[i], theta[i]);
     memcpy(m->starts + (size_t)chain * m->d, theta, sizeof *theta * m->d);
     m->start_set[chain] = 1;
@@ -278,7 +278,7 @@ int viv_mcmc_set_threads(viv_mcmc *m, int threads)
 {
     CHECK_HANDLE(m);
     if (threads < 0)
-        return viv_fail(m->err, VIV_EINVAL, "threads = %d must be >= 0", threads);
+        return vivp_fail(m->err, VIV_EINVAL, "threads = %d must be >= 0", threads);
     m->threads = threads;
     return VIV_OK;
 }
@@ -287,7 +287,7 @@ int viv_mcmc_set_block(viv_mcmc *m, long block)
 {
     CHECK_HANDLE(m);
     if (block < 1)
-        return viv_fail(m->err, VIV_EINVAL, "block = %ld must be >= 1", block);
+        return vivp_fail(m->err, VIV_EINVAL, "block = %ld must be >= 1", block);
     m->block = block;
     return VIV_OK;
 }
@@ -306,7 +306,7 @@ static int set_path(viv_mcmc *m, char **dst, const char *path)
     char *copy = NULL;
     if (path) {
         if (!*path)
-            return viv_fail(m->err, VIV_EINVAL, "empty file name");
+            return vivp_fail(m->err, VIV_EINVAL, "empty file name");
         if (!(copy = malloc(strlen(path) + 1)))
             return VIV_ENOMEM;
         strcpy(copy, path);
@@ -326,7 +326,7 @@ int viv_mcmc_set_checkpoint(viv_mcmc *m, const char *path, long every)
 {
     CHECK_HANDLE(m);
     if (every < 1)
-        return viv_fail(m->err, VIV_EINVAL, "checkpoint interval %ld must be >= 1", every);
+        return vivp_fail(m->err, VIV_EINVAL, "checkpoint interval %ld must be >= 1", every);
     int rc = set_path(m, &m->ckpt_path, path);
     if (rc == 0)
         m->ckpt_every = every;

@@ -7,7 +7,7 @@
 
 #define LOG_SQRT_2PI 0.91893853320467274178
 
-void viv_gauss_clear(viv_gauss *g)
+void vivp_gauss_clear(viv_gauss *g)
 {
     free(g->obs);
     free(g->group);
@@ -21,20 +21,20 @@ int viv_mcmc_set_gaussian(viv_mcmc *m, viv_mcmc_predict_fn f, void *user, size_t
     if (!m)
         return VIV_EINVAL;
     if (!f || !obs || !sigma || n < 1 || ngroups < 1)
-        return viv_fail(m->err, VIV_EINVAL,
+        return vivp_fail(m->err, VIV_EINVAL,
                         "Gaussian likelihood: callback, data (n = %zu >= 1) and sigma "
                         "(groups = %d >= 1) are required",
                         n, ngroups);
     for (int g = 0; g < ngroups; g++)
-        if (!(sigma[g] > 0) || !viv_finite(sigma[g]))
-            return viv_fail(m->err, VIV_EINVAL, "Gaussian likelihood: sigma[%d] = %g must be > 0",
+        if (!(sigma[g] > 0) || !vivp_finite(sigma[g]))
+            return vivp_fail(m->err, VIV_EINVAL, "Gaussian likelihood: sigma[%d] = %g must be > 0",
                             g, sigma[g]);
     for (size_t i = 0; i < n; i++) {
-        if (!viv_finite(obs[i]))
-            return viv_fail(m->err, VIV_EINVAL, "Gaussian likelihood: observation %zu = %g", i,
+        if (!vivp_finite(obs[i]))
+            return vivp_fail(m->err, VIV_EINVAL, "Gaussian likelihood: observation %zu = %g", i,
                             obs[i]);
         if (group && (group[i] < 0 || group[i] >= ngroups))
-            return viv_fail(m->err, VIV_EINVAL,
+            return vivp_fail(m->err, VIV_EINVAL,
                             "Gaussian likelihood: group[%zu] = %d outside 0..%d", i, group[i],
                             ngroups - 1);
     }
@@ -47,7 +47,7 @@ int viv_mcmc_set_gaussian(viv_mcmc *m, viv_mcmc_predict_fn f, void *user, size_t
                    malloc(sizeof(double) * ngroups),
                    0.0};
     if (!g.obs || !g.group || !g.inv2s2) {
-        viv_gauss_clear(&g);
+        vivp_gauss_clear(&g);
         return VIV_ENOMEM;
     }
     memcpy(g.obs, obs, sizeof *obs * n);
@@ -57,7 +57,7 @@ int viv_mcmc_set_gaussian(viv_mcmc *m, viv_mcmc_predict_fn f, void *user, size_t
         g.group[i] = group ? group[i] : 0;
         g.lognorm -= log(sigma[g.group[i]]) + LOG_SQRT_2PI;
     }
-    viv_gauss_clear(&m->gauss);
+    vivp_gauss_clear(&m->gauss);
     m->gauss = g;
     m->target = TARGET_GAUSSIAN;
     m->loglik = NULL;
@@ -83,15 +83,15 @@ static double log_prior(const viv_mcmc *m, const double *theta)
 {
     double prior = 0;
     for (int i = 0; i < m->d; i++)
-        prior += viv_prior_logpdf(&m->prior[i], theta[i]);
+        prior += vivp_prior_logpdf(&m->prior[i], theta[i]);
     return prior;
 }
 
-void viv_mcmc_logpost(const viv_mcmc *m, viv_chain *c, int chain, const double *theta, double *lp)
+void vivp_mcmc_logpost(const viv_mcmc *m, viv_chain *c, int chain, const double *theta, double *lp)
 {
     double prior = log_prior(m, theta);
     *lp = -INFINITY;
-    if (!viv_finite(prior)) {
+    if (!vivp_finite(prior)) {
         c->s.counts[VIV_MCMC_OUTSIDE]++;
         return;
     }
@@ -104,7 +104,7 @@ void viv_mcmc_logpost(const viv_mcmc *m, viv_chain *c, int chain, const double *
         c->s.counts[VIV_MCMC_FAILED]++;
         return;
     }
-    if (!viv_finite(logl)) {
+    if (!vivp_finite(logl)) {
         c->s.counts[VIV_MCMC_NONFINITE]++;
         return;
     }
@@ -122,16 +122,16 @@ int viv_mcmc_set_screening(viv_mcmc *m, viv_mcmc_loglik_fn f, void *user)
 
 /* Outside the support the target is not run at the exact stage either, so
  * it is counted once, here, as OUTSIDE. */
-void viv_mcmc_logpost_approx(const viv_mcmc *m, viv_chain *c, int chain, const double *theta,
+void vivp_mcmc_logpost_approx(const viv_mcmc *m, viv_chain *c, int chain, const double *theta,
                              double *lp)
 {
     double prior = log_prior(m, theta), logl = 0;
     *lp = -INFINITY;
-    if (!viv_finite(prior)) {
+    if (!vivp_finite(prior)) {
         c->s.counts[VIV_MCMC_OUTSIDE]++;
         return;
     }
     c->s.screen[VIV_MCMC_SCREEN_RUNS]++;
-    if (m->screen(theta, &logl, chain, m->screen_user) == 0 && viv_finite(logl))
+    if (m->screen(theta, &logl, chain, m->screen_user) == 0 && vivp_finite(logl))
         *lp = prior + logl;
 }

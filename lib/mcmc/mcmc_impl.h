@@ -88,62 +88,62 @@ struct viv_mcmc {
 };
 
 /* prior.c */
-viv_prior viv_prior_make(int kind, double a, double b);
-double viv_prior_logpdf(const viv_prior *p, double x); /* -Inf outside */
-double viv_prior_draw(const viv_prior *p, gsl_rng *rng);
-double viv_prior_width(const viv_prior *p);
-int viv_prior_check(const viv_mcmc *m, const double *theta); /* index outside, or -1 */
+viv_prior vivp_prior_make(int kind, double a, double b);
+double vivp_prior_logpdf(const viv_prior *p, double x); /* -Inf outside */
+double vivp_prior_draw(const viv_prior *p, gsl_rng *rng);
+double vivp_prior_width(const viv_prior *p);
+int vivp_prior_check(const viv_mcmc *m, const double *theta); /* index outside, or -1 */
 
 /* likelihood.c: log-posterior at theta of chain c into *lp; counts failures.
  * The _approx one is the screening log-posterior (prior + the screening
  * log-likelihood); a point outside, a failure or a non-finite value is -Inf. */
 typedef void (*viv_logpost_fn)(const viv_mcmc *m, viv_chain *c, int chain, const double *theta,
                                double *lp);
-void viv_mcmc_logpost(const viv_mcmc *m, viv_chain *c, int chain, const double *theta, double *lp);
-void viv_mcmc_logpost_approx(const viv_mcmc *m, viv_chain *c, int chain, const double *theta,
+void vivp_mcmc_logpost(const viv_mcmc *m, viv_chain *c, int chain, const double *theta, double *lp);
+void vivp_mcmc_logpost_approx(const viv_mcmc *m, viv_chain *c, int chain, const double *theta,
                              double *lp);
-void viv_gauss_clear(viv_gauss *g);
+void vivp_gauss_clear(viv_gauss *g);
 
 /* cholesky.c: lower factor L of the d*d matrix a + jitter diag(a) (L must
  * not alias a); -1 when that is not positive definite (L then garbage). */
-int viv_cholesky(const double *a, int d, double jitter, double *L);
+int vivp_cholesky(const double *a, int d, double jitter, double *L);
 /* The same, regularised: jitter grows from 0 until the factor exists;
  * -1 when none helped (L unchanged; scratch has d*d values). */
-int viv_cholesky_reg(const double *a, int d, double *L, double *scratch);
+int vivp_cholesky_reg(const double *a, int d, double *L, double *scratch);
 /* y = x + scale * L z */
-void viv_chol_apply(const double *L, int d, double scale, const double *x, const double *z,
+void vivp_chol_apply(const double *L, int d, double scale, const double *x, const double *z,
                     double *y);
 
 /* sampler.c: one iteration of chain c; the new state is stored as row `it`. */
-void viv_mcmc_step(const viv_mcmc *m, viv_chain *c, int chain, long it);
-void viv_mcmc_adapt(const viv_mcmc *m, viv_chain *c, long it);
-int viv_mcmc_adaptive(const viv_mcmc *m);
-void viv_mcmc_cov0(const viv_mcmc *m, double *cov); /* the initial proposal covariance */
+void vivp_mcmc_step(const viv_mcmc *m, viv_chain *c, int chain, long it);
+void vivp_mcmc_adapt(const viv_mcmc *m, viv_chain *c, long it);
+int vivp_mcmc_adaptive(const viv_mcmc *m);
+void vivp_mcmc_cov0(const viv_mcmc *m, double *cov); /* the initial proposal covariance */
 
 /* chains.c */
-viv_chain *viv_chains_alloc(const viv_mcmc *m); /* NULL: out of memory */
-void viv_chains_destroy(viv_chain *c, int n);
-void viv_chains_free(viv_mcmc *m); /* the handle's run state */
-void viv_chains_install(viv_mcmc *m, viv_chain *c, long done);
+viv_chain *vivp_chains_alloc(const viv_mcmc *m); /* NULL: out of memory */
+void vivp_chains_destroy(viv_chain *c, int n);
+void vivp_chains_free(viv_mcmc *m); /* the handle's run state */
+void vivp_chains_install(viv_mcmc *m, viv_chain *c, long done);
 
 /* diagnostics.c: on the rows of nch chains of n values each, stride s. */
-double viv_diag_iact(const double *x, size_t n, size_t stride);
-double viv_diag_split_rhat(const double *const *x, int nch, size_t n, size_t stride);
-double viv_diag_geweke(const double *x, size_t n, size_t stride);
+double vivp_diag_iact(const double *x, size_t n, size_t stride);
+double vivp_diag_split_rhat(const double *const *x, int nch, size_t n, size_t stride);
+double vivp_diag_geweke(const double *x, size_t n, size_t stride);
 
 /* output.c */
-int viv_output_open(viv_mcmc *m, FILE **f);
-int viv_output_rows(const viv_mcmc *m, FILE *f, long from, long to);
-int viv_write_atomic(char *err, const char *path, int (*writer)(FILE *, const void *),
+int vivp_output_open(viv_mcmc *m, FILE **f);
+int vivp_output_rows(const viv_mcmc *m, FILE *f, long from, long to);
+int vivp_write_atomic(char *err, const char *path, int (*writer)(FILE *, const void *),
                      const void *ctx);
 
 /* checkpoint.c */
-uint64_t viv_mcmc_config_hash(const viv_mcmc *m);
-int viv_checkpoint_write(viv_mcmc *m);
-int viv_checkpoint_read(viv_mcmc *m, const char *path);
+uint64_t vivp_mcmc_config_hash(const viv_mcmc *m);
+int vivp_checkpoint_write(viv_mcmc *m);
+int vivp_checkpoint_read(viv_mcmc *m, const char *path);
 
 /* csvread.c: a numeric CSV with the given header into *rows (ncol per row). */
-int viv_csv_read(char *err, const char *path, const char *header, int ncol, double **rows,
+int vivp_csv_read(char *err, const char *path, const char *header, int ncol, double **rows,
                  size_t *nrows);
 
 #endif

@@ -23,33 +23,33 @@ static int write_row(const viv_mcmc *m, FILE *f, int k, long it)
     return fputc('\n', f) == EOF ? -1 : 0;
 }
 
-int viv_output_open(viv_mcmc *m, FILE **f)
+int vivp_output_open(viv_mcmc *m, FILE **f)
 {
     *f = fopen(m->out_path, "w");
     if (!*f || write_header(m, *f) != 0) {
         if (*f)
             fclose(*f);
         *f = NULL;
-        return viv_fail(m->err, VIV_EIO, "cannot write the sample stream %s", m->out_path);
+        return vivp_fail(m->err, VIV_EIO, "cannot write the sample stream %s", m->out_path);
     }
     return VIV_OK;
 }
 
 /* Rows [from, to) of every chain, chain by chain, flushed so that a killed
  * run keeps them. */
-int viv_output_rows(const viv_mcmc *m, FILE *f, long from, long to)
+int vivp_output_rows(const viv_mcmc *m, FILE *f, long from, long to)
 {
     int bad = 0;
     for (int k = 0; k < m->nchains; k++)
         for (long it = from; it < to; it++)
             bad |= write_row(m, f, k, it);
     if (bad || fflush(f) != 0)
-        return viv_fail(((viv_mcmc *)m)->err, VIV_EIO, "cannot write the sample stream %s",
+        return vivp_fail(((viv_mcmc *)m)->err, VIV_EIO, "cannot write the sample stream %s",
                         m->out_path);
     return VIV_OK;
 }
 
-int viv_write_atomic(char *err, const char *path, int (*writer)(FILE *, const void *),
+int vivp_write_atomic(char *err, const char *path, int (*writer)(FILE *, const void *),
                      const void *ctx)
 {
     size_t len = strlen(path);
@@ -66,7 +66,7 @@ int viv_write_atomic(char *err, const char *path, int (*writer)(FILE *, const vo
     if (rc != 0) {
         remove(tmp);
         free(tmp);
-        return viv_fail(err, VIV_EIO, "cannot write %s", path);
+        return vivp_fail(err, VIV_EIO, "cannot write %s", path);
     }
     free(tmp);
     return VIV_OK;
@@ -87,6 +87,6 @@ int viv_mcmc_write_chains(const viv_mcmc *m, const char *path)
     if (!m || !path)
         return VIV_EINVAL;
     if (!m->chains)
-        return viv_fail(((viv_mcmc *)m)->err, VIV_ESTATE, "no samples: run the sampler first");
-    return viv_write_atomic(((viv_mcmc *)m)->err, path, chains_writer, m);
+        return vivp_fail(((viv_mcmc *)m)->err, VIV_ESTATE, "no samples: run the sampler first");
+    return vivp_write_atomic(((viv_mcmc *)m)->err, path, chains_writer, m);
 }

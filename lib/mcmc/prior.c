@@ -6,7 +6,7 @@
 
 #define LOG_SQRT_2PI 0.91893853320467274178
 
-double viv_prior_logpdf(const viv_prior *p, double x)
+double vivp_prior_logpdf(const viv_prior *p, double x)
 {
     switch (p->kind) {
     case PRIOR_UNIFORM:
@@ -26,13 +26,13 @@ double viv_prior_logpdf(const viv_prior *p, double x)
     }
 }
 
-viv_prior viv_prior_make(int kind, double a, double b)
+viv_prior vivp_prior_make(int kind, double a, double b)
 {
     viv_prior p = {kind, a, b, kind == PRIOR_UNIFORM ? -log(b - a) : -log(b) - LOG_SQRT_2PI};
     return p;
 }
 
-double viv_prior_draw(const viv_prior *p, gsl_rng *rng)
+double vivp_prior_draw(const viv_prior *p, gsl_rng *rng)
 {
     switch (p->kind) {
     case PRIOR_UNIFORM:
@@ -45,7 +45,7 @@ double viv_prior_draw(const viv_prior *p, gsl_rng *rng)
 }
 
 /* A typical width of the prior, for the default proposal. */
-double viv_prior_width(const viv_prior *p)
+double vivp_prior_width(const viv_prior *p)
 {
     switch (p->kind) {
     case PRIOR_UNIFORM:
@@ -57,10 +57,10 @@ double viv_prior_width(const viv_prior *p)
     }
 }
 
-int viv_prior_check(const viv_mcmc *m, const double *theta)
+int vivp_prior_check(const viv_mcmc *m, const double *theta)
 {
     for (int i = 0; i < m->d; i++)
-        if (!viv_finite(viv_prior_logpdf(&m->prior[i], theta[i])))
+        if (!vivp_finite(vivp_prior_logpdf(&m->prior[i], theta[i])))
             return i;
     return -1;
 }
@@ -72,10 +72,10 @@ int viv_mcmc_prior_logpdf(const viv_mcmc *m, const double *theta, double *logp)
     double s = 0;
     for (int i = 0; i < m->d; i++) {
         if (m->prior[i].kind == PRIOR_NONE)
-            return viv_fail(((viv_mcmc *)m)->err, VIV_EINVAL, "no prior for %s", m->names[i]);
-        if (!viv_finite(theta[i]))
+            return vivp_fail(((viv_mcmc *)m)->err, VIV_EINVAL, "no prior for %s", m->names[i]);
+        if (!vivp_finite(theta[i]))
             return VIV_EINVAL;
-        s += viv_prior_logpdf(&m->prior[i], theta[i]);
+        s += vivp_prior_logpdf(&m->prior[i], theta[i]);
     }
     *logp = s;
     return VIV_OK;

@@ -17,7 +17,7 @@
 
 #include "mcmc_impl.h"
 
-int viv_mcmc_adaptive(const viv_mcmc *m)
+int vivp_mcmc_adaptive(const viv_mcmc *m)
 {
     return m->sampler == VIV_MCMC_AM || m->sampler == VIV_MCMC_DRAM;
 }
@@ -91,7 +91,7 @@ static int second_stage(const viv_mcmc *m, viv_chain *c, int chain, viv_logpost_
     int d = m->d;
     double *y1 = c->work, *y2 = c->work + d, *z = c->work + 2 * d, *w = c->work + 3 * d;
     draw_normals(c->rng, d, z);
-    viv_chol_apply(c->chol, d, m->dr_scale, c->x, z, y2);
+    vivp_chol_apply(c->chol, d, m->dr_scale, c->x, z, y2);
     c->s.counts[VIV_MCMC_PROPOSED2]++;
     eval(m, c, chain, y2, lp2);
     if (!(*lp2 > -INFINITY))
@@ -121,16 +121,16 @@ static void update_moments(viv_chain *c, int d)
 /* Diagonal of the initial proposal covariance, the scale of the regularisation. */
 static double cov0_diag(const viv_mcmc *m, int i)
 {
-    double w = viv_prior_width(&m->prior[i]) / 10;
+    double w = vivp_prior_width(&m->prior[i]) / 10;
     return m->cov0 ? m->cov0[i * m->d + i] : w * w;
 }
 
 /* Haario 2001: C = 2.38^2/d (Cov(x_0 .. x_it) + eps diag(C_0)); a factor
  * that fails even with jitter keeps the previous proposal. */
-void viv_mcmc_adapt(const viv_mcmc *m, viv_chain *c, long it)
+void vivp_mcmc_adapt(const viv_mcmc *m, viv_chain *c, long it)
 {
     int d = m->d;
-    if (!viv_mcmc_adaptive(m))
+    if (!vivp_mcmc_adaptive(m))
         return;
     update_moments(c, d);
     if (it < m->adapt_start || (it - m->adapt_start) % m->adapt_interval != 0 || c->s.nadapt < 2)
@@ -142,11 +142,11 @@ void viv_mcmc_adapt(const viv_mcmc *m, viv_chain *c, long it)
             double v = c->cov[i * d + j] * inv + (i == j ? m->adapt_eps * cov0_diag(m, i) : 0);
             a[i * d + j] = a[j * d + i] = sd * v;
         }
-    viv_cholesky_reg(a, d, c->chol, scratch);
+    vivp_cholesky_reg(a, d, c->chol, scratch);
 }
 
 /* The default initial proposal covariance diag((width/10)^2), or the user's. */
-void viv_mcmc_cov0(const viv_mcmc *m, double *cov)
+void vivp_mcmc_cov0(const viv_mcmc *m, double *cov)
 {
     int d = m->d;
     if (m->cov0) {
@@ -167,7 +167,7 @@ static int kernel(const viv_mcmc *m, viv_chain *c, int chain, viv_logpost_fn eva
     int d = m->d;
     double *y1 = c->work, *z = c->work + 2 * d;
     draw_normals(c->rng, d, z);
-    viv_chol_apply(c->chol, d, 1.0, c->x, z, y1);
+    vivp_chol_apply(c->chol, d, 1.0, c->x, z, y1);
     c->s.counts[VIV_MCMC_PROPOSED]++;
     eval(m, c, chain, y1, lp);
     double la = *lp - lp_x;
@@ -188,17 +188,17 @@ static int exact_stage(const viv_mcmc *m, viv_chain *c, int chain, const double 
                        double *lp)
 {
     c->s.screen[VIV_MCMC_SCREEN_PASSED]++;
-    viv_mcmc_logpost(m, c, chain, y, lp);
+    vivp_mcmc_logpost(m, c, chain, y, lp);
     double a = viv_mcmc_da_alpha(c->s.logpost, *lp, c->s.logpost_approx, lpa);
     return a >= 1.0 || gsl_rng_uniform(c->rng) < a;
 }
 
-void viv_mcmc_step(const viv_mcmc *m, viv_chain *c, int chain, long it)
+void vivp_mcmc_step(const viv_mcmc *m, viv_chain *c, int chain, long it)
 {
     int d = m->d, screen = m->screen != NULL;
     double lp = -INFINITY, lpa = -INFINITY;
-    int stage = screen ? kernel(m, c, chain, viv_mcmc_logpost_approx, c->s.logpost_approx, &lpa)
-                       : kernel(m, c, chain, viv_mcmc_logpost, c->s.logpost, &lp);
+    int stage = screen ? kernel(m, c, chain, vivp_mcmc_logpost_approx, c->s.logpost_approx, &lpa)
+                       : kernel(m, c, chain, vivp_mcmc_logpost, c->s.logpost, &lp);
     const double *y = stage == 2 ? c->work + d : c->work;
     if (screen && stage == 0)
         c->s.screen[VIV_MCMC_SCREENED_OUT]++;
@@ -213,5 +213,5 @@ void viv_mcmc_step(const viv_mcmc *m, viv_chain *c, int chain, long it)
     double *row = c->samples + (size_t)it * (d + 1);
     row[0] = c->s.logpost;
     copy(row + 1, c->x, d);
-    viv_mcmc_adapt(m, c, it);
+    vivp_mcmc_adapt(m, c, it);
 }

@@ -18,11 +18,11 @@ static int check_results(const viv_mcmc *m, long burn, int param, long min_after
 {
     char *err = ((viv_mcmc *)m)->err;
     if (!m->chains)
-        return viv_fail(err, VIV_ESTATE, "no samples: run the sampler first");
+        return vivp_fail(err, VIV_ESTATE, "no samples: run the sampler first");
     if (param < 0 || param >= m->d)
-        return viv_fail(err, VIV_EINVAL, "parameter %d outside 0..%d", param, m->d - 1);
+        return vivp_fail(err, VIV_EINVAL, "parameter %d outside 0..%d", param, m->d - 1);
     if (burn < 0 || m->done - burn < min_after)
-        return viv_fail(err, VIV_EINVAL, "burn-in %ld leaves fewer than %ld of %ld iterations",
+        return vivp_fail(err, VIV_EINVAL, "burn-in %ld leaves fewer than %ld of %ld iterations",
                         burn, min_after, m->done);
     return VIV_OK;
 }
@@ -31,7 +31,7 @@ static int check_results(const viv_mcmc *m, long burn, int param, long min_after
 static int check_chain(const viv_mcmc *m, int chain, int lo)
 {
     if (chain < lo || chain >= m->nchains)
-        return viv_fail(((viv_mcmc *)m)->err, VIV_EINVAL, "chain %d outside %d..%d", chain, lo,
+        return vivp_fail(((viv_mcmc *)m)->err, VIV_EINVAL, "chain %d outside %d..%d", chain, lo,
                         m->nchains - 1);
     return VIV_OK;
 }
@@ -104,8 +104,8 @@ int viv_mcmc_summary(const viv_mcmc *m, long burn, int chain, int param,
     double tau_sum = 0, ess = 0, gz = 0;
     for (int k = k0; k < k1; k++) {
         cols[k - k0] = column(m, k, burn, param);
-        double tau = viv_diag_iact(cols[k - k0], n, stride);
-        double z = viv_diag_geweke(cols[k - k0], n, stride);
+        double tau = vivp_diag_iact(cols[k - k0], n, stride);
+        double z = vivp_diag_geweke(cols[k - k0], n, stride);
         tau_sum += tau;
         ess += (double)n / tau;
         if (fabs(z) > fabs(gz))
@@ -114,7 +114,7 @@ int viv_mcmc_summary(const viv_mcmc *m, long burn, int chain, int param,
     r[VIV_MCMC_IACT] = tau_sum / (k1 - k0);
     r[VIV_MCMC_ESS] = ess;
     r[VIV_MCMC_MCSE] = sd / sqrt(ess);
-    r[VIV_MCMC_RHAT] = viv_diag_split_rhat(cols, k1 - k0, n, stride);
+    r[VIV_MCMC_RHAT] = vivp_diag_split_rhat(cols, k1 - k0, n, stride);
     r[VIV_MCMC_GEWEKE] = gz;
     memcpy(out, r, sizeof r);
     free(cols);
@@ -167,8 +167,8 @@ int viv_mcmc_kde(const viv_mcmc *m, long burn, int param, const double *x, size_
     int rc = check_results(m, burn, param, 4);
     if (rc != 0)
         return rc;
-    if (!viv_all_finite(x, n))
-        return viv_fail(((viv_mcmc *)m)->err, VIV_EINVAL, "KDE points must be finite");
+    if (!vivp_all_finite(x, n))
+        return vivp_fail(((viv_mcmc *)m)->err, VIV_EINVAL, "KDE points must be finite");
     double *v, mean, sd;
     size_t total;
     if ((rc = pooled(m, 0, m->nchains, burn, param, &v, &total, &mean, &sd)) != 0)

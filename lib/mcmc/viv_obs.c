@@ -134,12 +134,12 @@ int viv_mcmc_obs_set_params(viv_mcmc_obs *o, const char *const *names, int n)
     if (!o)
         return VIV_EINVAL;
     if (!names || n < 1)
-        return viv_fail(o->err, VIV_EINVAL, "at least one parameter name is required");
+        return vivp_fail(o->err, VIV_EINVAL, "at least one parameter name is required");
     for (int i = 0; i < n; i++) {
         double v;
         if (!names[i] || strlen(names[i]) >= VIV_MCMC_NAME_SIZE ||
             viv_model_get(o->base, names[i], &v) != 0)
-            return viv_fail(o->err, VIV_EINVAL, "unknown model parameter \"%s\"",
+            return vivp_fail(o->err, VIV_EINVAL, "unknown model parameter \"%s\"",
                             names[i] ? names[i] : "(null)");
     }
     char(*p)[VIV_MCMC_NAME_SIZE] = calloc((size_t)n, sizeof *p);
@@ -167,7 +167,7 @@ static int reconfigure(viv_mcmc_obs *o, const double old[4])
 {
     int rc = configure_all(o);
     if (rc != 0) {
-        viv_fail(o->err, rc, "%s", viv_response_errmsg(o->main.resp));
+        vivp_fail(o->err, rc, "%s", viv_response_errmsg(o->main.resp));
         o->rtol = old[0], o->atol = old[1], o->t_end = old[2], o->window = old[3];
         configure_all(o);
     }
@@ -178,8 +178,8 @@ int viv_mcmc_obs_set_tolerances(viv_mcmc_obs *o, double rtol, double atol)
 {
     if (!o)
         return VIV_EINVAL;
-    if (!(rtol > 0) || !(atol >= 0) || !viv_finite(rtol) || !viv_finite(atol))
-        return viv_fail(o->err, VIV_EINVAL, "tolerances rtol = %g > 0, atol = %g >= 0 required",
+    if (!(rtol > 0) || !(atol >= 0) || !vivp_finite(rtol) || !vivp_finite(atol))
+        return vivp_fail(o->err, VIV_EINVAL, "tolerances rtol = %g > 0, atol = %g >= 0 required",
                         rtol, atol);
     double old[4] = {o->rtol, o->atol, o->t_end, o->window};
     o->rtol = rtol;
@@ -191,8 +191,8 @@ int viv_mcmc_obs_set_times(viv_mcmc_obs *o, double t_end, double window)
 {
     if (!o)
         return VIV_EINVAL;
-    if (!(window > 0 && window <= t_end) || !viv_finite(t_end))
-        return viv_fail(o->err, VIV_EINVAL, "times: 0 < window = %g <= t_end = %g required", window,
+    if (!(window > 0 && window <= t_end) || !vivp_finite(t_end))
+        return vivp_fail(o->err, VIV_EINVAL, "times: 0 < window = %g <= t_end = %g required", window,
                         t_end);
     double old[4] = {o->rtol, o->atol, o->t_end, o->window};
     o->t_end = t_end;
@@ -231,17 +231,17 @@ static int check_data(viv_mcmc_obs *o, const char *xname, const double *x,
                       const double *const *cols, int ncol, size_t n, int sorted)
 {
     if (!x || n < 1)
-        return viv_fail(o->err, VIV_EINVAL, "no data (n = %zu)", n);
+        return vivp_fail(o->err, VIV_EINVAL, "no data (n = %zu)", n);
     for (int j = 0; j < ncol; j++)
         if (!cols[j])
-            return viv_fail(o->err, VIV_EINVAL, "data column %d is NULL", j + 1);
+            return vivp_fail(o->err, VIV_EINVAL, "data column %d is NULL", j + 1);
     for (size_t i = 0; i < n; i++) {
-        if (!viv_finite(x[i]) || x[i] < 0 || (sorted && i && x[i] < x[i - 1]))
-            return viv_fail(o->err, VIV_EINVAL, "%s[%zu] = %g: must be finite, >= 0%s", xname, i,
+        if (!vivp_finite(x[i]) || x[i] < 0 || (sorted && i && x[i] < x[i - 1]))
+            return vivp_fail(o->err, VIV_EINVAL, "%s[%zu] = %g: must be finite, >= 0%s", xname, i,
                             x[i], sorted ? " and non-decreasing" : "");
         for (int j = 0; j < ncol; j++)
-            if (!viv_finite(cols[j][i]))
-                return viv_fail(o->err, VIV_EINVAL, "data row %zu, column %d is not finite", i,
+            if (!vivp_finite(cols[j][i]))
+                return vivp_fail(o->err, VIV_EINVAL, "data row %zu, column %d is not finite", i,
                                 j + 2);
     }
     return VIV_OK;
@@ -272,11 +272,11 @@ int viv_mcmc_obs_read(viv_mcmc_obs *o, const char *path, int observe)
     if (!o)
         return VIV_EINVAL;
     if (!path || (observe != VIV_MCMC_OBS_SERIES && observe != VIV_MCMC_OBS_MEASURES))
-        return viv_fail(o->err, VIV_EINVAL, "read: a path and an observation model are required");
+        return vivp_fail(o->err, VIV_EINVAL, "read: a path and an observation model are required");
     int nc = data_cols[observe] + 1;
     double *rows = NULL;
     size_t n = 0;
-    int rc = viv_csv_read(o->err, path, headers[observe], nc, &rows, &n);
+    int rc = vivp_csv_read(o->err, path, headers[observe], nc, &rows, &n);
     if (rc != 0)
         return rc;
     double *cols = malloc(sizeof *cols * n * nc);
@@ -344,11 +344,11 @@ int viv_mcmc_obs_predict(viv_mcmc_obs *o, const double *theta, double *pred)
     if (!o)
         return VIV_EINVAL;
     if (!theta || !pred || o->observe < 0 || o->nparam < 1)
-        return viv_fail(o->err, VIV_EINVAL, "predict needs theta, pred, data and parameters");
+        return vivp_fail(o->err, VIV_EINVAL, "predict needs theta, pred, data and parameters");
     int rc = predict(o, &o->main, theta, pred);
     if (rc != 0) {
         const char *why = viv_response_errmsg(o->main.resp);
-        return viv_fail(o->err, rc, "model run failed: %s",
+        return vivp_fail(o->err, rc, "model run failed: %s",
                         *why ? why : viv_model_errmsg(o->main.model));
     }
     return VIV_OK;
@@ -359,8 +359,8 @@ int viv_mcmc_obs_synth(viv_mcmc_obs *o, const double *t, size_t n, double sigma,
 {
     if (!o)
         return VIV_EINVAL;
-    if (!t || !x_d || !y_d || n < 1 || !(sigma >= 0) || !viv_finite(sigma))
-        return viv_fail(o->err, VIV_EINVAL, "synth: n = %zu >= 1 times and sigma = %g >= 0", n,
+    if (!t || !x_d || !y_d || n < 1 || !(sigma >= 0) || !vivp_finite(sigma))
+        return vivp_fail(o->err, VIV_EINVAL, "synth: n = %zu >= 1 times and sigma = %g >= 0", n,
                         sigma);
     const double *cols[1] = {t};
     int rc = check_data(o, "t", t, cols, 0, n, 1);
@@ -371,7 +371,7 @@ int viv_mcmc_obs_synth(viv_mcmc_obs *o, const double *t, size_t n, double sigma,
         return rc;
     rc = run_series(&w, t, n, x_d, y_d);
     if (rc != 0)
-        viv_fail(o->err, rc, "synthetic data: %s", viv_response_errmsg(w.resp));
+        vivp_fail(o->err, rc, "synthetic data: %s", viv_response_errmsg(w.resp));
     ws_free(&w);
     gsl_rng *rng = rc == 0 ? gsl_rng_alloc(gsl_rng_mt19937) : NULL;
     if (rc == 0 && !rng)
@@ -401,9 +401,9 @@ int viv_mcmc_obs_attach(viv_mcmc_obs *o, viv_mcmc *m, const double *sigma)
     if (!o || !m)
         return VIV_EINVAL;
     if (o->observe < 0 || o->nparam < 1)
-        return viv_fail(o->err, VIV_ESTATE, "attach needs data and calibrated parameters first");
+        return vivp_fail(o->err, VIV_ESTATE, "attach needs data and calibrated parameters first");
     if (viv_mcmc_dim(m) != o->nparam)
-        return viv_fail(o->err, VIV_EINVAL, "sampler has %d parameters, observation model %d",
+        return vivp_fail(o->err, VIV_EINVAL, "sampler has %d parameters, observation model %d",
                         viv_mcmc_dim(m), o->nparam);
     int nc = data_cols[o->observe], nch = viv_mcmc_chains(m);
     size_t nobs = o->n * nc;
@@ -426,7 +426,7 @@ int viv_mcmc_obs_attach(viv_mcmc_obs *o, viv_mcmc *m, const double *sigma)
     if (rc == 0)
         rc = viv_mcmc_set_gaussian(m, predict_cb, o, nobs, obs, group, nc, sigma);
     if (rc != 0 && rc != VIV_ENOMEM)
-        viv_fail(o->err, rc, "attach: %s", viv_mcmc_errmsg(m));
+        vivp_fail(o->err, rc, "attach: %s", viv_mcmc_errmsg(m));
     free(obs);
     free(group);
     if (rc != 0) {

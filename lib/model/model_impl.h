@@ -31,13 +31,13 @@ typedef struct {
     int coupling;
 } viv_model_coeffs;
 
-void viv_model_coeffs_init(const viv_model *m, viv_model_coeffs *c);
-void viv_model_coeffs_rhs(const viv_model_coeffs *c, const double *s, double *ds);
-double viv_model_natural_frequency(const viv_model *m);
+void vivp_model_coeffs_init(const viv_model *m, viv_model_coeffs *c);
+void vivp_model_coeffs_rhs(const viv_model_coeffs *c, const double *s, double *ds);
+double vivp_model_natural_frequency(const viv_model *m);
 
 /* Shared by viv_model_set and the parameter file reader: 0 and the
  * parameter's index, or VIV_EINVAL with a message (into err) naming the
  * parameter and its valid range. */
-int viv_model_check_param(const char *name, double value, int *index, char *err);
+int vivp_model_check_param(const char *name, double value, int *index, char *err);
 
 #endif

@@ -28,15 +28,15 @@ static int parse_line(char *line, const char **name, double *value, char *why)
         return 0;
     char *eq = strchr(s, '=');
     if (!eq)
-        return viv_fail(why, VIV_EFORMAT, "expected NAME = VALUE");
+        return vivp_fail(why, VIV_EFORMAT, "expected NAME = VALUE");
     *eq = '\0';
     char *n = trim(s), *v = trim(eq + 1), *end;
     if (*n == '\0')
-        return viv_fail(why, VIV_EFORMAT, "missing parameter name");
+        return vivp_fail(why, VIV_EFORMAT, "missing parameter name");
     errno = 0;
     *value = strtod(v, &end);
     if (*v == '\0' || *end != '\0' || errno == ERANGE)
-        return viv_fail(why, VIV_EFORMAT, "value '%s' of %s is not a number", v, n);
+        return vivp_fail(why, VIV_EFORMAT, "value '%s' of %s is not a number", v, n);
     *name = n;
     return 1;
 }
@@ -46,10 +46,10 @@ int viv_model_read_params(viv_model *model, const char *path)
     if (!model)
         return VIV_EINVAL;
     if (!path)
-        return viv_fail(model->err, VIV_EINVAL, "parameter file path is NULL");
+        return vivp_fail(model->err, VIV_EINVAL, "parameter file path is NULL");
     FILE *f = fopen(path, "r");
     if (!f)
-        return viv_fail(model->err, VIV_EIO, "cannot open parameter file %s: %s", path,
+        return vivp_fail(model->err, VIV_EIO, "cannot open parameter file %s: %s", path,
                         strerror(errno));
     double p[P_COUNT];
     int seen[P_COUNT] = {0};
@@ -62,23 +62,23 @@ int viv_model_read_params(viv_model *model, const char *path)
         double value = 0;
         int i, kind;
         if (!strchr(line, '\n') && !feof(f))
-            rc = viv_fail(why, VIV_EFORMAT, "line too long");
+            rc = vivp_fail(why, VIV_EFORMAT, "line too long");
         else if ((kind = parse_line(line, &name, &value, why)) < 0)
             rc = kind;
         else if (kind == 0)
             continue;
-        else if (viv_model_check_param(name, value, &i, why))
+        else if (vivp_model_check_param(name, value, &i, why))
             rc = VIV_EFORMAT;
         else if (seen[i]++)
-            rc = viv_fail(why, VIV_EFORMAT, "parameter %s given twice", name);
+            rc = vivp_fail(why, VIV_EFORMAT, "parameter %s given twice", name);
         else
             p[i] = value;
     }
     if (rc == VIV_OK && ferror(f))
-        rc = viv_fail(why, VIV_EIO, "read error");
+        rc = vivp_fail(why, VIV_EIO, "read error");
     fclose(f);
     if (rc)
-        return viv_fail(model->err, rc, "%s:%d: %s", path, lineno, why);
+        return vivp_fail(model->err, rc, "%s:%d: %s", path, lineno, why);
     memcpy(model->p, p, sizeof p);
     return VIV_OK;
 }
@@ -89,16 +89,16 @@ int viv_model_write_params(const viv_model *model, const char *path)
         return VIV_EINVAL;
     char *err = ((viv_model *)model)->err;
     if (!path)
-        return viv_fail(err, VIV_EINVAL, "parameter file path is NULL");
+        return vivp_fail(err, VIV_EINVAL, "parameter file path is NULL");
     size_t len = strlen(path);
     char *tmp = malloc(len + 8);
     if (!tmp)
-        return viv_fail(err, VIV_ENOMEM, "out of memory");
+        return vivp_fail(err, VIV_ENOMEM, "out of memory");
     memcpy(tmp, path, len);
     memcpy(tmp + len, ".tmpXXX", 8);
     FILE *f = fopen(tmp, "w");
     if (!f) {
-        int rc = viv_fail(err, VIV_EIO, "cannot write %s: %s", tmp, strerror(errno));
+        int rc = vivp_fail(err, VIV_EIO, "cannot write %s: %s", tmp, strerror(errno));
         free(tmp);
         return rc;
     }
@@ -113,7 +113,7 @@ int viv_model_write_params(const viv_model *model, const char *path)
     if (bad || rename(tmp, path) != 0) {
         remove(tmp);
         free(tmp);
-        return viv_fail(err, VIV_EIO, "cannot write %s", path);
+        return vivp_fail(err, VIV_EIO, "cannot write %s", path);
     }
     free(tmp);
     return VIV_OK;

@@ -90,19 +90,19 @@ static int param_index(const char *name)
     return -1;
 }
 
-int viv_model_check_param(const char *name, double value, int *index, char *err)
+int vivp_model_check_param(const char *name, double value, int *index, char *err)
 {
     if (!name)
-        return viv_fail(err, VIV_EINVAL, "parameter name is NULL");
+        return vivp_fail(err, VIV_EINVAL, "parameter name is NULL");
     int i = param_index(name);
     if (i < 0)
-        return viv_fail(err, VIV_EINVAL,
+        return vivp_fail(err, VIV_EINVAL,
                         "unknown parameter '%s' (names are case-sensitive; see viv params)",
                         name);
     const param_desc *d = &params[i];
-    int ok = viv_finite(value) && (d->min_open ? value > d->min : value >= d->min);
+    int ok = vivp_finite(value) && (d->min_open ? value > d->min : value >= d->min);
     if (!ok)
-        return viv_fail(err, VIV_EINVAL, "parameter %s = %g is invalid: must be finite and %s %g",
+        return vivp_fail(err, VIV_EINVAL, "parameter %s = %g is invalid: must be finite and %s %g",
                         name, value, d->min_open ? ">" : ">=", d->min);
     *index = i;
     return VIV_OK;
@@ -112,7 +112,7 @@ int viv_model_set(viv_model *model, const char *name, double value)
 {
     if (!model)
         return VIV_EINVAL;
-    int i, rc = viv_model_check_param(name, value, &i, model->err);
+    int i, rc = vivp_model_check_param(name, value, &i, model->err);
     if (rc)
         return rc;
     model->p[i] = value;
@@ -125,10 +125,10 @@ int viv_model_get(const viv_model *model, const char *name, double *value)
         return VIV_EINVAL;
     char *err = ((viv_model *)model)->err;
     if (!name || !value)
-        return viv_fail(err, VIV_EINVAL, "viv_model_get: name or output is NULL");
+        return vivp_fail(err, VIV_EINVAL, "viv_model_get: name or output is NULL");
     int i = param_index(name);
     if (i < 0)
-        return viv_fail(err, VIV_EINVAL, "unknown parameter '%s'", name);
+        return vivp_fail(err, VIV_EINVAL, "unknown parameter '%s'", name);
     *value = model->p[i];
     return VIV_OK;
 }
@@ -138,7 +138,7 @@ int viv_model_set_coupling(viv_model *model, int coupling)
     if (!model)
         return VIV_EINVAL;
     if (!viv_coupling_name(coupling))
-        return viv_fail(model->err, VIV_EINVAL,
+        return vivp_fail(model->err, VIV_EINVAL,
                         "coupling %d is invalid: use acceleration (0), velocity (1) or "
                         "displacement (2)",
                         coupling);
@@ -174,8 +174,8 @@ int viv_model_set_ur(viv_model *model, double ur)
 {
     if (!model)
         return VIV_EINVAL;
-    if (!viv_finite(ur) || ur < 0)
-        return viv_fail(model->err, VIV_EINVAL, "reduced velocity U_r = %g is invalid: must be "
+    if (!vivp_finite(ur) || ur < 0)
+        return vivp_fail(model->err, VIV_EINVAL, "reduced velocity U_r = %g is invalid: must be "
                         "finite and >= 0", ur);
     model->ur = ur;
     return VIV_OK;
@@ -185,10 +185,10 @@ int viv_model_set_flow_speed(viv_model *model, double speed)
 {
     if (!model)
         return VIV_EINVAL;
-    if (!viv_finite(speed) || speed < 0)
-        return viv_fail(model->err, VIV_EINVAL,
+    if (!vivp_finite(speed) || speed < 0)
+        return vivp_fail(model->err, VIV_EINVAL,
                         "flow speed U = %g is invalid: must be finite and >= 0", speed);
-    model->ur = speed / (viv_model_natural_frequency(model) * model->p[P_D]);
+    model->ur = speed / (vivp_model_natural_frequency(model) * model->p[P_D]);
     return VIV_OK;
 }
 
@@ -205,10 +205,10 @@ int viv_model_set_initial_state(viv_model *model, const double state[VIV_MODEL_N
     if (!model)
         return VIV_EINVAL;
     if (!state)
-        return viv_fail(model->err, VIV_EINVAL, "initial state is NULL");
+        return vivp_fail(model->err, VIV_EINVAL, "initial state is NULL");
     for (int i = 0; i < VIV_MODEL_NSTATE; i++)
-        if (!viv_finite(state[i]))
-            return viv_fail(model->err, VIV_EINVAL,
+        if (!vivp_finite(state[i]))
+            return vivp_fail(model->err, VIV_EINVAL,
                             "initial state component %d = %g is not finite", i, state[i]);
     memcpy(model->s0, state, sizeof model->s0);
     return VIV_OK;
@@ -228,10 +228,10 @@ int viv_model_derived(const viv_model *model, const char *name, double *value)
         return VIV_EINVAL;
     char *err = ((viv_model *)model)->err;
     if (!name || !value)
-        return viv_fail(err, VIV_EINVAL, "viv_model_derived: name or output is NULL");
+        return vivp_fail(err, VIV_EINVAL, "viv_model_derived: name or output is NULL");
     const double *p = model->p;
     double m = p[P_MS] + p[P_MA];
-    double fn = viv_model_natural_frequency(model);
+    double fn = vivp_model_natural_frequency(model);
     double U = model->ur * fn * p[P_D];
     struct {
         const char *name;
@@ -250,6 +250,6 @@ int viv_model_derived(const viv_model *model, const char *name, double *value)
             *value = table[i].value;
             return VIV_OK;
         }
-    return viv_fail(err, VIV_EINVAL,
+    return vivp_fail(err, VIV_EINVAL,
                     "unknown derived quantity '%s' (m, fn, omega_n, mstar, zeta, U, OmegaF)", name);
 }

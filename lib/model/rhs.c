@@ -3,19 +3,19 @@
 
 #include "model_impl.h"
 
-double viv_model_natural_frequency(const viv_model *m)
+double vivp_model_natural_frequency(const viv_model *m)
 {
     return sqrt(m->p[P_H] / (m->p[P_MS] + m->p[P_MA])) / (2.0 * VIV_PI);
 }
 
-void viv_model_coeffs_init(const viv_model *m, viv_model_coeffs *c)
+void vivp_model_coeffs_init(const viv_model *m, viv_model_coeffs *c)
 {
     const double *p = m->p;
     double mass = p[P_MS] + p[P_MA];
     c->inv_m = 1.0 / mass;
     c->rs = p[P_RS];
     c->h = p[P_H];
-    c->U = m->ur * viv_model_natural_frequency(m) * p[P_D];
+    c->U = m->ur * vivp_model_natural_frequency(m) * p[P_D];
     c->half_rho_d = 0.5 * p[P_RHO] * p[P_D];
     c->cl0_half = 0.5 * p[P_CL0];
     c->cd0 = p[P_CD0];
@@ -32,7 +32,7 @@ void viv_model_coeffs_init(const viv_model *m, viv_model_coeffs *c)
 }
 
 /* The three helpers below are `inline` so that gcc folds them into
- * viv_model_coeffs_rhs, the integrator's hot path (at -O2 it kept them as
+ * vivp_model_coeffs_rhs, the integrator's hot path (at -O2 it kept them as
  * calls: the job ran 10% slower, same results to the bit). */
 
 /* Lift and drag coefficients, then the force along and across the
@@ -82,7 +82,7 @@ static inline void coupling_terms(const viv_model_coeffs *c, const double motion
     }
 }
 
-void viv_model_coeffs_rhs(const viv_model_coeffs *c, const double *s, double *ds)
+void vivp_model_coeffs_rhs(const viv_model_coeffs *c, const double *s, double *ds)
 {
     double f[4];
     fluid_force(c, s[1], s[3], s[4], s[6], f);
@@ -108,12 +108,12 @@ int viv_model_rhs(const viv_model *model, double t, const double s[VIV_MODEL_NST
         return VIV_EINVAL;
     viv_model *m = (viv_model *)model; /* only its error message is written */
     if (!s || !ds)
-        return viv_fail(m->err, VIV_EINVAL, "viv_model_rhs: state or output is NULL");
-    if (!viv_all_finite(s, VIV_MODEL_NSTATE))
-        return viv_fail(m->err, VIV_EINVAL, "viv_model_rhs: state is not finite");
+        return vivp_fail(m->err, VIV_EINVAL, "viv_model_rhs: state or output is NULL");
+    if (!vivp_all_finite(s, VIV_MODEL_NSTATE))
+        return vivp_fail(m->err, VIV_EINVAL, "viv_model_rhs: state is not finite");
     viv_model_coeffs c;
-    viv_model_coeffs_init(model, &c);
-    viv_model_coeffs_rhs(&c, s, ds);
+    vivp_model_coeffs_init(model, &c);
+    vivp_model_coeffs_rhs(&c, s, ds);
     return VIV_OK;
 }
 
@@ -123,8 +123,8 @@ int viv_model_rhs_callback(double t, const double *s, double *ds, void *user)
     if (!user)
         return -1;
     viv_model_coeffs c;
-    viv_model_coeffs_init((const viv_model *)user, &c);
-    viv_model_coeffs_rhs(&c, s, ds);
+    vivp_model_coeffs_init((const viv_model *)user, &c);
+    vivp_model_coeffs_rhs(&c, s, ds);
     return 0;
 }
 
@@ -133,7 +133,7 @@ int viv_model_forces(const viv_model *model, const double s[VIV_MODEL_NSTATE], d
     if (check_model(model))
         return VIV_EINVAL;
     if (!s)
-        return viv_fail(((viv_model *)model)->err, VIV_EINVAL, "viv_model_forces: state is NULL");
+        return vivp_fail(((viv_model *)model)->err, VIV_EINVAL, "viv_model_forces: state is NULL");
     return viv_model_fluid_force(model, s[1], s[3], s[4], s[6], out);
 }
 
@@ -144,12 +144,12 @@ int viv_model_fluid_force(const viv_model *model, double xdot, double ydot, doub
         return VIV_EINVAL;
     viv_model *m = (viv_model *)model;
     if (!out)
-        return viv_fail(m->err, VIV_EINVAL, "viv_model_forces: output is NULL");
+        return vivp_fail(m->err, VIV_EINVAL, "viv_model_forces: output is NULL");
     double in[4] = {xdot, ydot, w, q};
-    if (!viv_all_finite(in, 4))
-        return viv_fail(m->err, VIV_EINVAL, "viv_model_forces: state is not finite");
+    if (!vivp_all_finite(in, 4))
+        return vivp_fail(m->err, VIV_EINVAL, "viv_model_forces: state is not finite");
     viv_model_coeffs c;
-    viv_model_coeffs_init(model, &c);
+    vivp_model_coeffs_init(model, &c);
     fluid_force(&c, xdot, ydot, w, q, out);
     return VIV_OK;
 }
@@ -161,11 +161,11 @@ int viv_model_wake_rhs(const viv_model *model, const double wake[4], const doubl
         return VIV_EINVAL;
     viv_model *m = (viv_model *)model;
     if (!wake || !motion || !dwake)
-        return viv_fail(m->err, VIV_EINVAL, "viv_model_wake_rhs: an argument is NULL");
-    if (!viv_all_finite(wake, 4) || !viv_all_finite(motion, 6))
-        return viv_fail(m->err, VIV_EINVAL, "viv_model_wake_rhs: wake or motion is not finite");
+        return vivp_fail(m->err, VIV_EINVAL, "viv_model_wake_rhs: an argument is NULL");
+    if (!vivp_all_finite(wake, 4) || !vivp_all_finite(motion, 6))
+        return vivp_fail(m->err, VIV_EINVAL, "viv_model_wake_rhs: wake or motion is not finite");
     viv_model_coeffs c;
-    viv_model_coeffs_init(model, &c);
+    vivp_model_coeffs_init(model, &c);
     double cx, cy;
     coupling_terms(&c, motion, &cx, &cy);
     wake_rhs(&c, wake, cx, cy, dwake);

@@ -13,20 +13,20 @@ int viv_sgc_grid_adapt_dimension(viv_sgc *s, double tol, int max_level)
 {
     if (!s)
         return VIV_EINVAL;
-    if (!viv_finite(tol) || !(tol > 0))
-        return viv_fail(s->err, VIV_EINVAL, "tol = %g is invalid: need finite > 0", tol);
+    if (!vivp_finite(tol) || !(tol > 0))
+        return vivp_fail(s->err, VIV_EINVAL, "tol = %g is invalid: need finite > 0", tol);
     if (max_level < 1 || max_level > VIV_SGC_MAX_LEVEL_CC)
-        return viv_fail(s->err, VIV_EINVAL, "max_level = %d is invalid: need 1 ... %d", max_level,
+        return vivp_fail(s->err, VIV_EINVAL, "max_level = %d is invalid: need 1 ... %d", max_level,
                         VIV_SGC_MAX_LEVEL_CC);
-    sgc_clear(s);
+    vivp_sgc_clear(s);
     s->rule = VIV_SGC_RULE_CLENSHAW_CURTIS;
     s->mode = SGC_ADAPT_DIMENSION;
     s->tol = tol;
     s->max_level = max_level;
     uint32_t zero[VIV_SGC_MAX_DIM] = {0};
-    int rc = sgc_add_block(s, zero, 1);
+    int rc = vivp_sgc_add_block(s, zero, 1);
     if (rc) {
-        sgc_clear(s);
+        vivp_sgc_clear(s);
         return rc;
     }
     s->status = VIV_SGC_NEEDS_VALUES;
@@ -64,7 +64,7 @@ static int admissible(const viv_sgc *s, uint32_t *lev)
         if (lev[i] == 0)
             continue;
         lev[i]--;
-        size_t b = sgc_find_block(s, lev);
+        size_t b = vivp_sgc_find_block(s, lev);
         lev[i]++;
         if (b == SGC_NONE || s->bactive[b])
             return 0;
@@ -85,14 +85,14 @@ static int expand(viv_sgc *s, size_t b)
             s->hit_max_level = 1;
             continue;
         }
-        if (sgc_find_block(s, lev) != SGC_NONE || !admissible(s, lev))
+        if (vivp_sgc_find_block(s, lev) != SGC_NONE || !admissible(s, lev))
             continue;
-        size_t n = sgc_block_size(d, lev);
+        size_t n = vivp_sgc_block_size(d, lev);
         if (n > s->budget - s->np) {
             s->hit_budget = 1;
             continue;
         }
-        int rc = sgc_add_block(s, lev, 1);
+        int rc = vivp_sgc_add_block(s, lev, 1);
         if (rc)
             return rc;
         added++;
@@ -100,7 +100,7 @@ static int expand(viv_sgc *s, size_t b)
     return added;
 }
 
-int sgc_adapt_dimension_step(viv_sgc *s)
+int vivp_sgc_adapt_dimension_step(viv_sgc *s)
 {
     for (;;) {
         /* not before the root has been expanded: f(0) alone says nothing */

@@ -15,31 +15,31 @@ int viv_sgc_grid_adapt_surplus(viv_sgc *s, double tol, int max_level)
 {
     if (!s)
         return VIV_EINVAL;
-    if (!viv_finite(tol) || !(tol > 0))
-        return viv_fail(s->err, VIV_EINVAL, "tol = %g is invalid: need finite > 0", tol);
+    if (!vivp_finite(tol) || !(tol > 0))
+        return vivp_fail(s->err, VIV_EINVAL, "tol = %g is invalid: need finite > 0", tol);
     if (max_level < 1 || max_level > VIV_SGC_MAX_LEVEL_LOCAL)
-        return viv_fail(s->err, VIV_EINVAL, "max_level = %d is invalid: need 1 ... %d", max_level,
+        return vivp_fail(s->err, VIV_EINVAL, "max_level = %d is invalid: need 1 ... %d", max_level,
                         VIV_SGC_MAX_LEVEL_LOCAL);
     size_t n = 2 * (size_t)s->dim + 1;
     if (n > s->budget)
-        return viv_fail(s->err, VIV_EBUDGET,
+        return vivp_fail(s->err, VIV_EBUDGET,
                         "the level-1 start grid needs %zu points, over the budget of %zu", n,
                         s->budget);
-    sgc_clear(s);
+    vivp_sgc_clear(s);
     s->rule = VIV_SGC_RULE_LOCAL_LINEAR;
     s->mode = SGC_ADAPT_SURPLUS;
     s->tol = tol;
     s->max_level = max_level;
     uint32_t idx[VIV_SGC_MAX_DIM] = {0};
-    int rc = sgc_add_point(s, idx);
+    int rc = vivp_sgc_add_point(s, idx);
     for (int i = 0; rc == 0 && i < s->dim; i++)
         for (uint32_t j = 1; rc == 0 && j <= 2; j++) {
             idx[i] = j;
-            rc = sgc_add_point(s, idx);
+            rc = vivp_sgc_add_point(s, idx);
             idx[i] = 0;
         }
     if (rc) {
-        sgc_clear(s);
+        vivp_sgc_clear(s);
         return rc;
     }
     s->status = VIV_SGC_NEEDS_VALUES;
@@ -60,22 +60,22 @@ static void subtract_ancestor(size_t q, void *ctx)
     viv_sgc *s = c->s;
     double phi = 1;
     for (int i = 0; i < s->dim && phi != 0; i++)
-        phi *= sgc_ll_basis(s->pidx[q * s->dim + i], c->x[i]);
+        phi *= vivp_sgc_ll_basis(s->pidx[q * s->dim + i], c->x[i]);
     for (int o = 0; phi != 0 && o < s->nout; o++)
         s->coef[c->p * s->nout + o] -= phi * s->coef[q * s->nout + o];
 }
 
-int sgc_local_surpluses(viv_sgc *s, size_t first)
+int vivp_sgc_local_surpluses(viv_sgc *s, size_t first)
 {
     size_t *order;
-    if (sgc_ll_level_order(s, first, &order))
-        return viv_fail(s->err, VIV_ENOMEM, "out of memory for the surpluses");
+    if (vivp_sgc_ll_level_order(s, first, &order))
+        return vivp_fail(s->err, VIV_ENOMEM, "out of memory for the surpluses");
     surplus_ctx c = {s, 0, {0}};
     for (size_t k = 0; k < s->np - first; k++) {
         c.p = order[k];
         memcpy(s->coef + c.p * s->nout, s->val + c.p * s->nout, (size_t)s->nout * sizeof *s->coef);
-        sgc_ll_point_x(s, c.p, c.x);
-        sgc_ll_each_ancestor(s, c.p, subtract_ancestor, &c);
+        vivp_sgc_ll_point_x(s, c.p, c.x);
+        vivp_sgc_ll_each_ancestor(s, c.p, subtract_ancestor, &c);
     }
     free(order);
     return VIV_OK;
@@ -125,7 +125,7 @@ static int in_group(const group *g, const uint32_t *t, int d)
 static int collect(const viv_sgc *s, group *g, const uint32_t *t)
 {
     int d = s->dim;
-    if (sgc_hash_find(&s->phash, s->pidx, d, t) != SGC_NONE || in_group(g, t, d))
+    if (vivp_sgc_hash_find(&s->phash, s->pidx, d, t) != SGC_NONE || in_group(g, t, d))
         return VIV_OK;
     if (g->n == g->cap) {
         size_t cap = g->cap ? 2 * g->cap : 16;
@@ -141,7 +141,7 @@ static int collect(const viv_sgc *s, group *g, const uint32_t *t)
         if (t[i] == 0)
             continue;
         memcpy(up, t, (size_t)d * sizeof *t);
-        up[i] = sgc_ll_parent(t[i]);
+        up[i] = vivp_sgc_ll_parent(t[i]);
         int rc = collect(s, g, up);
         if (rc)
             return rc;
@@ -156,9 +156,9 @@ static int refine_point(viv_sgc *s, size_t p, group *g)
     int d = s->dim, added = 0;
     uint32_t t[VIV_SGC_MAX_DIM], child[2];
     for (int i = 0; i < d; i++) {
-        int nc = sgc_ll_children(s->pidx[p * d + i], child);
+        int nc = vivp_sgc_ll_children(s->pidx[p * d + i], child);
         for (int c = 0; c < nc; c++) {
-            if (sgc_level_of(child[c]) > s->max_level) {
+            if (vivp_sgc_level_of(child[c]) > s->max_level) {
                 s->hit_max_level = 1;
                 continue;
             }
@@ -166,14 +166,14 @@ static int refine_point(viv_sgc *s, size_t p, group *g)
             t[i] = child[c];
             g->n = 0;
             if (collect(s, g, t))
-                return viv_fail(s->err, VIV_ENOMEM, "out of memory while refining");
+                return vivp_fail(s->err, VIV_ENOMEM, "out of memory while refining");
             if (g->n > s->budget - s->np) {
                 s->hit_budget = 1;
                 continue;
             }
             /* ancestors before descendants: the group was built child first */
             for (size_t k = g->n; k-- > 0;) {
-                int rc = sgc_add_point(s, g->idx + k * d);
+                int rc = vivp_sgc_add_point(s, g->idx + k * d);
                 if (rc)
                     return rc;
                 added++;
@@ -183,7 +183,7 @@ static int refine_point(viv_sgc *s, size_t p, group *g)
     return added;
 }
 
-int sgc_adapt_surplus_step(viv_sgc *s)
+int vivp_sgc_adapt_surplus_step(viv_sgc *s)
 {
     if (s->hit_budget) { /* the last batch was cut by the budget */
         s->status = VIV_SGC_BUDGET;
@@ -192,7 +192,7 @@ int sgc_adapt_surplus_step(viv_sgc *s)
     size_t first = s->batch_first, n = s->np - first, nflag = 0;
     candidate *c = malloc((n ? n : 1) * sizeof *c);
     if (!c)
-        return viv_fail(s->err, VIV_ENOMEM, "out of memory while refining");
+        return vivp_fail(s->err, VIV_ENOMEM, "out of memory while refining");
     for (size_t p = first; p < s->np; p++) {
         double g = priority(s, p);
         if (g > s->tol)

@@ -15,7 +15,7 @@ static int run_batch(viv_sgc *s, viv_sgc_fn fn, void *user, int nt)
     int rc = VIV_OK;
     (void)nt; /* unused without OpenMP */
     if (!param || !out || !status) {
-        rc = viv_fail(s->err, VIV_ENOMEM, "out of memory for a batch of %zu points", n);
+        rc = vivp_fail(s->err, VIV_ENOMEM, "out of memory for a batch of %zu points", n);
         goto done;
     }
     if ((rc = viv_sgc_grid_needed_points(s, NULL, param)) != 0)
@@ -28,15 +28,15 @@ static int run_batch(viv_sgc *s, viv_sgc_fn fn, void *user, int nt)
     s->runs += n;
     for (size_t k = 0; k < n; k++) {
         char at[200];
-        sgc_describe(param + k * d, (int)d, at, sizeof at);
+        vivp_sgc_describe(param + k * d, (int)d, at, sizeof at);
         if (status[k]) {
-            rc = viv_fail(s->err, VIV_ECALLBACK, "the model returned %d at point %zu (p = [%s])",
+            rc = vivp_fail(s->err, VIV_ECALLBACK, "the model returned %d at point %zu (p = [%s])",
                           status[k], s->nloaded + k, at);
             goto done;
         }
         for (size_t o = 0; o < m; o++)
-            if (!viv_finite(out[k * m + o])) {
-                rc = viv_fail(s->err, VIV_ENONFINITE,
+            if (!vivp_finite(out[k * m + o])) {
+                rc = vivp_fail(s->err, VIV_ENONFINITE,
                               "the model gave output %zu = %g at point %zu (p = [%s])", o,
                               out[k * m + o], s->nloaded + k, at);
                 goto done;
@@ -55,12 +55,12 @@ int viv_sgc_run(viv_sgc *s, viv_sgc_fn fn, void *user, int flags)
     if (!s)
         return VIV_EINVAL;
     if (!fn)
-        return viv_fail(s->err, VIV_EINVAL, "the model callback is NULL");
+        return vivp_fail(s->err, VIV_EINVAL, "the model callback is NULL");
     if (flags & ~VIV_SGC_THREAD_SAFE)
-        return viv_fail(s->err, VIV_EINVAL, "flags = %d is invalid: use 0 or VIV_SGC_THREAD_SAFE",
+        return vivp_fail(s->err, VIV_EINVAL, "flags = %d is invalid: use 0 or VIV_SGC_THREAD_SAFE",
                         flags);
     if (s->status == VIV_SGC_EMPTY)
-        return viv_fail(s->err, VIV_ESTATE, "no grid has been chosen");
+        return vivp_fail(s->err, VIV_ESTATE, "no grid has been chosen");
     int nt = (flags & VIV_SGC_THREAD_SAFE) ? s->threads : 1;
     while (s->status == VIV_SGC_NEEDS_VALUES) {
         int rc = run_batch(s, fn, user, nt);

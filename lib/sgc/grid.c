@@ -37,7 +37,7 @@ int viv_sgc_grid_new(viv_sgc **out, int dim, int nout)
     return VIV_OK;
 }
 
-void sgc_clear(viv_sgc *s)
+void vivp_sgc_clear(viv_sgc *s)
 {
     free(s->pidx);
     free(s->val);
@@ -47,8 +47,8 @@ void sgc_clear(viv_sgc *s)
     free(s->bind);
     free(s->bactive);
     free(s->stats);
-    sgc_hash_free(&s->phash);
-    sgc_hash_free(&s->bhash);
+    vivp_sgc_hash_free(&s->phash);
+    vivp_sgc_hash_free(&s->bhash);
     s->pidx = NULL;
     s->val = s->coef = s->bind = s->stats = NULL;
     s->blev = NULL;
@@ -66,8 +66,8 @@ void viv_sgc_grid_free(viv_sgc *s)
 {
     if (!s)
         return;
-    sgc_clear(s);
-    sgc_cc_free_transforms(s);
+    vivp_sgc_clear(s);
+    vivp_sgc_cc_free_transforms(s);
     free(s->scale);
     free(s);
 }
@@ -90,7 +90,7 @@ int viv_sgc_get_size(const viv_sgc *s, int *dim, int *nout)
 static int check_input(viv_sgc *s, int i)
 {
     if (i < 0 || i >= s->dim)
-        return viv_fail(s->err, VIV_EINVAL, "input %d is out of range: the grid has %d inputs", i,
+        return vivp_fail(s->err, VIV_EINVAL, "input %d is out of range: the grid has %d inputs", i,
                         s->dim);
     return VIV_OK;
 }
@@ -102,8 +102,8 @@ int viv_sgc_set_input_range(viv_sgc *s, int i, double lo, double hi)
     int rc = check_input(s, i);
     if (rc)
         return rc;
-    if (!viv_finite(lo) || !viv_finite(hi) || !(lo < hi))
-        return viv_fail(s->err, VIV_EINVAL,
+    if (!vivp_finite(lo) || !vivp_finite(hi) || !(lo < hi))
+        return vivp_fail(s->err, VIV_EINVAL,
                         "range [%g, %g] of input %d is invalid: need finite lo < hi", lo, hi, i);
     s->map[i] = (sgc_map){SGC_MAP_LINEAR, 0.5 * (lo + hi), 0.5 * (hi - lo), NULL, NULL};
     return VIV_OK;
@@ -116,8 +116,8 @@ int viv_sgc_set_input_relative(viv_sgc *s, int i, double nominal, double delta)
     int rc = check_input(s, i);
     if (rc)
         return rc;
-    if (!viv_finite(nominal) || nominal == 0 || !viv_finite(delta) || !(delta > 0))
-        return viv_fail(s->err, VIV_EINVAL,
+    if (!vivp_finite(nominal) || nominal == 0 || !vivp_finite(delta) || !(delta > 0))
+        return vivp_fail(s->err, VIV_EINVAL,
                         "input %d = %g (1 + %g xi) is invalid: need finite nominal != 0 and "
                         "delta > 0",
                         i, nominal, delta);
@@ -137,7 +137,7 @@ int viv_sgc_set_input_map(viv_sgc *s, int i, viv_sgc_map_fn map, void *user)
     return VIV_OK;
 }
 
-int sgc_map_xi(const viv_sgc *s, const double *xi, double *param, char *err)
+int vivp_sgc_map_xi(const viv_sgc *s, const double *xi, double *param, char *err)
 {
     for (int i = 0; i < s->dim; i++) {
         const sgc_map *m = &s->map[i];
@@ -148,8 +148,8 @@ int sgc_map_xi(const viv_sgc *s, const double *xi, double *param, char *err)
             p = m->a + m->b * x;
         else
             p = x;
-        if (!viv_finite(p))
-            return viv_fail(err, VIV_ENONFINITE, "the map of input %d gave %g at xi = %g", i, p,
+        if (!vivp_finite(p))
+            return vivp_fail(err, VIV_ENONFINITE, "the map of input %d gave %g at xi = %g", i, p,
                             x);
         param[i] = p;
     }
@@ -161,15 +161,15 @@ int viv_sgc_map_points(viv_sgc *s, size_t n, const double *xi, double *param)
     if (!s)
         return VIV_EINVAL;
     if (!xi || !param)
-        return viv_fail(s->err, VIV_EINVAL, "points are NULL");
+        return vivp_fail(s->err, VIV_EINVAL, "points are NULL");
     double p[VIV_SGC_MAX_DIM];
     for (size_t k = 0; k < n; k++) { /* all or nothing */
-        int rc = sgc_map_xi(s, xi + k * s->dim, p, s->err);
+        int rc = vivp_sgc_map_xi(s, xi + k * s->dim, p, s->err);
         if (rc)
             return rc;
     }
     for (size_t k = 0; k < n; k++) {
-        sgc_map_xi(s, xi + k * s->dim, p, s->err);
+        vivp_sgc_map_xi(s, xi + k * s->dim, p, s->err);
         memcpy(param + k * s->dim, p, (size_t)s->dim * sizeof *p);
     }
     return VIV_OK;
@@ -180,7 +180,7 @@ int viv_sgc_set_budget(viv_sgc *s, size_t max_points)
     if (!s)
         return VIV_EINVAL;
     if (max_points < 1)
-        return viv_fail(s->err, VIV_EINVAL, "budget = 0 is invalid: need at least 1 point");
+        return vivp_fail(s->err, VIV_EINVAL, "budget = 0 is invalid: need at least 1 point");
     s->budget = max_points;
     return VIV_OK;
 }
@@ -190,7 +190,7 @@ int viv_sgc_set_threads(viv_sgc *s, int threads)
     if (!s)
         return VIV_EINVAL;
     if (threads < 0)
-        return viv_fail(s->err, VIV_EINVAL, "threads = %d is invalid: must be >= 0", threads);
+        return vivp_fail(s->err, VIV_EINVAL, "threads = %d is invalid: must be >= 0", threads);
 #ifdef _OPENMP
     s->threads = threads > 0 ? threads : omp_get_max_threads();
 #else
@@ -201,9 +201,9 @@ int viv_sgc_set_threads(viv_sgc *s, int threads)
 
 /* ------------------------------------------------------------ points and blocks */
 
-double sgc_node(const viv_sgc *s, uint32_t j)
+double vivp_sgc_node(const viv_sgc *s, uint32_t j)
 {
-    return s->rule == VIV_SGC_RULE_CLENSHAW_CURTIS ? sgc_cc_node(j) : sgc_ll_node(j);
+    return s->rule == VIV_SGC_RULE_CLENSHAW_CURTIS ? vivp_sgc_cc_node(j) : vivp_sgc_ll_node(j);
 }
 
 static int grow(void **p, size_t n, size_t size)
@@ -215,7 +215,7 @@ static int grow(void **p, size_t n, size_t size)
     return VIV_OK;
 }
 
-int sgc_reserve_points(viv_sgc *s, size_t extra)
+int vivp_sgc_reserve_points(viv_sgc *s, size_t extra)
 {
     size_t need = s->np + extra, d = (size_t)s->dim, m = (size_t)s->nout;
     if (need <= s->pcap)
@@ -226,39 +226,39 @@ int sgc_reserve_points(viv_sgc *s, size_t extra)
     if (grow((void **)&s->pidx, cap * d, sizeof *s->pidx) ||
         grow((void **)&s->val, cap * m, sizeof *s->val) ||
         grow((void **)&s->coef, cap * m, sizeof *s->coef))
-        return viv_fail(s->err, VIV_ENOMEM, "out of memory for %zu points", need);
+        return vivp_fail(s->err, VIV_ENOMEM, "out of memory for %zu points", need);
     s->pcap = cap;
     return VIV_OK;
 }
 
 /* Append a point (room reserved); the local rule also hashes it. */
-int sgc_add_point(viv_sgc *s, const uint32_t *idx)
+int vivp_sgc_add_point(viv_sgc *s, const uint32_t *idx)
 {
-    int rc = sgc_reserve_points(s, 1);
+    int rc = vivp_sgc_reserve_points(s, 1);
     if (rc)
         return rc;
     size_t p = s->np, m = (size_t)s->nout;
     memcpy(s->pidx + p * s->dim, idx, (size_t)s->dim * sizeof *idx);
     memset(s->val + p * m, 0, m * sizeof *s->val);
     memset(s->coef + p * m, 0, m * sizeof *s->coef);
-    if (s->rule == VIV_SGC_RULE_LOCAL_LINEAR && sgc_hash_insert(&s->phash, s->pidx, s->dim, p))
-        return viv_fail(s->err, VIV_ENOMEM, "out of memory for the point table");
+    if (s->rule == VIV_SGC_RULE_LOCAL_LINEAR && vivp_sgc_hash_insert(&s->phash, s->pidx, s->dim, p))
+        return vivp_fail(s->err, VIV_ENOMEM, "out of memory for the point table");
     s->np++;
     return VIV_OK;
 }
 
-size_t sgc_find_block(const viv_sgc *s, const uint32_t *lev)
+size_t vivp_sgc_find_block(const viv_sgc *s, const uint32_t *lev)
 {
-    return sgc_hash_find(&s->bhash, s->blev, s->dim, lev);
+    return vivp_sgc_hash_find(&s->bhash, s->blev, s->dim, lev);
 }
 
 /* Append the points of level tuple lev (the product of each level's new
  * nodes); for the Clenshaw-Curtis rule also the block record. */
-int sgc_add_block(viv_sgc *s, const uint32_t *lev, int active)
+int vivp_sgc_add_block(viv_sgc *s, const uint32_t *lev, int active)
 {
     int d = s->dim, rc;
-    size_t n = sgc_block_size(d, lev);
-    if ((rc = sgc_reserve_points(s, n)) != 0)
+    size_t n = vivp_sgc_block_size(d, lev);
+    if ((rc = vivp_sgc_reserve_points(s, n)) != 0)
         return rc;
     if (s->rule == VIV_SGC_RULE_CLENSHAW_CURTIS) {
         if (s->nb == s->bcap) {
@@ -267,13 +267,13 @@ int sgc_add_block(viv_sgc *s, const uint32_t *lev, int active)
                 grow((void **)&s->bfirst, cap, sizeof *s->bfirst) ||
                 grow((void **)&s->bind, cap * s->nout, sizeof *s->bind) ||
                 grow((void **)&s->bactive, cap, sizeof *s->bactive))
-                return viv_fail(s->err, VIV_ENOMEM, "out of memory for %zu blocks", cap);
+                return vivp_fail(s->err, VIV_ENOMEM, "out of memory for %zu blocks", cap);
             s->bcap = cap;
         }
         size_t b = s->nb;
         memcpy(s->blev + b * d, lev, (size_t)d * sizeof *lev);
-        if (sgc_hash_insert(&s->bhash, s->blev, d, b))
-            return viv_fail(s->err, VIV_ENOMEM, "out of memory for the block table");
+        if (vivp_sgc_hash_insert(&s->bhash, s->blev, d, b))
+            return vivp_fail(s->err, VIV_ENOMEM, "out of memory for the block table");
         s->bfirst[b] = s->np;
         memset(s->bind + b * s->nout, 0, (size_t)s->nout * sizeof *s->bind);
         s->bactive[b] = (unsigned char)active;
@@ -281,13 +281,13 @@ int sgc_add_block(viv_sgc *s, const uint32_t *lev, int active)
     }
     uint32_t c[VIV_SGC_MAX_DIM] = {0}, radix[VIV_SGC_MAX_DIM], idx[VIV_SGC_MAX_DIM];
     for (int i = 0; i < d; i++)
-        radix[i] = sgc_level_new((int)lev[i]);
+        radix[i] = vivp_sgc_level_new((int)lev[i]);
     do {
         for (int i = 0; i < d; i++)
-            idx[i] = sgc_level_first((int)lev[i]) + c[i];
-        if ((rc = sgc_add_point(s, idx)) != 0)
+            idx[i] = vivp_sgc_level_first((int)lev[i]) + c[i];
+        if ((rc = vivp_sgc_add_point(s, idx)) != 0)
             return rc;
-    } while (sgc_next_tuple(d, c, radix));
+    } while (vivp_sgc_next_tuple(d, c, radix));
     return VIV_OK;
 }
 
@@ -302,21 +302,21 @@ static int rule_max_level(int rule)
 static int check_fixed(char *err, int rule, int dim, int level, const double *weights)
 {
     if (rule != VIV_SGC_RULE_CLENSHAW_CURTIS && rule != VIV_SGC_RULE_LOCAL_LINEAR)
-        return viv_fail(err, VIV_EINVAL, "rule = %d is invalid: use VIV_SGC_RULE_CLENSHAW_CURTIS "
+        return vivp_fail(err, VIV_EINVAL, "rule = %d is invalid: use VIV_SGC_RULE_CLENSHAW_CURTIS "
                         "or VIV_SGC_RULE_LOCAL_LINEAR", rule);
     if (dim < 1 || dim > VIV_SGC_MAX_DIM)
-        return viv_fail(err, VIV_EINVAL, "dimension = %d is invalid: need 1 ... %d", dim,
+        return vivp_fail(err, VIV_EINVAL, "dimension = %d is invalid: need 1 ... %d", dim,
                         VIV_SGC_MAX_DIM);
     if (level < 0 || level > SGC_MAX_TOTAL_LEVEL)
-        return viv_fail(err, VIV_EINVAL, "level = %d is invalid: need 0 ... %d", level,
+        return vivp_fail(err, VIV_EINVAL, "level = %d is invalid: need 0 ... %d", level,
                         SGC_MAX_TOTAL_LEVEL);
     for (int i = 0; i < dim; i++) {
         double a = weights ? weights[i] : 1.0;
-        if (!viv_finite(a) || a < 1)
-            return viv_fail(err, VIV_EINVAL, "weight %d = %g is invalid: need finite >= 1", i,
+        if (!vivp_finite(a) || a < 1)
+            return vivp_fail(err, VIV_EINVAL, "weight %d = %g is invalid: need finite >= 1", i,
                             a);
         if (floor(level / a + 1e-9) > rule_max_level(rule))
-            return viv_fail(err, VIV_EINVAL,
+            return vivp_fail(err, VIV_EINVAL,
                             "level = %d reaches 1-D level %g along input %d, above this rule's "
                             "maximum %d",
                             level, floor(level / a + 1e-9), i, rule_max_level(rule));
@@ -330,13 +330,13 @@ int viv_sgc_grid_count(int rule, int dim, int level, const double *weights, size
     int rc = check_fixed(err, rule, dim, level, weights);
     if (rc || !count)
         return rc ? rc : VIV_EINVAL;
-    *count = sgc_count_levels(dim, level, weights, SIZE_MAX);
+    *count = vivp_sgc_count_levels(dim, level, weights, SIZE_MAX);
     return VIV_OK;
 }
 
 static int add_level(const uint32_t *lev, void *ctx)
 {
-    return sgc_add_block(ctx, lev, 0);
+    return vivp_sgc_add_block(ctx, lev, 0);
 }
 
 static int build_fixed(viv_sgc *s, int rule, int level, const double *weights)
@@ -345,20 +345,20 @@ static int build_fixed(viv_sgc *s, int rule, int level, const double *weights)
     if (rc)
         return rc;
     size_t cap = s->budget < SIZE_MAX ? s->budget + 1 : SIZE_MAX;
-    size_t n = sgc_count_levels(s->dim, level, weights, cap);
+    size_t n = vivp_sgc_count_levels(s->dim, level, weights, cap);
     if (n > s->budget)
-        return viv_fail(s->err, VIV_EBUDGET,
+        return vivp_fail(s->err, VIV_EBUDGET,
                         "the level-%d grid in %d dimensions needs %s%zu points, over the budget "
                         "of %zu",
                         level, s->dim, n == cap ? "more than " : "", n == cap ? s->budget : n,
                         s->budget);
-    sgc_clear(s);
+    vivp_sgc_clear(s);
     s->rule = rule;
     s->mode = SGC_FIXED;
-    if ((rc = sgc_reserve_points(s, n)) == 0)
-        rc = sgc_each_level(s->dim, level, weights, add_level, s);
+    if ((rc = vivp_sgc_reserve_points(s, n)) == 0)
+        rc = vivp_sgc_each_level(s->dim, level, weights, add_level, s);
     if (rc) {
-        sgc_clear(s);
+        vivp_sgc_clear(s);
         return rc;
     }
     s->status = VIV_SGC_NEEDS_VALUES;
@@ -375,7 +375,7 @@ int viv_sgc_grid_anisotropic(viv_sgc *s, int rule, int level, const double *weig
     if (!s)
         return VIV_EINVAL;
     if (!weights)
-        return viv_fail(s->err, VIV_EINVAL, "weights are NULL");
+        return vivp_fail(s->err, VIV_EINVAL, "weights are NULL");
     return build_fixed(s, rule, level, weights);
 }
 
@@ -411,18 +411,18 @@ static int points_from(viv_sgc *s, size_t first, double *xi, double *param)
     int d = s->dim;
     for (size_t k = first; param && k < s->np; k++) { /* check the maps first */
         for (int i = 0; i < d; i++)
-            x[i] = sgc_node(s, s->pidx[k * d + i]);
-        int rc = sgc_map_xi(s, x, p, s->err);
+            x[i] = vivp_sgc_node(s, s->pidx[k * d + i]);
+        int rc = vivp_sgc_map_xi(s, x, p, s->err);
         if (rc)
             return rc;
     }
     for (size_t k = first; k < s->np; k++) {
         for (int i = 0; i < d; i++)
-            x[i] = sgc_node(s, s->pidx[k * d + i]);
+            x[i] = vivp_sgc_node(s, s->pidx[k * d + i]);
         if (xi)
             memcpy(xi + (k - first) * d, x, (size_t)d * sizeof *x);
         if (param) {
-            sgc_map_xi(s, x, p, s->err);
+            vivp_sgc_map_xi(s, x, p, s->err);
             memcpy(param + (k - first) * d, p, (size_t)d * sizeof *p);
         }
     }
@@ -439,7 +439,7 @@ int viv_sgc_grid_points(viv_sgc *s, double *xi, double *param)
     return s ? points_from(s, 0, xi, param) : VIV_EINVAL;
 }
 
-void sgc_describe(const double *v, int d, char *buf, size_t size)
+void vivp_sgc_describe(const double *v, int d, char *buf, size_t size)
 {
     size_t len = 0;
     buf[0] = 0;
@@ -456,8 +456,8 @@ static void describe_point(const viv_sgc *s, size_t p, char *buf, size_t size)
 {
     double x[VIV_SGC_MAX_DIM];
     for (int i = 0; i < s->dim; i++)
-        x[i] = sgc_node(s, s->pidx[p * s->dim + i]);
-    sgc_describe(x, s->dim, buf, size);
+        x[i] = vivp_sgc_node(s, s->pidx[p * s->dim + i]);
+    vivp_sgc_describe(x, s->dim, buf, size);
 }
 
 /* After a batch: surpluses or Legendre contributions, then adaptivity. */
@@ -466,16 +466,16 @@ static int process_batch(viv_sgc *s)
     int rc = VIV_OK;
     if (s->rule == VIV_SGC_RULE_CLENSHAW_CURTIS) {
         for (; rc == 0 && s->nb_done < s->nb; s->nb_done++)
-            rc = sgc_cc_contribute(s, s->nb_done);
+            rc = vivp_sgc_cc_contribute(s, s->nb_done);
     } else {
-        rc = sgc_local_surpluses(s, s->batch_first);
+        rc = vivp_sgc_local_surpluses(s, s->batch_first);
     }
     if (rc)
         return rc;
     if (s->mode == SGC_ADAPT_DIMENSION)
-        return sgc_adapt_dimension_step(s);
+        return vivp_sgc_adapt_dimension_step(s);
     if (s->mode == SGC_ADAPT_SURPLUS)
-        return sgc_adapt_surplus_step(s);
+        return vivp_sgc_adapt_surplus_step(s);
     s->status = VIV_SGC_COMPLETE;
     return VIV_OK;
 }
@@ -485,15 +485,15 @@ int viv_sgc_grid_load_values(viv_sgc *s, const double *values)
     if (!s)
         return VIV_EINVAL;
     if (s->status != VIV_SGC_NEEDS_VALUES)
-        return viv_fail(s->err, VIV_ESTATE, "no points are waiting for values");
+        return vivp_fail(s->err, VIV_ESTATE, "no points are waiting for values");
     if (!values)
-        return viv_fail(s->err, VIV_EINVAL, "values are NULL");
+        return vivp_fail(s->err, VIV_EINVAL, "values are NULL");
     size_t n = s->np - s->nloaded, m = (size_t)s->nout;
     for (size_t k = 0; k < n * m; k++)
-        if (!viv_finite(values[k])) {
+        if (!vivp_finite(values[k])) {
             char at[160];
             describe_point(s, s->nloaded + k / m, at, sizeof at);
-            return viv_fail(s->err, VIV_ENONFINITE,
+            return vivp_fail(s->err, VIV_ENONFINITE,
                             "output %zu at point %zu (xi = [%s]) is %g: values must be finite",
                             k % m, s->nloaded + k / m, at, values[k]);
         }
@@ -512,26 +512,26 @@ int viv_sgc_grid_values(viv_sgc *s, double *values)
     if (!s || !values)
         return VIV_EINVAL;
     if (s->nloaded == 0)
-        return viv_fail(s->err, VIV_ESTATE, "no values are loaded");
+        return vivp_fail(s->err, VIV_ESTATE, "no values are loaded");
     memcpy(values, s->val, s->nloaded * (size_t)s->nout * sizeof *values);
     return VIV_OK;
 }
 
-int sgc_require_values(viv_sgc *s)
+int vivp_sgc_require_values(viv_sgc *s)
 {
     if (s->status == VIV_SGC_EMPTY)
-        return viv_fail(s->err, VIV_ESTATE, "no grid has been chosen");
+        return vivp_fail(s->err, VIV_ESTATE, "no grid has been chosen");
     if (s->status == VIV_SGC_NEEDS_VALUES && (s->mode == SGC_FIXED || s->nloaded == 0))
-        return viv_fail(s->err, VIV_ESTATE, "%zu points are still waiting for values",
+        return vivp_fail(s->err, VIV_ESTATE, "%zu points are still waiting for values",
                         s->np - s->nloaded);
     return VIV_OK;
 }
 
-int sgc_require_all_values(viv_sgc *s)
+int vivp_sgc_require_all_values(viv_sgc *s)
 {
-    int rc = sgc_require_values(s);
+    int rc = vivp_sgc_require_values(s);
     if (rc == 0 && s->status == VIV_SGC_NEEDS_VALUES)
-        return viv_fail(s->err, VIV_ESTATE, "%zu points are still waiting for values",
+        return vivp_fail(s->err, VIV_ESTATE, "%zu points are still waiting for values",
                         s->np - s->nloaded);
     return rc;
 }
@@ -541,9 +541,9 @@ int viv_sgc_grid_weights(viv_sgc *s, double *weights)
     if (!s)
         return VIV_EINVAL;
     if (!weights)
-        return viv_fail(s->err, VIV_EINVAL, "weights are NULL");
+        return vivp_fail(s->err, VIV_EINVAL, "weights are NULL");
     if (s->status == VIV_SGC_EMPTY)
-        return viv_fail(s->err, VIV_ESTATE, "no grid has been chosen");
-    return s->rule == VIV_SGC_RULE_CLENSHAW_CURTIS ? sgc_cc_grid_weights(s, weights)
-                                                    : sgc_ll_grid_weights(s, weights);
+        return vivp_fail(s->err, VIV_ESTATE, "no grid has been chosen");
+    return s->rule == VIV_SGC_RULE_CLENSHAW_CURTIS ? vivp_sgc_cc_grid_weights(s, weights)
+                                                    : vivp_sgc_ll_grid_weights(s, weights);
 }

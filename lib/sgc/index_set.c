@@ -8,7 +8,7 @@
 
 /* ------------------------------------------------------------ tuples */
 
-int sgc_next_tuple(int dim, uint32_t *c, const uint32_t *radix)
+int vivp_sgc_next_tuple(int dim, uint32_t *c, const uint32_t *radix)
 {
     for (int i = dim - 1; i >= 0; i--) {
         if (++c[i] < radix[i])
@@ -25,11 +25,11 @@ static size_t mul_sat(size_t a, size_t b)
 
 static size_t add_sat(size_t a, size_t b) { return a > SIZE_MAX - b ? SIZE_MAX : a + b; }
 
-size_t sgc_block_size(int dim, const uint32_t *lev)
+size_t vivp_sgc_block_size(int dim, const uint32_t *lev)
 {
     size_t n = 1;
     for (int i = 0; i < dim; i++)
-        n = mul_sat(n, sgc_level_new((int)lev[i]));
+        n = mul_sat(n, vivp_sgc_level_new((int)lev[i]));
     return n;
 }
 
@@ -48,7 +48,7 @@ static size_t count_from(int dim, int i, double left, const double *a, size_t ca
         return 1;
     size_t n = 0;
     for (int l = 0; l * weight(a, i) <= left + SLACK && n < cap; l++)
-        n = add_sat(n, mul_sat(sgc_level_new(l),
+        n = add_sat(n, mul_sat(vivp_sgc_level_new(l),
                                count_from(dim, i + 1, left - l * weight(a, i), a, cap)));
     return n < cap ? n : cap;
 }
@@ -63,7 +63,7 @@ static int integral(int dim, const double *a)
 
 /* Integer weights: dynamic programming over (input, levels left), exact
  * and fast in any dimension (not capped).  Others: the capped recursion. */
-size_t sgc_count_levels(int dim, int level, const double *weights, size_t cap)
+size_t vivp_sgc_count_levels(int dim, int level, const double *weights, size_t cap)
 {
     if (!integral(dim, weights))
         return count_from(dim, 0, level, weights, cap);
@@ -75,7 +75,7 @@ size_t sgc_count_levels(int dim, int level, const double *weights, size_t cap)
         for (int r = 0; r <= level; r++) {
             size_t n = 0;
             for (int l = 0; l * a <= r; l++)
-                n = add_sat(n, mul_sat(sgc_level_new(l), row[r - l * a]));
+                n = add_sat(n, mul_sat(vivp_sgc_level_new(l), row[r - l * a]));
             next[r] = n;
         }
         memcpy(row, next, ((size_t)level + 1) * sizeof *row);
@@ -104,7 +104,7 @@ static int walk_from(walk *w, int i, double left)
     return 0;
 }
 
-int sgc_each_level(int dim, int level, const double *weights,
+int vivp_sgc_each_level(int dim, int level, const double *weights,
                    int (*fn)(const uint32_t *lev, void *ctx), void *ctx)
 {
     walk w = {dim, weights, {0}, fn, ctx};
@@ -123,13 +123,13 @@ static size_t hash_tuple(const uint32_t *key, int dim)
     return (size_t)(h ^ (h >> 29));
 }
 
-void sgc_hash_free(sgc_hash *h)
+void vivp_sgc_hash_free(sgc_hash *h)
 {
     free(h->slot);
     memset(h, 0, sizeof *h);
 }
 
-size_t sgc_hash_find(const sgc_hash *h, const uint32_t *keys, int dim, const uint32_t *key)
+size_t vivp_sgc_hash_find(const sgc_hash *h, const uint32_t *keys, int dim, const uint32_t *key)
 {
     if (h->cap == 0)
         return SGC_NONE;
@@ -151,7 +151,7 @@ static void place(size_t *slot, size_t cap, const uint32_t *keys, int dim, size_
     slot[k] = id + 1;
 }
 
-int sgc_hash_insert(sgc_hash *h, const uint32_t *keys, int dim, size_t id)
+int vivp_sgc_hash_insert(sgc_hash *h, const uint32_t *keys, int dim, size_t id)
 {
     if (2 * (h->len + 1) > h->cap) { /* keep the load at most 1/2 */
         size_t cap = h->cap ? 2 * h->cap : 64;

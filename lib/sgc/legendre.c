@@ -62,7 +62,7 @@ static void gauss_legendre(int n, double *x, double *w)
  * SIAM Rev. 46, 2004). */
 static double *transform(int level)
 {
-    int n = (int)sgc_level_size(level), ng = n + 1;
+    int n = (int)vivp_sgc_level_size(level), ng = n + 1;
     double *t = calloc((size_t)n * n, sizeof *t);
     double *gx = malloc((size_t)ng * sizeof *gx), *gw = malloc((size_t)ng * sizeof *gw);
     double *node = malloc((size_t)n * sizeof *node), *bw = malloc((size_t)n * sizeof *bw);
@@ -78,8 +78,8 @@ static double *transform(int level)
     }
     uint32_t nk = 1u << level;
     for (int j = 0; j < n; j++) {
-        uint32_t k = sgc_cc_position((uint32_t)j, level);
-        node[j] = sgc_cc_node((uint32_t)j);
+        uint32_t k = vivp_sgc_cc_position((uint32_t)j, level);
+        node[j] = vivp_sgc_cc_node((uint32_t)j);
         bw[j] = ((k & 1u) ? -1.0 : 1.0) * ((k == 0 || k == nk) ? 0.5 : 1.0);
     }
     gauss_legendre(ng, gx, gw);
@@ -122,7 +122,7 @@ static const double *dmat(viv_sgc *s, int level)
         free(prev);
         return NULL;
     }
-    int n = (int)sgc_level_size(level), np = level > 0 ? (int)sgc_level_size(level - 1) : 0;
+    int n = (int)vivp_sgc_level_size(level), np = level > 0 ? (int)vivp_sgc_level_size(level - 1) : 0;
     for (int k = 0; k < np; k++)
         for (int j = 0; j < np; j++)
             t[k * n + j] -= prev[k * np + j];
@@ -130,7 +130,7 @@ static const double *dmat(viv_sgc *s, int level)
     return s->dmat[level] = t;
 }
 
-void sgc_cc_free_transforms(viv_sgc *s)
+void vivp_sgc_cc_free_transforms(viv_sgc *s)
 {
     for (int l = 0; l <= VIV_SGC_MAX_LEVEL_CC; l++) {
         free(s->dmat[l]);
@@ -159,7 +159,7 @@ static void tensor_shape(tensor *t, const uint32_t *lev, int d, int m)
 {
     size_t st = (size_t)m;
     for (int i = d - 1; i >= 0; i--) {
-        t->size[i] = sgc_level_size((int)lev[i]);
+        t->size[i] = vivp_sgc_level_size((int)lev[i]);
         t->stride[i] = st;
         st *= t->size[i];
     }
@@ -183,13 +183,13 @@ static int each_point_below(viv_sgc *s, const uint32_t *lev,
     for (int i = 0; i < d; i++)
         radix[i] = lev[i] + 1;
     do {
-        size_t b = sgc_find_block(s, c);
+        size_t b = vivp_sgc_find_block(s, c);
         if (b == SGC_NONE)
             return VIV_EFORMAT; /* not downward closed: cannot happen by construction */
-        size_t first = s->bfirst[b], n = sgc_block_size(d, c);
+        size_t first = s->bfirst[b], n = vivp_sgc_block_size(d, c);
         for (size_t p = first; p < first + n; p++)
             fn(s, p, ctx);
-    } while (sgc_next_tuple(d, c, radix));
+    } while (vivp_sgc_next_tuple(d, c, radix));
     return VIV_OK;
 }
 
@@ -238,7 +238,7 @@ static void apply_axis(const double *dm, size_t n, size_t outer, size_t inner, c
         }
 }
 
-int sgc_cc_contribute(viv_sgc *s, size_t block)
+int vivp_sgc_cc_contribute(viv_sgc *s, size_t block)
 {
     int d = s->dim, m = s->nout;
     const uint32_t *lev = s->blev + block * d;
@@ -252,7 +252,7 @@ int sgc_cc_contribute(viv_sgc *s, size_t block)
     if (!ok) {
         free(a);
         free(b);
-        return viv_fail(s->err, VIV_ENOMEM, "out of memory for a tensor of %zu values", t.total);
+        return vivp_fail(s->err, VIV_ENOMEM, "out of memory for a tensor of %zu values", t.total);
     }
     gather_ctx g = {&t, a, s->bind + block * m, {NULL}, NULL};
     int rc = each_point_below(s, lev, gather, &g);
@@ -272,7 +272,7 @@ int sgc_cc_contribute(viv_sgc *s, size_t block)
         g.ind[o] = sqrt(g.ind[o]);
     free(g.buf);
     free(b);
-    return rc ? viv_fail(s->err, rc, "the level set is not downward closed") : VIV_OK;
+    return rc ? vivp_fail(s->err, rc, "the level set is not downward closed") : VIV_OK;
 }
 
 /* ------------------------------------------------------------ weights */
@@ -289,20 +289,20 @@ static void add_weight(viv_sgc *s, size_t p, void *ctx)
 /* Mean weights: sum over the blocks l of prod_i (w(l_i) - w(l_i - 1)) at
  * each point of the tensor grid of l, with the exact Clenshaw-Curtis
  * weights w(l) (the difference quadratures of the combination). */
-int sgc_cc_grid_weights(viv_sgc *s, double *w)
+int vivp_sgc_cc_grid_weights(viv_sgc *s, double *w)
 {
     double *dw[VIV_SGC_MAX_LEVEL_CC + 1] = {NULL};
     int lmax = 0, rc = VIV_OK;
     for (size_t k = 0; k < s->nb * (size_t)s->dim; k++)
         lmax = (int)s->blev[k] > lmax ? (int)s->blev[k] : lmax;
     for (int l = 0; l <= lmax && rc == 0; l++) {
-        if (!(dw[l] = malloc(sgc_level_size(l) * sizeof *dw[l])))
-            rc = viv_fail(s->err, VIV_ENOMEM, "out of memory for the weights");
+        if (!(dw[l] = malloc(vivp_sgc_level_size(l) * sizeof *dw[l])))
+            rc = vivp_fail(s->err, VIV_ENOMEM, "out of memory for the weights");
         else
-            sgc_cc_weights(l, dw[l]);
+            vivp_sgc_cc_weights(l, dw[l]);
     }
     for (int l = lmax; rc == 0 && l > 0; l--) /* absolute -> differences, top down */
-        for (uint32_t j = 0; j < sgc_level_size(l - 1); j++)
+        for (uint32_t j = 0; j < vivp_sgc_level_size(l - 1); j++)
             dw[l][j] -= dw[l - 1][j];
     if (rc == 0)
         memset(w, 0, s->np * sizeof *w);
@@ -356,7 +356,7 @@ static void eval_one(const viv_sgc *s, const size_t *off, const uint32_t *maxdeg
     }
 }
 
-int sgc_cc_eval(const viv_sgc *s, size_t n, const double *xi, double *out)
+int vivp_sgc_cc_eval(const viv_sgc *s, size_t n, const double *xi, double *out)
 {
     size_t off[VIV_SGC_MAX_DIM];
     uint32_t maxdeg[VIV_SGC_MAX_DIM];
@@ -383,7 +383,7 @@ int sgc_cc_eval(const viv_sgc *s, size_t n, const double *xi, double *out)
 
 /* Mean: degree 0.  Variance: all other squares times their norms.  S1_i:
  * the terms of degree only in x_i; ST_i: the terms with degree in x_i. */
-void sgc_cc_stats(const viv_sgc *s, double *stats)
+void vivp_sgc_cc_stats(const viv_sgc *s, double *stats)
 {
     int d = s->dim, m = s->nout;
     double *mean = stats, *var = stats + m, *s1 = stats + 2 * m, *st = s1 + (size_t)m * d;

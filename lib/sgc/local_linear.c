@@ -18,45 +18,45 @@
 
 #include "sgc_impl.h"
 
-double sgc_ll_halfwidth(uint32_t j)
+double vivp_sgc_ll_halfwidth(uint32_t j)
 {
-    int l = sgc_level_of(j);
+    int l = vivp_sgc_level_of(j);
     return l == 0 ? INFINITY : l == 1 ? 1.0 : ldexp(1.0, 1 - l);
 }
 
-double sgc_ll_node(uint32_t j)
+double vivp_sgc_ll_node(uint32_t j)
 {
     if (j == 0)
         return 0.0;
     if (j <= 2)
         return j == 1 ? -1.0 : 1.0;
-    int l = sgc_level_of(j);
-    uint32_t i = j - sgc_level_first(l);
+    int l = vivp_sgc_level_of(j);
+    uint32_t i = j - vivp_sgc_level_first(l);
     return -1.0 + (2.0 * i + 1.0) * ldexp(1.0, 1 - l);
 }
 
-double sgc_ll_basis(uint32_t j, double x)
+double vivp_sgc_ll_basis(uint32_t j, double x)
 {
     if (j == 0)
         return 1.0;
-    double v = 1.0 - fabs(x - sgc_ll_node(j)) / sgc_ll_halfwidth(j);
+    double v = 1.0 - fabs(x - vivp_sgc_ll_node(j)) / vivp_sgc_ll_halfwidth(j);
     return v > 0 ? v : 0.0;
 }
 
-uint32_t sgc_ll_parent(uint32_t j)
+uint32_t vivp_sgc_ll_parent(uint32_t j)
 {
-    int l = sgc_level_of(j);
+    int l = vivp_sgc_level_of(j);
     if (l <= 1)
         return 0;
-    uint32_t i = j - sgc_level_first(l);
+    uint32_t i = j - vivp_sgc_level_first(l);
     if (l == 2)
         return i == 0 ? 1u : 2u;
-    return sgc_level_first(l - 1) + i / 2;
+    return vivp_sgc_level_first(l - 1) + i / 2;
 }
 
-int sgc_ll_children(uint32_t j, uint32_t child[2])
+int vivp_sgc_ll_children(uint32_t j, uint32_t child[2])
 {
-    int l = sgc_level_of(j);
+    int l = vivp_sgc_level_of(j);
     if (l == 0) {
         child[0] = 1;
         child[1] = 2;
@@ -66,51 +66,51 @@ int sgc_ll_children(uint32_t j, uint32_t child[2])
         child[0] = j == 1 ? 3u : 4u;
         return 1;
     }
-    uint32_t i = j - sgc_level_first(l);
-    child[0] = sgc_level_first(l + 1) + 2 * i;
+    uint32_t i = j - vivp_sgc_level_first(l);
+    child[0] = vivp_sgc_level_first(l + 1) + 2 * i;
     child[1] = child[0] + 1;
     return 2;
 }
 
-double sgc_ll_mean(uint32_t j)
+double vivp_sgc_ll_mean(uint32_t j)
 {
-    int l = sgc_level_of(j);
+    int l = vivp_sgc_level_of(j);
     return l == 0 ? 1.0 : l == 1 ? 0.25 : ldexp(1.0, -l);
 }
 
-int sgc_ll_comparable(uint32_t a, uint32_t b)
+int vivp_sgc_ll_comparable(uint32_t a, uint32_t b)
 {
     if (a == 0 || b == 0)
         return 1;
-    return fabs(sgc_ll_node(a) - sgc_ll_node(b)) < sgc_ll_halfwidth(a) + sgc_ll_halfwidth(b);
+    return fabs(vivp_sgc_ll_node(a) - vivp_sgc_ll_node(b)) < vivp_sgc_ll_halfwidth(a) + vivp_sgc_ll_halfwidth(b);
 }
 
-double sgc_ll_gram(uint32_t a, uint32_t b)
+double vivp_sgc_ll_gram(uint32_t a, uint32_t b)
 {
     if (a == b) {
-        int l = sgc_level_of(a);
-        return l == 0 ? 1.0 : l == 1 ? 1.0 / 6.0 : sgc_ll_halfwidth(a) / 3.0;
+        int l = vivp_sgc_level_of(a);
+        return l == 0 ? 1.0 : l == 1 ? 1.0 / 6.0 : vivp_sgc_ll_halfwidth(a) / 3.0;
     }
-    if (sgc_level_of(a) > sgc_level_of(b)) {
+    if (vivp_sgc_level_of(a) > vivp_sgc_level_of(b)) {
         uint32_t t = a;
         a = b;
         b = t;
     }
     /* a is the ancestor: linear over b's support, b symmetric about its node
      * (or a constant when b is a level-1 half hat). */
-    return sgc_ll_basis(a, sgc_ll_node(b)) * sgc_ll_mean(b);
+    return vivp_sgc_ll_basis(a, vivp_sgc_ll_node(b)) * vivp_sgc_ll_mean(b);
 }
 
-uint32_t sgc_ll_node_at(int level, double x)
+uint32_t vivp_sgc_ll_node_at(int level, double x)
 {
     if (level == 0)
         return 0;
     if (level == 1)
         return x < 0 ? 1u : 2u;
-    uint32_t n = sgc_level_new(level);
+    uint32_t n = vivp_sgc_level_new(level);
     double pos = (x + 1.0) * 0.25 * ldexp(1.0, level); /* (x + 1) / (2h) */
     uint32_t i = pos <= 0 ? 0u : pos >= n ? n - 1 : (uint32_t)pos;
-    return sgc_level_first(level) + i;
+    return vivp_sgc_level_first(level) + i;
 }
 
 /* ------------------------------------------------------------ ancestors */
@@ -128,15 +128,15 @@ static void each_product(const viv_sgc *s, uint32_t chain[][VIV_SGC_MAX_LEVEL_LO
         if (!(first && skip_first)) {
             for (int i = 0; i < d; i++)
                 key[i] = chain[i][c[i]];
-            size_t q = sgc_hash_find(&s->phash, s->pidx, d, key);
+            size_t q = vivp_sgc_hash_find(&s->phash, s->pidx, d, key);
             if (q != SGC_NONE)
                 fn(q, ctx);
         }
         first = 0;
-    } while (sgc_next_tuple(d, c, len));
+    } while (vivp_sgc_next_tuple(d, c, len));
 }
 
-void sgc_ll_each_ancestor(const viv_sgc *s, size_t p, void (*fn)(size_t q, void *ctx), void *ctx)
+void vivp_sgc_ll_each_ancestor(const viv_sgc *s, size_t p, void (*fn)(size_t q, void *ctx), void *ctx)
 {
     uint32_t chain[VIV_SGC_MAX_DIM][VIV_SGC_MAX_LEVEL_LOCAL + 1], len[VIV_SGC_MAX_DIM];
     for (int i = 0; i < s->dim; i++) {
@@ -144,7 +144,7 @@ void sgc_ll_each_ancestor(const viv_sgc *s, size_t p, void (*fn)(size_t q, void 
         len[i] = 0;
         chain[i][len[i]++] = j;
         while (j != 0)
-            chain[i][len[i]++] = j = sgc_ll_parent(j);
+            chain[i][len[i]++] = j = vivp_sgc_ll_parent(j);
     }
     each_product(s, chain, len, 1, fn, ctx);
 }
@@ -162,7 +162,7 @@ static double point_basis(const viv_sgc *s, size_t q, const double *x)
     double phi = 1.0;
     const uint32_t *j = s->pidx + q * s->dim;
     for (int i = 0; i < s->dim && phi != 0; i++)
-        phi *= sgc_ll_basis(j[i], x[i]);
+        phi *= vivp_sgc_ll_basis(j[i], x[i]);
     return phi;
 }
 
@@ -181,7 +181,7 @@ static void max_levels(const viv_sgc *s, int *lmax)
     for (int i = 0; i < s->dim; i++)
         lmax[i] = 0;
     for (size_t p = 0; p < s->np * (size_t)s->dim; p++) {
-        int l = sgc_level_of(s->pidx[p]), i = (int)(p % (size_t)s->dim);
+        int l = vivp_sgc_level_of(s->pidx[p]), i = (int)(p % (size_t)s->dim);
         if (l > lmax[i])
             lmax[i] = l;
     }
@@ -199,8 +199,8 @@ static void eval_one(const viv_sgc *s, const int *lmax, const double *x, double 
     for (int i = 0; i < s->dim; i++) {
         len[i] = 0;
         for (int l = 0; l <= lmax[i]; l++) {
-            uint32_t j = sgc_ll_node_at(l, x[i]);
-            if (sgc_ll_basis(j, x[i]) != 0)
+            uint32_t j = vivp_sgc_ll_node_at(l, x[i]);
+            if (vivp_sgc_ll_basis(j, x[i]) != 0)
                 chain[i][len[i]++] = j;
         }
         combos *= len[i];
@@ -213,7 +213,7 @@ static void eval_one(const viv_sgc *s, const int *lmax, const double *x, double 
         add_term(q, &e);
 }
 
-int sgc_ll_eval(const viv_sgc *s, size_t n, const double *xi, double *out)
+int vivp_sgc_ll_eval(const viv_sgc *s, size_t n, const double *xi, double *out)
 {
     int lmax[VIV_SGC_MAX_DIM];
     max_levels(s, lmax);
@@ -233,7 +233,7 @@ int sgc_ll_eval(const viv_sgc *s, size_t n, const double *xi, double *out)
  *   E E[f|x_~i]^2  = sum_{p,q} w_p w_q c_{p_i} c_{q_i} prod_{k!=i} G(p_k, q_k)
  * with G the 1-D Gram values (0 for incomparable nodes) and c the 1-D
  * means.  O(N^2 d) over the pairs of points. */
-void sgc_ll_mean_values(const viv_sgc *s, double *mean)
+void vivp_sgc_ll_mean_values(const viv_sgc *s, double *mean)
 {
     int d = s->dim, m = s->nout;
     for (int o = 0; o < m; o++)
@@ -241,22 +241,22 @@ void sgc_ll_mean_values(const viv_sgc *s, double *mean)
     for (size_t p = 0; p < s->np; p++) {
         double c = 1;
         for (int i = 0; i < d; i++)
-            c *= sgc_ll_mean(s->pidx[p * d + i]);
+            c *= vivp_sgc_ll_mean(s->pidx[p * d + i]);
         for (int o = 0; o < m; o++)
             mean[o] += c * s->coef[p * m + o];
     }
 }
 
-int sgc_ll_stats(viv_sgc *s, double *stats)
+int vivp_sgc_ll_stats(viv_sgc *s, double *stats)
 {
     int d = s->dim, m = s->nout;
     size_t sz = (size_t)m * (2 + 2 * (size_t)d);
     double *acc = calloc(sz, sizeof *acc); /* E2[m], F[m d], T[m d] */
     if (!acc)
-        return viv_fail(s->err, VIV_ENOMEM, "out of memory for the local statistics");
+        return vivp_fail(s->err, VIV_ENOMEM, "out of memory for the local statistics");
     double *mean = stats, *var = stats + m, *s1 = stats + 2 * m, *st = s1 + (size_t)m * d;
     double *e2 = acc, *f = acc + m, *t = f + (size_t)m * d;
-    sgc_ll_mean_values(s, mean);
+    vivp_sgc_ll_mean_values(s, mean);
     for (size_t p = 0; p < s->np; p++) {
         const uint32_t *jp = s->pidx + p * d;
         for (size_t q = p; q < s->np; q++) {
@@ -265,8 +265,8 @@ int sgc_ll_stats(viv_sgc *s, double *stats)
                 pre_c[VIV_SGC_MAX_DIM + 1];
             int zeros = 0;
             for (int i = 0; i < d; i++) {
-                g[i] = sgc_ll_comparable(jp[i], jq[i]) ? sgc_ll_gram(jp[i], jq[i]) : 0.0;
-                c[i] = sgc_ll_mean(jp[i]) * sgc_ll_mean(jq[i]);
+                g[i] = vivp_sgc_ll_comparable(jp[i], jq[i]) ? vivp_sgc_ll_gram(jp[i], jq[i]) : 0.0;
+                c[i] = vivp_sgc_ll_mean(jp[i]) * vivp_sgc_ll_mean(jq[i]);
                 zeros += g[i] == 0;
             }
             pre_g[0] = pre_c[0] = 1;
@@ -310,7 +310,7 @@ int sgc_ll_stats(viv_sgc *s, double *stats)
 
 /* ------------------------------------------------------------ weights */
 
-int sgc_ll_level_order(const viv_sgc *s, size_t first, size_t **order)
+int vivp_sgc_ll_level_order(const viv_sgc *s, size_t first, size_t **order)
 {
     size_t n = s->np - first, count[VIV_SGC_MAX_DIM * VIV_SGC_MAX_LEVEL_LOCAL + 2] = {0};
     size_t *o = malloc((n ? n : 1) * sizeof *o);
@@ -323,7 +323,7 @@ int sgc_ll_level_order(const viv_sgc *s, size_t first, size_t **order)
     for (size_t k = 0; k < n; k++) {
         tl[k] = 0;
         for (int i = 0; i < s->dim; i++)
-            tl[k] += sgc_level_of(s->pidx[(first + k) * s->dim + i]);
+            tl[k] += vivp_sgc_level_of(s->pidx[(first + k) * s->dim + i]);
         count[tl[k] + 1]++;
     }
     for (size_t l = 1; l < sizeof count / sizeof count[0]; l++)
@@ -335,10 +335,10 @@ int sgc_ll_level_order(const viv_sgc *s, size_t first, size_t **order)
     return VIV_OK;
 }
 
-void sgc_ll_point_x(const viv_sgc *s, size_t p, double *x)
+void vivp_sgc_ll_point_x(const viv_sgc *s, size_t p, double *x)
 {
     for (int i = 0; i < s->dim; i++)
-        x[i] = sgc_ll_node(s->pidx[p * s->dim + i]);
+        x[i] = vivp_sgc_ll_node(s->pidx[p * s->dim + i]);
 }
 
 typedef struct {
@@ -358,22 +358,22 @@ static void push_weight(size_t q, void *ctx)
  * nonzero only for ancestors q of p), so the weights of the values solve
  * (I + Phi)^T omega = c: from the highest total level down,
  * omega_q -= phi_q(x_p) omega_p for every ancestor q of p. */
-int sgc_ll_grid_weights(viv_sgc *s, double *w)
+int vivp_sgc_ll_grid_weights(viv_sgc *s, double *w)
 {
     size_t *order;
-    if (sgc_ll_level_order(s, 0, &order))
-        return viv_fail(s->err, VIV_ENOMEM, "out of memory for the weights");
+    if (vivp_sgc_ll_level_order(s, 0, &order))
+        return vivp_fail(s->err, VIV_ENOMEM, "out of memory for the weights");
     for (size_t p = 0; p < s->np; p++) {
         w[p] = 1;
         for (int i = 0; i < s->dim; i++)
-            w[p] *= sgc_ll_mean(s->pidx[p * s->dim + i]);
+            w[p] *= vivp_sgc_ll_mean(s->pidx[p * s->dim + i]);
     }
     weight_ctx c = {s, {0}, 0, w};
     for (size_t k = s->np; k-- > 0;) {
         size_t p = order[k];
-        sgc_ll_point_x(s, p, c.x);
+        vivp_sgc_ll_point_x(s, p, c.x);
         c.wp = w[p];
-        sgc_ll_each_ancestor(s, p, push_weight, &c);
+        vivp_sgc_ll_each_ancestor(s, p, push_weight, &c);
     }
     free(order);
     return VIV_OK;

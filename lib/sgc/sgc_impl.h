@@ -25,28 +25,28 @@
 #include "viv/sgc.h"
 
 /* ---------------------------------------------------------- 1-D rules */
-int sgc_level_of(uint32_t j);          /* level of node index j */
-uint32_t sgc_level_size(int level);    /* nodes up to this level: 1, 3, 5, 9, ... */
-uint32_t sgc_level_new(int level);     /* nodes new at this level: 1, 2, 2, 4, ... */
-uint32_t sgc_level_first(int level);   /* first node index of this level */
-double sgc_cc_node(uint32_t j);
+int vivp_sgc_level_of(uint32_t j);          /* level of node index j */
+uint32_t vivp_sgc_level_size(int level);    /* nodes up to this level: 1, 3, 5, 9, ... */
+uint32_t vivp_sgc_level_new(int level);     /* nodes new at this level: 1, 2, 2, 4, ... */
+uint32_t vivp_sgc_level_first(int level);   /* first node index of this level */
+double vivp_sgc_cc_node(uint32_t j);
 /* Position k of node j among the nodes cos(pi k / 2^level), 0 ... 2^level. */
-uint32_t sgc_cc_position(uint32_t j, int level);
+uint32_t vivp_sgc_cc_position(uint32_t j, int level);
 /* Exact Clenshaw-Curtis weights of the mean (sum 1) at `level`, for the
- * nodes j = 0 ... sgc_level_size(level) - 1, into w. */
-void sgc_cc_weights(int level, double *w);
+ * nodes j = 0 ... vivp_sgc_level_size(level) - 1, into w. */
+void vivp_sgc_cc_weights(int level, double *w);
 
-double sgc_ll_node(uint32_t j);
-double sgc_ll_halfwidth(uint32_t j); /* support half-width; +Inf for level 0 */
-double sgc_ll_basis(uint32_t j, double x);
-uint32_t sgc_ll_parent(uint32_t j);  /* j >= 1 */
-int sgc_ll_children(uint32_t j, uint32_t child[2]);
-double sgc_ll_mean(uint32_t j);      /* mean of the basis function over [-1, 1] */
-int sgc_ll_comparable(uint32_t a, uint32_t b);
-double sgc_ll_gram(uint32_t a, uint32_t b); /* mean of phi_a phi_b, a, b comparable */
+double vivp_sgc_ll_node(uint32_t j);
+double vivp_sgc_ll_halfwidth(uint32_t j); /* support half-width; +Inf for level 0 */
+double vivp_sgc_ll_basis(uint32_t j, double x);
+uint32_t vivp_sgc_ll_parent(uint32_t j);  /* j >= 1 */
+int vivp_sgc_ll_children(uint32_t j, uint32_t child[2]);
+double vivp_sgc_ll_mean(uint32_t j);      /* mean of the basis function over [-1, 1] */
+int vivp_sgc_ll_comparable(uint32_t a, uint32_t b);
+double vivp_sgc_ll_gram(uint32_t a, uint32_t b); /* mean of phi_a phi_b, a, b comparable */
 /* The node of `level` whose basis support holds x (the only one at that level
  * that can be nonzero there). */
-uint32_t sgc_ll_node_at(int level, double x);
+uint32_t vivp_sgc_ll_node_at(int level, double x);
 
 /* ---------------------------------------------------------- hash sets */
 /* Open addressing over tuples of `dim` uint32 stored by the owner at
@@ -56,9 +56,9 @@ typedef struct {
     size_t cap, len;
 } sgc_hash;
 
-void sgc_hash_free(sgc_hash *h);
-size_t sgc_hash_find(const sgc_hash *h, const uint32_t *keys, int dim, const uint32_t *key);
-int sgc_hash_insert(sgc_hash *h, const uint32_t *keys, int dim, size_t id);
+void vivp_sgc_hash_free(sgc_hash *h);
+size_t vivp_sgc_hash_find(const sgc_hash *h, const uint32_t *keys, int dim, const uint32_t *key);
+int vivp_sgc_hash_insert(sgc_hash *h, const uint32_t *keys, int dim, size_t id);
 #define SGC_NONE ((size_t)-1)
 
 /* ---------------------------------------------------------- level sets */
@@ -66,14 +66,14 @@ int sgc_hash_insert(sgc_hash *h, const uint32_t *keys, int dim, size_t id);
 #define SGC_MAX_TOTAL_LEVEL 1024
 /* Points of the grid sum a_i l_i <= level (a NULL: all 1), saturating at
  * SIZE_MAX; with non-integer weights counting stops at cap (returned). */
-size_t sgc_count_levels(int dim, int level, const double *weights, size_t cap);
+size_t vivp_sgc_count_levels(int dim, int level, const double *weights, size_t cap);
 /* Call fn on every level tuple with sum a_i l_i <= level, lexicographic. */
-int sgc_each_level(int dim, int level, const double *weights,
+int vivp_sgc_each_level(int dim, int level, const double *weights,
                    int (*fn)(const uint32_t *lev, void *ctx), void *ctx);
-/* Points in the block of level tuple lev (product of sgc_level_new). */
-size_t sgc_block_size(int dim, const uint32_t *lev);
+/* Points in the block of level tuple lev (product of vivp_sgc_level_new). */
+size_t vivp_sgc_block_size(int dim, const uint32_t *lev);
 /* Advance a mixed-radix counter c[i] < radix[i]; 0 when it wraps. */
-int sgc_next_tuple(int dim, uint32_t *c, const uint32_t *radix);
+int vivp_sgc_next_tuple(int dim, uint32_t *c, const uint32_t *radix);
 
 /* ---------------------------------------------------------- handle */
 enum { SGC_FIXED = 0, SGC_ADAPT_DIMENSION = 1, SGC_ADAPT_SURPLUS = 2 };
@@ -119,42 +119,42 @@ struct viv_sgc {
 };
 
 /* grid.c */
-void sgc_clear(viv_sgc *s);
-int sgc_reserve_points(viv_sgc *s, size_t extra);
-int sgc_add_block(viv_sgc *s, const uint32_t *lev, int active);
-int sgc_add_point(viv_sgc *s, const uint32_t *idx);
-size_t sgc_find_block(const viv_sgc *s, const uint32_t *lev);
-double sgc_node(const viv_sgc *s, uint32_t j);
-int sgc_map_xi(const viv_sgc *s, const double *xi, double *param, char *err);
+void vivp_sgc_clear(viv_sgc *s);
+int vivp_sgc_reserve_points(viv_sgc *s, size_t extra);
+int vivp_sgc_add_block(viv_sgc *s, const uint32_t *lev, int active);
+int vivp_sgc_add_point(viv_sgc *s, const uint32_t *idx);
+size_t vivp_sgc_find_block(const viv_sgc *s, const uint32_t *lev);
+double vivp_sgc_node(const viv_sgc *s, uint32_t j);
+int vivp_sgc_map_xi(const viv_sgc *s, const double *xi, double *param, char *err);
 /* "a, b, ..." of d values (%.10g), for messages. */
-void sgc_describe(const double *v, int d, char *buf, size_t size);
-int sgc_require_values(viv_sgc *s);     /* a surrogate exists (adaptive: of the loaded points) */
-int sgc_require_all_values(viv_sgc *s); /* and no point waits for a value */
+void vivp_sgc_describe(const double *v, int d, char *buf, size_t size);
+int vivp_sgc_require_values(viv_sgc *s);     /* a surrogate exists (adaptive: of the loaded points) */
+int vivp_sgc_require_all_values(viv_sgc *s); /* and no point waits for a value */
 
 /* legendre.c: the Clenshaw-Curtis surrogate */
-int sgc_cc_contribute(viv_sgc *s, size_t block); /* adds block's hierarchical part to coef */
-int sgc_cc_eval(const viv_sgc *s, size_t n, const double *xi, double *out);
-void sgc_cc_stats(const viv_sgc *s, double *stats);
-int sgc_cc_grid_weights(viv_sgc *s, double *w);
-void sgc_cc_free_transforms(viv_sgc *s);
+int vivp_sgc_cc_contribute(viv_sgc *s, size_t block); /* adds block's hierarchical part to coef */
+int vivp_sgc_cc_eval(const viv_sgc *s, size_t n, const double *xi, double *out);
+void vivp_sgc_cc_stats(const viv_sgc *s, double *stats);
+int vivp_sgc_cc_grid_weights(viv_sgc *s, double *w);
+void vivp_sgc_cc_free_transforms(viv_sgc *s);
 
 /* adapt_dimension.c, adapt_surplus.c: after a batch is loaded */
-int sgc_adapt_dimension_step(viv_sgc *s);
-int sgc_local_surpluses(viv_sgc *s, size_t first);
-int sgc_adapt_surplus_step(viv_sgc *s);
+int vivp_sgc_adapt_dimension_step(viv_sgc *s);
+int vivp_sgc_local_surpluses(viv_sgc *s, size_t first);
+int vivp_sgc_adapt_surplus_step(viv_sgc *s);
 
 /* local_linear.c: the local surrogate */
-int sgc_ll_eval(const viv_sgc *s, size_t n, const double *xi, double *out);
-int sgc_ll_stats(viv_sgc *s, double *stats); /* O(N^2) */
-void sgc_ll_mean_values(const viv_sgc *s, double *mean); /* O(N) */
+int vivp_sgc_ll_eval(const viv_sgc *s, size_t n, const double *xi, double *out);
+int vivp_sgc_ll_stats(viv_sgc *s, double *stats); /* O(N^2) */
+void vivp_sgc_ll_mean_values(const viv_sgc *s, double *mean); /* O(N) */
 /* Points first ... np-1 ordered by total level (stable), in a new array. */
-int sgc_ll_level_order(const viv_sgc *s, size_t first, size_t **order);
+int vivp_sgc_ll_level_order(const viv_sgc *s, size_t first, size_t **order);
 /* Coordinates of point p. */
-void sgc_ll_point_x(const viv_sgc *s, size_t p, double *x);
-int sgc_ll_grid_weights(viv_sgc *s, double *w);
+void vivp_sgc_ll_point_x(const viv_sgc *s, size_t p, double *x);
+int vivp_sgc_ll_grid_weights(viv_sgc *s, double *w);
 /* Every stored strict ancestor q of point p (with phi_q(x_p) != 0), in a
  * fixed order: fn(q, ctx). */
-void sgc_ll_each_ancestor(const viv_sgc *s, size_t p, void (*fn)(size_t q, void *ctx),
+void vivp_sgc_ll_each_ancestor(const viv_sgc *s, size_t p, void (*fn)(size_t q, void *ctx),
                           void *ctx);
 
 #endif

@@ -25,17 +25,17 @@ static void zero_variance(const viv_sgc *s, double *st)
 /* The cached mean[m], var[m], s1[m d], st[m d]. */
 static int stats(viv_sgc *s, const double **out)
 {
-    int rc = sgc_require_values(s);
+    int rc = vivp_sgc_require_values(s);
     if (rc)
         return rc;
     if (!s->stats) {
         size_t n = (size_t)s->nout * (2 + 2 * (size_t)s->dim);
         double *st = malloc(n * sizeof *st);
         if (!st)
-            return viv_fail(s->err, VIV_ENOMEM, "out of memory for the statistics");
+            return vivp_fail(s->err, VIV_ENOMEM, "out of memory for the statistics");
         if (s->rule == VIV_SGC_RULE_CLENSHAW_CURTIS)
-            sgc_cc_stats(s, st);
-        else if ((rc = sgc_ll_stats(s, st)) != 0) {
+            vivp_sgc_cc_stats(s, st);
+        else if ((rc = vivp_sgc_ll_stats(s, st)) != 0) {
             free(st);
             return rc;
         }
@@ -51,7 +51,7 @@ static int copy_stat(viv_sgc *s, size_t offset, size_t n, double *dst)
     if (!s)
         return VIV_EINVAL;
     if (!dst)
-        return viv_fail(s->err, VIV_EINVAL, "output array is NULL");
+        return vivp_fail(s->err, VIV_EINVAL, "output array is NULL");
     const double *st = NULL;
     int rc = stats(s, &st);
     if (rc == 0)
@@ -65,11 +65,11 @@ int viv_sgc_mean(viv_sgc *s, double *mean)
         return VIV_EINVAL;
     if (s->rule == VIV_SGC_RULE_CLENSHAW_CURTIS || s->stats)
         return copy_stat(s, 0, (size_t)s->nout, mean);
-    int rc = sgc_require_values(s); /* the local mean alone is O(N), the rest O(N^2) */
+    int rc = vivp_sgc_require_values(s); /* the local mean alone is O(N), the rest O(N^2) */
     if (rc == 0 && !mean)
-        rc = viv_fail(s->err, VIV_EINVAL, "output array is NULL");
+        rc = vivp_fail(s->err, VIV_EINVAL, "output array is NULL");
     if (rc == 0)
-        sgc_ll_mean_values(s, mean);
+        vivp_sgc_ll_mean_values(s, mean);
     return rc;
 }
 
@@ -89,7 +89,7 @@ int viv_sgc_sobol(viv_sgc *s, double *s1, double *st)
     if (rc == 0 && st)
         rc = copy_stat(s, 2 * m + n, n, st);
     if (rc == 0 && !s1 && !st)
-        rc = sgc_require_values(s);
+        rc = vivp_sgc_require_values(s);
     return rc;
 }
 
@@ -97,17 +97,17 @@ int viv_sgc_eval(viv_sgc *s, size_t n, const double *xi, double *out)
 {
     if (!s)
         return VIV_EINVAL;
-    int rc = sgc_require_values(s);
+    int rc = vivp_sgc_require_values(s);
     if (rc)
         return rc;
     if (!xi || !out)
-        return viv_fail(s->err, VIV_EINVAL, "points or output are NULL");
+        return vivp_fail(s->err, VIV_EINVAL, "points or output are NULL");
     for (size_t k = 0; k < n * (size_t)s->dim; k++)
         if (!(xi[k] >= -1.0 && xi[k] <= 1.0))
-            return viv_fail(s->err, VIV_EINVAL,
+            return vivp_fail(s->err, VIV_EINVAL,
                             "xi[%zu][%zu] = %g is invalid: points must lie in [-1, 1]",
                             k / (size_t)s->dim, k % (size_t)s->dim, xi[k]);
-    rc = s->rule == VIV_SGC_RULE_CLENSHAW_CURTIS ? sgc_cc_eval(s, n, xi, out)
-                                                  : sgc_ll_eval(s, n, xi, out);
-    return rc ? viv_fail(s->err, rc, "out of memory for the evaluation") : VIV_OK;
+    rc = s->rule == VIV_SGC_RULE_CLENSHAW_CURTIS ? vivp_sgc_cc_eval(s, n, xi, out)
+                                                  : vivp_sgc_ll_eval(s, n, xi, out);
+    return rc ? vivp_fail(s->err, rc, "out of memory for the evaluation") : VIV_OK;
 }

@@ -86,7 +86,7 @@ static int write_file(viv_sgc *s, const char *path, const text *t)
     size_t plen = strlen(path);
     char *tmp = malloc(plen + 16);
     if (!tmp)
-        return viv_fail(s->err, VIV_ENOMEM, "out of memory");
+        return vivp_fail(s->err, VIV_ENOMEM, "out of memory");
     memcpy(tmp, path, plen);
     memcpy(tmp + plen, ".tmp.XXXXXX", 12);
     int fd = mkstemp(tmp);
@@ -103,7 +103,7 @@ static int write_file(viv_sgc *s, const char *path, const text *t)
         remove(tmp);
     free(tmp);
     return ok ? VIV_OK
-              : viv_fail(s->err, VIV_EIO, "cannot write %s: %s", path, strerror(err));
+              : vivp_fail(s->err, VIV_EIO, "cannot write %s: %s", path, strerror(err));
 }
 
 int viv_sgc_save(viv_sgc *s, const char *path)
@@ -111,8 +111,8 @@ int viv_sgc_save(viv_sgc *s, const char *path)
     if (!s)
         return VIV_EINVAL;
     if (!path)
-        return viv_fail(s->err, VIV_EINVAL, "path is NULL");
-    int rc = sgc_require_all_values(s);
+        return vivp_fail(s->err, VIV_EINVAL, "path is NULL");
+    int rc = vivp_sgc_require_all_values(s);
     if (rc)
         return rc;
     text t = {malloc(4096), 0, 4096, 0};
@@ -131,7 +131,7 @@ int viv_sgc_save(viv_sgc *s, const char *path)
     }
     if (!t.failed)
         put(&t, "checksum %016" PRIx64 "\n", fnv1a(t.p, t.len));
-    rc = t.failed ? viv_fail(s->err, VIV_ENOMEM, "out of memory for the file text")
+    rc = t.failed ? vivp_fail(s->err, VIV_ENOMEM, "out of memory for the file text")
                   : write_file(s, path, &t);
     free(t.p);
     return rc;
@@ -147,7 +147,7 @@ typedef struct {
 
 static int bad(cursor *c, const char *what)
 {
-    return viv_fail(c->err, VIV_EFORMAT, "line %d: %s", c->line, what);
+    return vivp_fail(c->err, VIV_EFORMAT, "line %d: %s", c->line, what);
 }
 
 static void skip_space(cursor *c)
@@ -200,7 +200,7 @@ static int real(cursor *c, double *v)
     if (word(c, buf, sizeof buf))
         return VIV_EFORMAT;
     double x = strtod(buf, &e);
-    if (*e || !viv_finite(x))
+    if (*e || !vivp_finite(x))
         return bad(c, "a value is not a finite number");
     *v = x;
     return VIV_OK;
@@ -220,7 +220,7 @@ static int read_whole(const char *path, char **out, size_t *len, char *err)
 {
     FILE *f = fopen(path, "rb");
     if (!f)
-        return viv_fail(err, VIV_EIO, "cannot open %s: %s", path, strerror(errno));
+        return vivp_fail(err, VIV_EIO, "cannot open %s: %s", path, strerror(errno));
     size_t cap = 1 << 16, n = 0;
     char *buf = malloc(cap + 1);
     while (buf) {
@@ -239,10 +239,10 @@ static int read_whole(const char *path, char **out, size_t *len, char *err)
     int rd_err = ferror(f);
     fclose(f);
     if (!buf)
-        return viv_fail(err, VIV_EFORMAT, "%s is too large or memory is short", path);
+        return vivp_fail(err, VIV_EFORMAT, "%s is too large or memory is short", path);
     if (rd_err) {
         free(buf);
-        return viv_fail(err, VIV_EIO, "cannot read %s", path);
+        return vivp_fail(err, VIV_EIO, "cannot read %s", path);
     }
     buf[n] = 0;
     *out = buf;
@@ -262,13 +262,13 @@ static int check_sum(const char *buf, size_t len, size_t *body, char *err)
     uint64_t want;
     char *e;
     if (strncmp(buf + k, key, strlen(key)) != 0)
-        return viv_fail(err, VIV_EFORMAT, "the file is truncated: no checksum line at its end");
+        return vivp_fail(err, VIV_EFORMAT, "the file is truncated: no checksum line at its end");
     errno = 0;
     want = strtoull(buf + k + strlen(key), &e, 16);
     if (errno || e != buf + k + strlen(key) + 16 || (*e != '\n' && *e != 0))
-        return viv_fail(err, VIV_EFORMAT, "the checksum line is malformed");
+        return vivp_fail(err, VIV_EFORMAT, "the checksum line is malformed");
     if (fnv1a(buf, k) != want)
-        return viv_fail(err, VIV_EFORMAT, "checksum mismatch: the file is corrupted");
+        return vivp_fail(err, VIV_EFORMAT, "checksum mismatch: the file is corrupted");
     *body = k;
     return VIV_OK;
 }
@@ -302,7 +302,7 @@ static int read_header(cursor *c, viv_sgc **out, size_t *npoints)
         return rc;
     viv_sgc *s;
     if (viv_sgc_grid_new(&s, (int)dim, (int)nout))
-        return viv_fail(c->err, VIV_ENOMEM, "out of memory");
+        return vivp_fail(c->err, VIV_ENOMEM, "out of memory");
     s->rule = rule;
     s->mode = SGC_FIXED;
     for (int i = 0; i < s->dim && rc == 0; i++) {
@@ -342,7 +342,7 @@ static size_t slot_in_block(const viv_sgc *s, const uint32_t *j, const uint32_t 
 {
     size_t pos = 0;
     for (int i = 0; i < s->dim; i++)
-        pos = pos * sgc_level_new((int)lev[i]) + (j[i] - sgc_level_first((int)lev[i]));
+        pos = pos * vivp_sgc_level_new((int)lev[i]) + (j[i] - vivp_sgc_level_first((int)lev[i]));
     return pos;
 }
 
@@ -353,25 +353,25 @@ static int place_point(viv_sgc *s, cursor *c, const uint32_t *j, size_t *slot,
 {
     int d = s->dim, rc;
     if (s->rule == VIV_SGC_RULE_LOCAL_LINEAR) {
-        if (sgc_hash_find(&s->phash, s->pidx, d, j) != SGC_NONE)
+        if (vivp_sgc_hash_find(&s->phash, s->pidx, d, j) != SGC_NONE)
             return bad(c, "a point appears twice");
         *slot = s->np;
-        return sgc_add_point(s, j);
+        return vivp_sgc_add_point(s, j);
     }
     uint32_t lev[VIV_SGC_MAX_DIM];
     for (int i = 0; i < d; i++)
-        lev[i] = (uint32_t)sgc_level_of(j[i]);
-    size_t b = sgc_find_block(s, lev);
+        lev[i] = (uint32_t)vivp_sgc_level_of(j[i]);
+    size_t b = vivp_sgc_find_block(s, lev);
     if (b == SGC_NONE) {
-        if (sgc_block_size(d, lev) > s->budget - s->np)
+        if (vivp_sgc_block_size(d, lev) > s->budget - s->np)
             return bad(c, "the grid is larger than the budget");
-        if ((rc = sgc_add_block(s, lev, 0)) != 0)
+        if ((rc = vivp_sgc_add_block(s, lev, 0)) != 0)
             return rc;
         b = s->nb - 1;
         if (s->np > *seen_cap) {
             unsigned char *q = realloc(*seen, 2 * s->np);
             if (!q)
-                return viv_fail(c->err, VIV_ENOMEM, "out of memory");
+                return vivp_fail(c->err, VIV_ENOMEM, "out of memory");
             memset(q + *seen_cap, 0, 2 * s->np - *seen_cap);
             *seen = q;
             *seen_cap = 2 * s->np;
@@ -399,14 +399,14 @@ static int check_closed(viv_sgc *s, char *err)
                 continue;
             if (s->rule == VIV_SGC_RULE_CLENSHAW_CURTIS) {
                 t[i]--;
-                if (sgc_find_block(s, t) == SGC_NONE)
-                    return viv_fail(err, VIV_EFORMAT,
+                if (vivp_sgc_find_block(s, t) == SGC_NONE)
+                    return vivp_fail(err, VIV_EFORMAT,
                                     "the level set is not downward closed: a block misses one "
                                     "below it along input %d", i);
             } else {
-                t[i] = sgc_ll_parent(t[i]);
-                if (sgc_hash_find(&s->phash, s->pidx, d, t) == SGC_NONE)
-                    return viv_fail(err, VIV_EFORMAT,
+                t[i] = vivp_sgc_ll_parent(t[i]);
+                if (vivp_sgc_hash_find(&s->phash, s->pidx, d, t) == SGC_NONE)
+                    return vivp_fail(err, VIV_EFORMAT,
                                     "point %zu misses its parent along input %d", k, i);
             }
         }
@@ -416,14 +416,14 @@ static int check_closed(viv_sgc *s, char *err)
 static int read_points(viv_sgc *s, cursor *c, size_t np)
 {
     int d = s->dim, m = s->nout, rc = VIV_OK;
-    uint32_t lim = sgc_level_size(s->rule == VIV_SGC_RULE_CLENSHAW_CURTIS
+    uint32_t lim = vivp_sgc_level_size(s->rule == VIV_SGC_RULE_CLENSHAW_CURTIS
                                       ? VIV_SGC_MAX_LEVEL_CC
                                       : VIV_SGC_MAX_LEVEL_LOCAL);
     double *vals = malloc(np * (size_t)m * sizeof *vals), row[VIV_SGC_MAX_OUTPUTS];
     unsigned char *seen = NULL;
     size_t seen_cap = 0;
     if (!vals)
-        return viv_fail(c->err, VIV_ENOMEM, "out of memory for %zu points", np);
+        return vivp_fail(c->err, VIV_ENOMEM, "out of memory for %zu points", np);
     for (size_t k = 0; k < np && rc == 0; k++) {
         uint32_t j[VIV_SGC_MAX_DIM];
         size_t slot = 0;
@@ -443,7 +443,7 @@ static int read_points(viv_sgc *s, cursor *c, size_t np)
         }
     }
     if (rc == 0 && s->np != np)
-        rc = viv_fail(c->err, VIV_EFORMAT, "the points do not make whole blocks");
+        rc = vivp_fail(c->err, VIV_EFORMAT, "the points do not make whole blocks");
     if (rc == 0)
         rc = check_closed(s, c->err);
     if (rc == 0 && c->p != c->end)
@@ -452,7 +452,7 @@ static int read_points(viv_sgc *s, cursor *c, size_t np)
         s->status = VIV_SGC_NEEDS_VALUES;
         rc = viv_sgc_grid_load_values(s, vals);
         if (rc)
-            viv_fail(c->err, rc, "%s", s->err);
+            vivp_fail(c->err, rc, "%s", s->err);
     }
     free(seen);
     free(vals);
@@ -465,7 +465,7 @@ int viv_sgc_load(viv_sgc **out, const char *path, char *errmsg, size_t errmsg_si
     char *buf = NULL;
     size_t len = 0, body = 0, np = 0;
     viv_sgc *s = NULL;
-    int rc = (!out || !path) ? viv_fail(err, VIV_EINVAL, "output or path is NULL") : VIV_OK;
+    int rc = (!out || !path) ? vivp_fail(err, VIV_EINVAL, "output or path is NULL") : VIV_OK;
     if (rc == 0)
         rc = read_whole(path, &buf, &len, err);
     if (rc == 0)
