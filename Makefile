@@ -73,9 +73,17 @@ $(STLIB): $(LIB_OBJ)
 # Programs link the shared library with an rpath into build/lib.
 LINK_VIV := -L$(B)/lib -Wl,-rpath,$(abspath $(B)/lib) -lviv $(OMPFLAGS) $(LDLIBS_LIB)
 
-$(B)/bin/viv: $(wildcard examples/viv*.c examples/viv*.h) $(SHLIB)
+# The viv tool: examples/viv/ (commands) and examples/viv/study/ (the seed study).
+VIV_SRC := $(sort $(wildcard examples/viv/*.c examples/viv/study/*.c))
+VIV_OBJ := $(VIV_SRC:%.c=$(B)/obj/%.o)
+
+$(B)/obj/examples/viv/%.o: examples/viv/%.c $(HEADERS) $(wildcard examples/viv/*.h examples/viv/study/*.h)
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_ALL) $(OMPFLAGS) -o $@ $(filter %.c,$^) $(LINK_VIV)
+	$(CC) $(CFLAGS_ALL) $(OMPFLAGS) -Iexamples/viv -Iexamples/viv/study -c $< -o $@
+
+$(B)/bin/viv: $(VIV_OBJ) $(SHLIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(OMPFLAGS) $(LDFLAGS_EXTRA) -o $@ $(VIV_OBJ) $(LINK_VIV)
 
 # The examples (the README's among them), each from its one source file.
 $(addprefix $(B)/bin/,$(EXAMPLE_PROGS)): $(B)/bin/%: examples/%.c $(SHLIB)
@@ -191,7 +199,7 @@ install: all
 	$(SUBST) pkgconfig/vivConfig.cmake.in > $(DESTDIR)$(LIBDIR)/cmake/viv/vivConfig.cmake
 	$(SUBST) pkgconfig/vivConfigVersion.cmake.in > $(DESTDIR)$(LIBDIR)/cmake/viv/vivConfigVersion.cmake
 	@# viv again, with its rpath pointing at the installed library.
-	$(CC) $(CFLAGS_ALL) $(OMPFLAGS) -o $(DESTDIR)$(BINDIR)/viv $(wildcard examples/viv*.c) \
+	$(CC) $(OMPFLAGS) -o $(DESTDIR)$(BINDIR)/viv $(VIV_OBJ) \
 	    -L$(B)/lib -Wl,-rpath,$(LIBDIR) -lviv $(LDLIBS_LIB)
 	install -m 644 docs/viv.1 $(DESTDIR)$(MANDIR)/man1/
 	install -m 644 docs/libviv.3 $(DESTDIR)$(MANDIR)/man3/

@@ -1,202 +1,240 @@
-/* The steady-state response of the model (model.md, "Steady-state
- * response measures"), measured on the dense output of each step. */
+/* The response handle: options, single runs, sweeps over U_r. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "integrator_impl.h"
 #include "model/model_impl.h"
 #include "response_impl.h"
 
-enum { X = 0, XD = 1, Y = 2, YD = 3, N = VIV_MODEL_NSTATE };
+static const char *const measure_names[VIV_NMEASURES] = {"ax_d", "ay_d", "fy_fn", "xmean_d"};
 
-/* Per step of the window: t0, h and the five dense coefficients of y. */
-enum { WIN_REC = 7 };
-
-static int model_rhs(double t, const double *s, double *ds, void *coeffs)
+const char *viv_measure_name(int measure)
 {
-    (void)t;
-    vivp_model_coeffs_rhs(coeffs, s, ds);
-    return 0;
+    return measure >= 0 && measure < VIV_NMEASURES ? measure_names[measure] : NULL;
 }
 
-int vivp_worker_init(viv_worker *w)
+int viv_response_new(viv_response **out)
 {
-    memset(w, 0, sizeof *w);
-    return viv_integrator_new(&w->ig, N);
+    if (!out)
+        return VIV_EINVAL;
+    viv_response *r = calloc(1, sizeof *r);
+    if (!r)
+        return VIV_ENOMEM;
+    if (vivp_worker_init(&r->main)) {
+        free(r);
+        return VIV_ENOMEM;
+    }
+    r->rtol = 1e-8;
+    r->atol = 1e-10;
+    r->t_end = 200;
+    r->window = 50;
+    *out = r;
+    return VIV_OK;
 }
 
-void vivp_worker_free(viv_worker *w)
+void viv_response_free(viv_response *r)
 {
-    viv_integrator_free(w->ig);
-    free(w->win);
+    if (!r)
+        return;
+    vivp_worker_free(&r->main);
+    free(r);
 }
 
-/* Start the worker's integrator on the model at the given initial state. */
-static int start(viv_worker *w, const viv_response *r, const viv_model *m, const double *s0,
-                 viv_model_coeffs *c)
+const char *viv_response_errmsg(const viv_response *r) { return r ? r->err : ""; }
+
+int viv_response_set_tolerances(viv_response *r, double rtol, double atol)
 {
-    vivp_model_coeffs_init(m, c);
-    viv_integrator *ig = w->ig;
-    int rc = viv_integrator_set_tolerances(ig, r->rtol, r->atol);
+    if (!r)
+        return VIV_EINVAL;
+    int rc = vivp_check_tolerances(r->err, rtol, atol);
+    if (rc)
+        return rc;
+    r->rtol = rtol;
+    r->atol = atol;
+    return VIV_OK;
+}
+
+int viv_response_set_times(viv_response *r, double t_end, double window)
+{
+    if (!r)
+        return VIV_EINVAL;
+    if (!vivp_finite(t_end) || !vivp_finite(window) || window <= 0 || window > t_end)
+        return vivp_fail(r->err, VIV_EINVAL,
+                        "times t_end = %g, window = %g are invalid: need 0 < window <= t_end",
+                        t_end, window);
+    r->t_end = t_end;
+    r->window = window;
+    return VIV_OK;
+}
+
+int viv_response_set_threads(viv_response *r, int threads)
+{
+    if (!r)
+        return VIV_EINVAL;
+    if (threads < 0)
+        return vivp_fail(r->err, VIV_EINVAL, "threads = %d is invalid: must be >= 0", threads);
+    r->threads = threads;
+    return VIV_OK;
+}
+
+int viv_response_get_nfev(const viv_response *r, long *nfev)
+{
+    if (!r || !nfev)
+        return VIV_EINVAL;
+    *nfev = r->nfev;
+    return VIV_OK;
+}
+
+static int check_args(viv_response *r, const viv_model *m, const void *a, const void *b)
+{
+    if (!m || !a || !b)
+        return vivp_fail(r->err, VIV_EINVAL, "model, input or output is NULL");
+    return VIV_OK;
+}
+
+int viv_response_compute(viv_response *r, const viv_model *model, double out[VIV_NMEASURES],
+                         double final_state[VIV_MODEL_NSTATE])
+{
+    if (!r)
+        return VIV_EINVAL;
+    int rc = check_args(r, model, out, out);
+    if (rc)
+        return rc;
+    r->main.nfev = 0;
+    double row[VIV_NMEASURES];
+    rc = vivp_worker_measure(&r->main, r, model, model->s0, row, final_state, r->err);
+    r->nfev = r->main.nfev;
     if (rc == 0)
-        rc = viv_integrator_set_rhs(ig, model_rhs, c);
-    if (rc == 0)
-        rc = viv_integrator_reset(ig, 0.0, s0);
+        memcpy(out, row, sizeof row);
     return rc;
 }
 
-typedef struct {
-    const double *rcont;
-    int n, i;
-    double target;
-} component_probe;
-
-static double component_minus_target(double theta, void *ctx)
+/* Every U_r must be finite and >= 0 before anything runs. */
+static int check_ur(viv_response *r, const double *ur, size_t n)
 {
-    const component_probe *p = ctx;
-    return vivp_dense_component(p->rcont, p->n, p->i, theta) - p->target;
-}
-
-/* Where dense component i (of n) crosses target inside the step, given
- * its values ga at theta = 0 and gb at 1 minus target, of opposite signs. */
-static double dense_root(const double *rc, int n, int i, double target, double ga, double gb)
-{
-    component_probe p = {rc, n, i, target};
-    return vivp_root_illinois(component_minus_target, &p, 0.0, ga, 1.0, gb, 1e-14);
-}
-
-/* Extend [lo, hi] of component i by its extrema inside the step: zeros of
- * the dense output of its rate (component i + 1). */
-static void extrema(const viv_integrator *ig, int i, double *lo, double *hi)
-{
-    double va = ig->rcont[i + 1], vb = ig->y[i + 1];
-    double end = ig->y[i];
-    *lo = fmin(*lo, end);
-    *hi = fmax(*hi, end);
-    if ((va < 0) == (vb < 0) || va == 0 || vb == 0)
-        return;
-    double theta = dense_root(ig->rcont, N, i + 1, 0.0, va, vb);
-    double v = vivp_dense_component(ig->rcont, N, i, theta);
-    *lo = fmin(*lo, v);
-    *hi = fmax(*hi, v);
-}
-
-/* Exact integral of the dense output of component i over the step. */
-static double step_integral(const viv_integrator *ig, int i)
-{
-    const double *r = ig->rcont;
-    return ig->dense_h * (r[i] + r[N + i] / 2 + r[2 * N + i] / 6 + r[3 * N + i] / 12 +
-                          r[4 * N + i] / 30);
-}
-
-static int keep_step(viv_worker *w)
-{
-    if (w->win_len + WIN_REC > w->win_cap) {
-        size_t cap = w->win_cap ? 2 * w->win_cap : 1024 * WIN_REC;
-        double *p = realloc(w->win, cap * sizeof *p);
-        if (!p)
-            return VIV_ENOMEM;
-        w->win = p;
-        w->win_cap = cap;
-    }
-    const viv_integrator *ig = w->ig;
-    double *rec = w->win + w->win_len;
-    rec[0] = ig->dense_t0;
-    rec[1] = ig->dense_h;
-    for (int k = 0; k < 5; k++)
-        rec[2 + k] = ig->rcont[k * N + Y];
-    w->win_len += WIN_REC;
+    for (size_t i = 0; i < n; i++)
+        if (!vivp_finite(ur[i]) || ur[i] < 0)
+            return vivp_fail(r->err, VIV_EINVAL, "ur[%zu] = %g is invalid: must be finite and >= 0",
+                            i, ur[i]);
     return VIV_OK;
 }
 
-/* Up-crossings of y - ymean over the stored window: their frequency. */
-static double crossing_frequency(const viv_worker *w, double ymean)
+static void fill_nan(double *out, size_t rows)
 {
-    long count = 0;
-    double first = 0, last = 0;
-    for (size_t k = 0; k < w->win_len; k += WIN_REC) {
-        const double *rec = w->win + k, *coef = rec + 2; /* one component, stride 1 */
-        double ga = coef[0] - ymean, gb = coef[0] + coef[1] - ymean;
-        if (!(ga < 0 && gb >= 0))
-            continue;
-        double theta = gb == 0 ? 1.0 : dense_root(coef, 1, 0, ymean, ga, gb);
-        double t = rec[0] + theta * rec[1];
-        if (count == 0)
-            first = t;
-        last = t;
-        count++;
-    }
-    return count >= 2 ? (double)(count - 1) / (last - first) : 0.0;
+    for (size_t i = 0; i < rows * VIV_NMEASURES; i++)
+        out[i] = NAN;
 }
 
-static int fail_at(char *err, const viv_model *m, const viv_integrator *ig, int rc)
+static int thread_count(const viv_response *r, size_t n)
 {
-    return vivp_fail(err, rc, "U_r = %g: %s", m->ur, viv_integrator_errmsg(ig));
+#ifdef _OPENMP
+    int t = r->threads > 0 ? r->threads : omp_get_max_threads();
+#else
+    int t = 1;
+    (void)r;
+#endif
+    return (size_t)t > n ? (int)n : t;
 }
 
-int vivp_worker_measure(viv_worker *w, const viv_response *r, const viv_model *m,
-                       const double *s0, double out[VIV_NMEASURES], double *final, char *err)
+int viv_response_sweep(viv_response *r, const viv_model *model, const double *ur, size_t n,
+                       double *out)
 {
-    viv_model_coeffs c;
-    viv_integrator *ig = w->ig;
-    int rc = start(w, r, m, s0, &c);
-    double t_w = r->t_end - r->window;
-    if (rc == 0 && t_w > 0) {
-        ig->dense_off = 1; /* nothing is measured before the window */
-        rc = viv_integrator_evolve(ig, t_w);
-        ig->dense_off = 0;
+    if (!r)
+        return VIV_EINVAL;
+    int rc = check_args(r, model, ur, out);
+    if (rc || (rc = check_ur(r, ur, n)) || n == 0)
+        return rc;
+    int nt = thread_count(r, n);
+    viv_worker *w = calloc((size_t)nt, sizeof *w);
+    viv_model **m = calloc((size_t)nt, sizeof *m);
+    int *status = calloc(n, sizeof *status);
+    int ok = w && m && status;
+    for (int k = 0; ok && k < nt; k++)
+        ok = vivp_worker_init(&w[k]) == 0 && viv_model_copy(&m[k], model) == 0;
+    if (!ok) {
+        rc = vivp_fail(r->err, VIV_ENOMEM, "out of memory for %d sweep workers", nt);
+        goto done;
     }
-    if (rc) {
-        w->nfev += ig->nfev;
-        return fail_at(err, m, ig, rc);
+    /* Each run is independent and deterministic: the thread count
+     * changes only who computes a row, never its value. */
+#pragma omp parallel for num_threads(nt) schedule(dynamic, 1)
+    for (size_t i = 0; i < n; i++) {
+#ifdef _OPENMP
+        int k = omp_get_thread_num();
+#else
+        int k = 0;
+#endif
+        char msg[VIV_ERRMSG_SIZE];
+        m[k]->ur = ur[i];
+        status[i] = vivp_worker_measure(&w[k], r, m[k], m[k]->s0, out + i * VIV_NMEASURES, NULL,
+                                       msg);
+        if (status[i])
+            fill_nan(out + i * VIV_NMEASURES, 1);
     }
-    double xlo = ig->y[X], xhi = xlo, ylo = ig->y[Y], yhi = ylo, xint = 0, yint = 0;
-    w->win_len = 0;
-    while (ig->t < r->t_end) {
-        if ((rc = viv_integrator_step(ig, r->t_end)) != 0)
-            break;
-        extrema(ig, X, &xlo, &xhi);
-        extrema(ig, Y, &ylo, &yhi);
-        xint += step_integral(ig, X);
-        yint += step_integral(ig, Y);
-        if ((rc = keep_step(w)) != 0) {
-            vivp_fail(ig->err, rc, "out of memory at t = %g", ig->t);
-            break;
+    r->nfev = 0;
+    for (int k = 0; k < nt; k++)
+        r->nfev += w[k].nfev;
+    for (size_t i = 0; i < n && rc == 0; i++)
+        if (status[i]) { /* run it again, alone, for its message */
+            double row[VIV_NMEASURES];
+            m[0]->ur = ur[i];
+            rc = vivp_worker_measure(&w[0], r, m[0], m[0]->s0, row, NULL, r->err);
         }
+done:
+    for (int k = 0; k < nt && w && m; k++) {
+        vivp_worker_free(&w[k]);
+        viv_model_free(m[k]);
     }
-    w->nfev += ig->nfev;
+    free(w);
+    free(m);
+    free(status);
+    return rc;
+}
+
+int viv_response_continuation(viv_response *r, const viv_model *model, const double *ur,
+                              size_t n, double *out)
+{
+    if (!r)
+        return VIV_EINVAL;
+    int rc = check_args(r, model, ur, out);
+    if (rc || (rc = check_ur(r, ur, n)))
+        return rc;
+    viv_model *m;
+    if (viv_model_copy(&m, model))
+        return vivp_fail(r->err, VIV_ENOMEM, "out of memory");
+    fill_nan(out, n);
+    r->main.nfev = 0;
+    double s[VIV_MODEL_NSTATE];
+    memcpy(s, model->s0, sizeof s);
+    for (size_t i = 0; i < n && rc == 0; i++) {
+        m->ur = ur[i];
+        rc = vivp_worker_measure(&r->main, r, m, s, out + i * VIV_NMEASURES, s, r->err);
+    }
+    r->nfev = r->main.nfev;
+    viv_model_free(m);
+    return rc;
+}
+
+int viv_response_sample(viv_response *r, const viv_model *model, const double *times, size_t n,
+                        double *states)
+{
+    if (!r)
+        return VIV_EINVAL;
+    int rc = check_args(r, model, times, states);
     if (rc)
-        return fail_at(err, m, ig, rc);
-    double D = m->p[P_D];
-    out[VIV_AX_D] = (xhi - xlo) / (2 * D);
-    out[VIV_AY_D] = (yhi - ylo) / (2 * D);
-    out[VIV_FY_FN] = crossing_frequency(w, yint / r->window) / vivp_model_natural_frequency(m);
-    out[VIV_XMEAN_D] = xint / r->window / D;
-    if (final)
-        memcpy(final, ig->y, N * sizeof *final);
-    return VIV_OK;
-}
-
-int vivp_worker_sample(viv_worker *w, const viv_response *r, const viv_model *m,
-                      const double *times, size_t n, double *states, char *err)
-{
-    viv_model_coeffs c;
-    viv_integrator *ig = w->ig;
-    int rc = start(w, r, m, m->s0, &c);
-    size_t k = 0;
-    while (rc == 0 && k < n && times[k] <= 0.0)
-        memcpy(states + N * k++, m->s0, N * sizeof *states);
-    while (rc == 0 && k < n) {
-        if ((rc = viv_integrator_step(ig, times[n - 1])) != 0)
-            break;
-        while (k < n && times[k] <= ig->t) {
-            double theta = (times[k] - ig->dense_t0) / ig->dense_h;
-            for (int i = 0; i < N; i++)
-                states[N * k + i] = vivp_dense_component(ig->rcont, N, i, theta);
-            k++;
-        }
-    }
-    w->nfev += ig->nfev;
-    return rc ? fail_at(err, m, ig, rc) : VIV_OK;
+        return rc;
+    for (size_t k = 0; k < n; k++)
+        if (!vivp_finite(times[k]) || times[k] < 0 || (k > 0 && times[k] < times[k - 1]))
+            return vivp_fail(r->err, VIV_EINVAL,
+                            "times[%zu] = %g is invalid: need finite, >= 0, non-decreasing", k,
+                            times[k]);
+    r->main.nfev = 0;
+    rc = vivp_worker_sample(&r->main, r, model, times, n, states, r->err);
+    r->nfev = r->main.nfev;
+    return rc;
 }

@@ -1,4 +1,4 @@
-/* The response handle and its per-thread workers (response.c, sweep.c). */
+/* The response handle and its per-thread workers (response.c: the handle; worker.c: one run). */
 #ifndef VIV_RESPONSE_IMPL_H
 #define VIV_RESPONSE_IMPL_H
 

@@ -2,7 +2,7 @@
 #include <math.h>
 #include <stdlib.h>
 
-#include "viv_cli.h"
+#include "cli.h"
 
 /* More samples than this is surely a typo in --dt-out. */
 #define MAX_SAMPLES 10000000.0

@@ -1,7 +1,7 @@
 /* Figure 3: trajectories y/D vs x/D over the last 10 s of the window, at five U_r. */
 #include <stdlib.h>
 
-#include "viv_study.h"
+#include "study.h"
 
 static const double urs[] = {3, 5, 6.4, 8, 10};
 #define NUR (sizeof urs / sizeof urs[0])

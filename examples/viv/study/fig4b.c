@@ -13,7 +13,7 @@
  * Tolerances, and why they are enough for a screening:
  *  - the model runs integrate with rtol 1e-5, atol 1e-8 (the study's
  *    likelihood tolerances, VIV_STUDY_RTOL / VIV_STUDY_ATOL): the
- *    measures are then good to ~1e-5 relative (viv_study.h), while +-5 %
+ *    measures are then good to ~1e-5 relative (study.h), while +-5 %
  *    inputs move them by 1e-3 ... 1e-1; an index is a variance ratio, so
  *    its error from the integration is of order (1e-5 / that spread)^2;
  *  - the adaptive run stops when the remaining hierarchical contributions
@@ -29,8 +29,8 @@
 #include <math.h>
 #include <stdlib.h>
 
-#include "viv_sgc.h"
-#include "viv_study.h"
+#include "uq.h"
+#include "study.h"
 
 #define NPAR 9
 #define TOL 1e-2

@@ -1,13 +1,16 @@
 /*
- * Forward UQ of the VIV model with viv_sgc, shared by `viv sgc` (viv_sgc.c)
- * and figure 4 of the study (viv_study_fig4.c): at one U_r, the uncertain
+ * Forward UQ of the VIV model with viv_sgc, shared by `viv sgc` (sgc.c) and
+ * figures 4 and 4b of the study (study/fig4.c, study/fig4b.c): at one U_r, the uncertain
  * parameters NAME = nominal (1 + DELTA xi), xi uniform on [-1, 1], a
  * collocation grid, and per measure the mean, sd and Sobol indices.
  */
-#ifndef VIV_SGC_EXAMPLE_H
-#define VIV_SGC_EXAMPLE_H
+#ifndef VIV_TOOL_UQ_H
+#define VIV_TOOL_UQ_H
 
-#include "viv_cli.h"
+#include "cli.h"
+
+/** Adaptive runs: the default point budget. */
+#define VIV_UQ_DEFAULT_BUDGET 1000
 
 /** Grid choice: an isotropic Clenshaw-Curtis level, or an adaptive tolerance. */
 enum { VIV_UQ_LEVEL, VIV_UQ_DIMENSION, VIV_UQ_SURPLUS };
@@ -41,6 +44,9 @@ typedef struct viv_uq_result {
 int viv_uq_at(const char *cmd, const viv_uq *uq, const viv_model *model,
               const viv_response *response, double ur, viv_uq_result *res, viv_sgc **keep);
 
+/** viv sgc: an adaptive run that stopped short of its tolerance says so on stderr.
+ *  (The study's screening documents its budget stops instead.) */
+void viv_uq_report_stop(const char *cmd, const viv_uq_result *res);
 /** `ur,measure,mean,sd,points,S1_<NAME>...,ST_<NAME>...` */
 void viv_uq_header(FILE *fp, const viv_uq *uq);
 /** The four rows (one per measure) of one U_r. */

@@ -9,7 +9,7 @@
 #include <omp.h>
 #endif
 
-#include "viv_study.h"
+#include "study.h"
 
 #define SIGMA 0.05
 #define RATE 50.0   /* Hz */

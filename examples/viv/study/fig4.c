@@ -9,8 +9,8 @@
 
 #include <gsl/gsl_rng.h>
 
-#include "viv_sgc.h"
-#include "viv_study.h"
+#include "uq.h"
+#include "study.h"
 
 #define UR_STOP 12.0
 #define LEVEL 2 /* 13 points: at U_r = 6.4 level 2 and 5 agree to 8 digits */

@@ -1,10 +1,10 @@
 /*
  * viv study: the seed study (study.md) as a table of parts, one figure
- * (or a few close ones) each, one function per file (viv_study_<fig>.c).
+ * (or a few close ones) each, one function per file (<fig>.c).
  *
- * Adding a figure: write `viv_study_figN.c` defining
+ * Adding a figure: write `study/figN.c` defining
  *     const viv_study_part viv_study_figN = {"N", "figN_name", "what it shows", run};
- * declare it below and add it to the table in viv_study.c.  `run` writes
+ * declare it below and add it to the table in study.c.  `run` writes
  * DIR/<file>.csv and the PNG with viv_study_write() (or, for more files,
  * viv_study_open()/viv_study_close() and viv_study_plot()); --quick asks
  * it for a reduced version (coarser grids) that finishes in a few seconds.
@@ -12,7 +12,7 @@
 #ifndef VIV_STUDY_H
 #define VIV_STUDY_H
 
-#include "viv_cli.h"
+#include "cli.h"
 
 struct viv_study_shared; /* below */
 
@@ -35,17 +35,17 @@ typedef struct viv_study_part {
     int (*run)(const viv_study *st, const struct viv_study_part *part);
 } viv_study_part;
 
-/* The parts (one file each); viv_study.c lists them in its table. */
-extern const viv_study_part viv_study_fig2; /* viv_study_fig2.c */
-extern const viv_study_part viv_study_fig3; /* viv_study_fig3.c */
-extern const viv_study_part viv_study_fig4; /* viv_study_fig4.c */
-extern const viv_study_part viv_study_fig4b; /* viv_study_fig4b.c: 9-parameter screening */
-extern const viv_study_part viv_study_fig5; /* viv_study_fig5.c */
-extern const viv_study_part viv_study_fig6; /* viv_study_fig6.c: figures 6 and 7 */
-extern const viv_study_part viv_study_fig8;  /* viv_study_fig8.c */
-extern const viv_study_part viv_study_fig9;  /* viv_study_fig9.c */
-extern const viv_study_part viv_study_fig10; /* viv_study_fig10.c */
-extern const viv_study_part viv_study_da;   /* viv_study_da.c: delayed acceptance */
+/* The parts (one file each); study.c lists them in its table. */
+extern const viv_study_part viv_study_fig2; /* fig2.c */
+extern const viv_study_part viv_study_fig3; /* fig3.c */
+extern const viv_study_part viv_study_fig4; /* fig4.c */
+extern const viv_study_part viv_study_fig4b; /* fig4b.c: 9-parameter screening */
+extern const viv_study_part viv_study_fig5; /* fig5.c */
+extern const viv_study_part viv_study_fig6; /* fig6.c: figures 6 and 7 */
+extern const viv_study_part viv_study_fig8;  /* fig8.c */
+extern const viv_study_part viv_study_fig9;  /* fig9.c */
+extern const viv_study_part viv_study_fig10; /* fig10.c */
+extern const viv_study_part viv_study_da;   /* da.c: delayed acceptance */
 
 /**
  * Open DIR/<file>.csv for writing (a temporary name, renamed on close).
@@ -79,7 +79,7 @@ int viv_study_plot(const viv_study *st, const char *file, const char *script);
  */
 int viv_study_model(viv_model **model, viv_response **response);
 
-/* ------------------------------------------- calibration (viv_study_calib.c) */
+/* ------------------------------------------- calibration (calib.c) */
 
 /**
  * Integration tolerances inside the likelihood, chosen against sigma =
@@ -167,7 +167,7 @@ void viv_study_report_rows(FILE *fp, const viv_study_point *const *p, size_t n);
 int viv_study_loglik(double ur, double rtol, double atol, const double *theta, size_t n,
                      double *logl);
 
-/* ------------------- model runs, figures 9-10 (viv_study_predict.c) */
+/* ------------------- model runs, figures 9-10 (predict.c) */
 
 /**
  * The steady measures of 200 s runs (window 50 s, seed defaults
@@ -215,7 +215,7 @@ int viv_study_predictions(const viv_study *st, const viv_study_predictive **out)
 int viv_study_write_predictive(const viv_study *st, const viv_study_part *part,
                                const int *measures, int nm, const char *plot);
 
-/* ------------------------------------------ shared results (viv_study.c) */
+/* ------------------------------------------ shared results (study.c) */
 
 /** The verification lines of index.md, in this order. */
 enum viv_study_check {

@@ -1,7 +1,7 @@
 /* Figure 10: the cross-flow frequency fy_fn vs U_r at the calibration
  * points -- nominal, synthetic experiment, calibrated model and the 95 %
  * posterior-predictive band -- from figure 9's runs. */
-#include "viv_study.h"
+#include "study.h"
 
 static const int measures[1] = {VIV_FY_FN};
 

@@ -4,7 +4,7 @@
  * truth coverage, R-hat and ESS. */
 #include <math.h>
 
-#include "viv_study.h"
+#include "study.h"
 
 /* R-hat bound of study.md; --quick's 2 x 1000 chains are held to a looser one. */
 #define RHAT_MAX 1.01

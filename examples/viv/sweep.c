@@ -2,7 +2,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "viv_cli.h"
+#include "cli.h"
 
 /* --continuation choices; NONE when the option is absent. */
 enum { CONT_UP, CONT_DOWN, CONT_BOTH, CONT_NONE };

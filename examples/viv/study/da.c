@@ -21,7 +21,7 @@
 #include <math.h>
 #include <stdlib.h>
 
-#include "viv_study.h"
+#include "study.h"
 
 #define UR 6.4
 #define SIGMA 0.05 /* the noise of the synthetic data (study.md) */

@@ -1,5 +1,5 @@
 /* viv params: every model parameter with unit, default and valid range. */
-#include "viv_cli.h"
+#include "cli.h"
 
 static void write_params(FILE *fp)
 {

@@ -8,7 +8,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "viv_study.h"
+#include "study.h"
 
 /* The parts, in figure order. */
 static const viv_study_part *const parts[] = {

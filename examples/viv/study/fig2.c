@@ -3,7 +3,7 @@
  * for figures 9 and 10 (their nominal model). */
 #include <stdlib.h>
 
-#include "viv_study.h"
+#include "study.h"
 
 #define UR_STOP 12.0
 

@@ -5,7 +5,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "viv_cli.h"
+#include "cli.h"
 
 /* Every command, in the order `viv help` lists them. */
 static const viv_cli_command *const commands[] = {

@@ -9,7 +9,7 @@
 #include <math.h>
 #include <stdlib.h>
 
-#include "viv_study.h"
+#include "study.h"
 
 #define UR 6.4
 #define NGRID 200

@@ -1,6 +1,6 @@
 /* Figure 5: the synthetic data at U_r = 6.4 (time series and trajectory),
  * with the noise-free response of the true model. */
-#include "viv_study.h"
+#include "study.h"
 
 #define UR 6.4
 

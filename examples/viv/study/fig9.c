@@ -4,7 +4,7 @@
  * looser integration tolerance against the band width. */
 #include <math.h>
 
-#include "viv_study.h"
+#include "study.h"
 
 /* The error of a draw's measure must stay below this part of the band width. */
 #define BAND_FRACTION 0.01

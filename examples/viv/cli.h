@@ -4,9 +4,9 @@
  * model options of cli.md, CSV output to stdout or `-o FILE` (temporary
  * name + rename), a progress bar, and the exit codes.
  *
- * Adding a command: write `examples/viv_<topic>.c` defining
+ * Adding a command: write `examples/viv/<name>.c` defining
  *     const viv_cli_command viv_cmd_<name> = {"name", "one line", "usage", run};
- * declare it below and add it to the table in viv.c.  Inside `run`, list
+ * declare it below and add it to the table in main.c.  Inside `run`, list
  * the command's own options in a viv_cli_option table and hand it to
  * viv_cli_model_begin() (a command that runs the model) or to
  * viv_cli_parse() with the other tables it takes (`m.options`,
@@ -33,15 +33,15 @@ typedef struct viv_cli_command {
     int (*run)(const struct viv_cli_command *cmd, int argc, char **argv);
 } viv_cli_command;
 
-/* The commands (one file each); viv.c lists them in its table. */
-extern const viv_cli_command viv_cmd_sweep;    /* viv_sweep.c */
-extern const viv_cli_command viv_cmd_simulate; /* viv_simulate.c */
-extern const viv_cli_command viv_cmd_params;   /* viv_params.c */
-extern const viv_cli_command viv_cmd_synth;    /* viv_mcmc.c */
-extern const viv_cli_command viv_cmd_calibrate; /* viv_mcmc.c */
-extern const viv_cli_command viv_cmd_study;    /* viv_study.c */
-extern const viv_cli_command viv_cmd_sgc;       /* viv_sgc.c */
-extern const viv_cli_command viv_cmd_surrogate; /* viv_sgc.c */
+/* The commands (one file each); main.c lists them in its table. */
+extern const viv_cli_command viv_cmd_sweep;    /* sweep.c */
+extern const viv_cli_command viv_cmd_simulate; /* simulate.c */
+extern const viv_cli_command viv_cmd_params;   /* params.c */
+extern const viv_cli_command viv_cmd_synth;    /* synth.c */
+extern const viv_cli_command viv_cmd_calibrate; /* calibrate.c */
+extern const viv_cli_command viv_cmd_study;    /* study/study.c */
+extern const viv_cli_command viv_cmd_sgc;       /* sgc.c */
+extern const viv_cli_command viv_cmd_surrogate; /* surrogate.c */
 
 /* ---------------------------------------------------------------- options */
 
@@ -138,6 +138,8 @@ void viv_cli_model_free(viv_cli_model *m);
 int viv_cli_model_setup(const char *cmd, viv_cli_model *m);
 /** Usage error unless exactly `want` --ur values were given (0 = at least one). */
 int viv_cli_model_need_ur(const char *cmd, const viv_cli_model *m, size_t want);
+/** An observation model (viv_mcmc_obs) on m's model at its first --ur, when given. */
+int viv_cli_obs_new(const char *cmd, viv_cli_model *m, viv_mcmc_obs **obs);
 
 /* ----------------------------------------------------------------- output */
 

@@ -6,7 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "viv_study.h"
+#include "study.h"
 
 /* Posterior draws per point (study.md), fewer with --quick. */
 #define DRAWS 200
