@@ -48,7 +48,7 @@ BENCH_BIN := $(BENCH_SRC:test/bench/%.c=$(B)/bench/%)
 EXAMPLE_PROGS := readme_example sweep forward_uq calibrate consumer
 EXAMPLES := $(B)/bin/viv $(addprefix $(B)/bin/,$(EXAMPLE_PROGS))
 
-.PHONY: all tests deps-lib deps-test check check-unit check-fast check-cli check-study check-abi check-install check-cxx \
+.PHONY: all tests deps-lib deps-test check check-docrefs check-unit check-fast check-cli check-study check-abi check-install check-cxx \
         check-readme check-examples check-sanitize check-valgrind check-clang demo bench docs install uninstall \
         abi-baseline clean deps deps-demo
 
@@ -101,7 +101,7 @@ $(B)/bench/%: test/bench/%.c $(wildcard test/*.h test/bench/*.h) $(SHLIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_ALL) -Itest/bench -o $@ $< $(LINK_VIV)
 
-check: all deps-test check-unit check-cli check-study check-readme check-examples check-abi check-cxx check-install docs \
+check: all deps-test check-docrefs check-unit check-cli check-study check-readme check-examples check-abi check-cxx check-install docs \
        check-clang check-sanitize check-valgrind
 	@echo "make check: all passed"
 
@@ -116,6 +116,10 @@ check-cli: $(B)/bin/viv
 # viv study --quick end to end (the sanitizer build runs it too, in cli.sh).
 check-study: $(B)/bin/viv
 	sh test/study.sh $(B)/bin/viv
+
+# Every .md file that lib, include, test and examples cite is in the repository.
+check-docrefs:
+	sh test/docrefs.sh
 
 check-readme: all
 	sh test/readme.sh README.md examples/readme_example.c $(B)/bin/readme_example docs/tutorial.md $(B)

@@ -1,6 +1,6 @@
 // A C++ host of libviv: the headers' extern "C" guards give C linkage, and
 // the opaque handles sit well in std::unique_ptr with their *_free functions.
-// Checks a few facts of the model (model.md) and the sparse grid (sgc.h),
+// Checks a few facts of the model (docs/model.md) and the sparse grid (sgc.h),
 // then prints a short sweep.  Exit status 1 if a check fails.
 #include <viv.h>
 
@@ -36,7 +36,7 @@ int main()
         return 1;
     std::unique_ptr<viv_model, model_free> model(raw);
     double d = 0;
-    // model.md: D = 0.0381 m by default; f_n = sqrt(h/m)/(2 pi), m = ms + ma = 7.86 kg/m.
+    // docs/model.md: D = 0.0381 m by default; f_n = sqrt(h/m)/(2 pi), m = ms + ma = 7.86 kg/m.
     bool ok = viv_model_get(model.get(), "D", &d) == VIV_OK && d == 0.0381;
     double fn = 0, expect = std::sqrt(1076.0 / 7.86) / (2 * 3.14159265358979323846);
     ok = ok && viv_model_derived(model.get(), "fn", &fn) == VIV_OK && std::fabs(fn - expect) < 1e-12;

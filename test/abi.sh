@@ -1,5 +1,5 @@
 #!/bin/sh
-# ABI checks (library.md, "ABI rules").  Usage: abi.sh SHLIB MAP BASELINE [HEADERS_DIR]
+# ABI checks (docs/conventions.md, "ABI").  Usage: abi.sh SHLIB MAP BASELINE [HEADERS_DIR]
 #  1. the exported functions (nm -D) and the names in the version script agree, both ways;
 #  2. every function declared in the public headers is marked VIV_API and is in the map,
 #     and each module's block of the map is in alphabetical order;

@@ -1,5 +1,5 @@
 #!/bin/sh
-# End-to-end tests of the viv command line tool (cli.md).  Usage: cli.sh PATH/TO/viv
+# End-to-end tests of the viv command line tool (docs/cli.md).  Usage: cli.sh PATH/TO/viv
 # Short runs (--t-end 20 --window 10) wherever the numbers themselves do not matter.
 set -u
 VIV=${1:?usage: cli.sh PATH/TO/viv}
@@ -56,7 +56,7 @@ expect_exit 0 "" params
 expect_eq "params header" "$(head -n 1 "$T/out")" "name,unit,default,min,max"
 expect_eq "params columns" "$(columns "$T/out")" 5
 expect_eq "params rows (15 parameters + header)" "$(wc -l <"$T/out" | tr -d ' ')" 16
-# model.md: D > 0 (open bound printed as 0, no upper bound), default 0.0381.
+# docs/model.md: D > 0 (open bound printed as 0, no upper bound), default 0.0381.
 expect_eq "params D row" "$(grep '^D,' "$T/out")" "D,m,0.038100000000000002,0,inf"
 expect_eq "params ma row" "$(grep '^ma,' "$T/out")" "ma,kg/m,1.1399999999999999,0,inf"
 
@@ -64,7 +64,7 @@ expect_eq "params ma row" "$(grep '^ma,' "$T/out")" "ma,kg/m,1.1399999999999999,
 expect_exit 0 "" sweep --ur 0:2:1 $FAST
 expect_eq "sweep header" "$(head -n 1 "$T/out")" "ur,ax_d,ay_d,fy_fn,xmean_d"
 expect_eq "sweep columns" "$(columns "$T/out")" 5
-# U_r = 0 means no flow and a zero response (model.md).
+# U_r = 0 means no flow and a zero response (docs/model.md).
 expect_eq "sweep U_r = 0 row" "$(sed -n 2p "$T/out")" "0,0,0,0,0"
 # --ur ranges: floor((STOP-START)/STEP + 1e-9) + 1 values, kept in order.
 expect_exit 0 "" sweep --ur 0:1:0.1 --ur 7 --ur 3:4:0.5 $FAST
@@ -110,13 +110,13 @@ expect_eq "simulate header" "$(head -n 1 "$T/out")" "t,x_d,y_d,w,q,cl,cd"
 expect_eq "simulate columns" "$(columns "$T/out")" 7
 expect_eq "simulate times" "$(cut -d, -f1 "$T/out" | sed 1d | tr '\n' ' ')" "0 0.25 0.5 0.75 1 "
 # At t = 0 the default state (0,0,0,0,2,0,2,0): C_L = CL0 q/2 = 0.3,
-# C_D = CD0 (1 + K q^2) + CDfl w/2 = 0.12 * 5 + 0.2 = 0.8 (model.md), as %.17g.
+# C_D = CD0 (1 + K q^2) + CDfl w/2 = 0.12 * 5 + 0.2 = 0.8 (docs/model.md), as %.17g.
 expect_eq "simulate t = 0 row" "$(sed -n 2p "$T/out")" \
     "0,0,0,2,2,$(printf '%.17g,%.17g' 0.3 0.8)"
 expect_exit 0 "" simulate --ur 6.4 --t-end 2
 expect_eq "simulate default --dt-out 0.01 rows" "$(($(wc -l <"$T/out") - 1))" 201
 
-# U_r = 0 is no flow (model.md): the cylinder stays at rest, the wake at its initial
+# U_r = 0 is no flow (docs/model.md): the cylinder stays at rest, the wake at its initial
 # (2, 0, 2, 0), so C_L = 0.3 and C_D = 0.8 throughout.
 expect_exit 0 "" simulate --ur 0 --t-end 5 --dt-out 0.5
 expect_eq "simulate U_r = 0 is at rest" "$(sed 1d "$T/out" | cut -d, -f2- | sort -u)" \
@@ -232,9 +232,9 @@ expect_eq "sgc header" "$(head -n 1 "$T/out")" "ur,measure,mean,sd,points,S1_CD0
 expect_eq "sgc columns" "$(columns "$T/out")" 9
 expect_eq "sgc rows (2 U_r x 4 measures)" "$(sed 1d "$T/out" | cut -d, -f1,2 | tr '\n' ' ')" \
     "0,ax_d 0,ay_d 0,fy_fn 0,xmean_d 6.4000000000000004,ax_d 6.4000000000000004,ay_d 6.4000000000000004,fy_fn 6.4000000000000004,xmean_d "
-# U_r = 0: no flow, zero response whatever the coefficients: sd 0, Sobol indices nan (sgc.md).
+# U_r = 0: no flow, zero response whatever the coefficients: sd 0, Sobol indices nan (docs/sgc.md).
 expect_eq "sgc U_r = 0 row" "$(sed -n 2p "$T/out")" "0,ax_d,0,0,5,nan,nan,nan,nan"
-# Level 1 in 2-D is 5 points (sgc.md).
+# Level 1 in 2-D is 5 points (docs/sgc.md).
 expect_eq "sgc points" "$(sed -n 6p "$T/out" | cut -d, -f5)" 5
 # The mean of a collocation run through a nodal point: at DELTA -> its only point (level 0),
 # the mean is the nominal run itself, as viv sweep gives it.
@@ -292,7 +292,7 @@ expect_eq "fig4 header" "$(head -n 1 "$T/study/fig4_uq.csv")" \
     "ur,measure,mean,sd,points,S1_CD0,S1_CL0,ST_CD0,ST_CL0"
 expect_eq "fig4 rows (U_r 0 ... 12 step 1 in --quick, 4 measures)" \
     "$(($(wc -l <"$T/study/fig4_uq.csv") - 1))" 52
-# Monte Carlo agrees with the collocation at U_r = 3, 6.4, 10 (study.md).
+# Monte Carlo agrees with the collocation at U_r = 3, 6.4, 10 (docs/study.md).
 expect_eq "fig4 Monte Carlo check" "$(sed 1d "$T/study/fig4_uq_mc.csv" | cut -d, -f10 | tr -d '\n')" 111111
 expect_eq "fig3 U_r values" "$(sed 1d "$T/study/fig3_trajectories.csv" | cut -d, -f1 | uniq | tr '\n' ' ')" \
     "3 5 6.4000000000000004 8 10 "

@@ -1,5 +1,5 @@
 #!/bin/sh
-# The public headers as C++ (library.md: "compile cleanly as C++ too") and as strict C99,
+# The public headers as C++ (docs/conventions.md: "compile as C++ too") and as strict C99,
 # each on its own (self-contained), then examples/cxx_example.cpp built into BUILD_DIR/bin and run.
 # Usage: cxx.sh [BUILD_DIR]
 set -u

@@ -2,9 +2,9 @@
  *
  * Shared by test/test_response.c and test/bench/bench_integrate.c.  The
  * right-hand side is coded here straight from the equations of
- * shared/spec/model.md (never from lib/model/rhs.c), with the seed's
- * default parameters from model.md's table.  GSL has no dense output, so
- * the response measures are taken as integrate.md ("How fast") describes:
+ * docs/model.md (never from lib/model/rhs.c), with the seed's
+ * default parameters from docs/model.md's table.  GSL has no dense output, so
+ * the response measures are taken as docs/integrate.md ("How fast") describes:
  * the driver steps to output times sampled uniformly across the window
  * [T - T_w, T], and each extremum is refined by the parabola through the
  * extreme sample and its two neighbours.
@@ -24,10 +24,10 @@
 #define GSLREF_PI 3.14159265358979323846
 #define GSLREF_N 8
 
-/* Coupling forms of model.md: c = (x'', y''), W (x', y') or W^2 (x, y). */
+/* Coupling forms of docs/model.md: c = (x'', y''), W (x', y') or W^2 (x, y). */
 enum { GSLREF_ACCELERATION, GSLREF_VELOCITY, GSLREF_DISPLACEMENT };
 
-/* The model: parameters (model.md names), the reduced velocity, and the
+/* The model: parameters (docs/model.md names), the reduced velocity, and the
  * quantities derived from them; nfev counts right-hand-side calls. */
 typedef struct {
     double D, rho, ms, ma, rs, h, St, CL0, CD0, CDfl, Ax, Ay, ex, ey, K;
@@ -46,7 +46,7 @@ static inline void gslref_model_update(gslref_model *p)
     p->W = 2 * GSLREF_PI * p->St * p->U / p->D;
 }
 
-/* The seed defaults of model.md's parameter table, acceleration coupling. */
+/* The seed defaults of docs/model.md's parameter table, acceleration coupling. */
 static inline void gslref_model_default(gslref_model *p, double ur)
 {
     static const gslref_model seed = {
@@ -58,7 +58,7 @@ static inline void gslref_model_default(gslref_model *p, double ur)
     gslref_model_update(p);
 }
 
-/* The default initial state of model.md: (0, 0, 0, 0, 2, 0, 2, 0). */
+/* The default initial state of docs/model.md: (0, 0, 0, 0, 2, 0, 2, 0). */
 static inline void gslref_initial_state(double s[GSLREF_N])
 {
     for (int i = 0; i < GSLREF_N; i++)
@@ -66,7 +66,7 @@ static inline void gslref_initial_state(double s[GSLREF_N])
     s[4] = s[6] = 2;
 }
 
-/* Equations (1)-(4) of model.md with GSL's callback signature. */
+/* Equations (1)-(4) of docs/model.md with GSL's callback signature. */
 static inline int gslref_rhs(double t, const double s[], double ds[], void *params)
 {
     gslref_model *p = params;
@@ -200,7 +200,7 @@ static inline double gslref_crossing_frequency(const double *v, size_t m, double
     return count >= 2 ? (double)(count - 1) / (last - first) : 0.0;
 }
 
-/* The measures of model.md, and the work GSL did for them. */
+/* The measures of docs/model.md, and the work GSL did for them. */
 typedef struct {
     double ax_d, ay_d, fy_fn, xmean_d;
     double final[GSLREF_N]; /* state at t_end */

@@ -33,7 +33,7 @@ if ! cmp -s "$T/block.c" "$EXAMPLE"; then
     diff "$EXAMPLE" "$T/block.c"
 fi
 out=$("$BIN") || bad "$BIN exited $?"
-# The cross-flow lock-in band of model.md: at U_r = 6.4, ay/D of order 0.2, f/f_n in 0.95..1.3.
+# The cross-flow lock-in band of docs/model.md: at U_r = 6.4, ay/D of order 0.2, f/f_n in 0.95..1.3.
 echo "$out" | awk '{ for (i = 1; i <= NF; i++) { if ($i == "ay/D") ay = $(i + 2); if ($i == "f/f_n") f = $(i + 2) } }
     END { sub(",", "", ay); exit !(ay > 0.1 && ay < 0.4 && f > 0.95 && f < 1.3) }' ||
     bad "unexpected output: $out"

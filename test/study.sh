@@ -1,5 +1,5 @@
 #!/bin/sh
-# End to end: `viv study --quick` (study.md, cli.md).  Usage: study.sh PATH/TO/viv
+# End to end: `viv study --quick` (docs/study.md, docs/cli.md).  Usage: study.sh PATH/TO/viv
 # Every file index.md lists is written, each CSV is rectangular with the documented
 # header, figures 8-10 hold what the tool itself computes (viv sweep at the same
 # parameters, bit for bit), the verification lines are present and pass, and the
@@ -26,7 +26,7 @@ check() {
     awk -F, "$2" "$3" >"$T/why" 2>&1 || fail "$1: $(cat "$T/why")"
 }
 
-# The true coefficients of the synthetic experiment (study.md) at U_r = $1: "CD0 CL0".
+# The true coefficients of the synthetic experiment (docs/study.md) at U_r = $1: "CD0 CL0".
 truth() { awk -v u="$1" 'BEGIN { g = exp(-((u - 6.5) / 1.5) ^ 2); printf "%.17g %.17g", 0.12 * (1 + 0.3 * g), 0.3 * (1 + 0.6 * g) }'; }
 
 tests=$((tests + 1))
@@ -87,7 +87,7 @@ done
 # ------------------------------------------------------------ figures 9 and 10
 # Each column is a 200 s run of the tool: nominal = viv sweep at the defaults (figure 2's
 # row where figure 2 has the U_r), truth = at the true coefficients (fig8's, checked
-# above against study.md's formula), calibrated = at the posterior means of fig8 -- all
+# above against docs/study.md's formula), calibrated = at the posterior means of fig8 -- all
 # bit for bit.  fig10 is fy_fn of the same runs.
 # fig8 column $1 of parameter $2 at U_r = $3.
 fig8() { awk -F, -v c="$1" -v p="$2" -v u="$3" '$1 == u && $2 == p { print $c }' "$S/fig8_parameters.csv"; }

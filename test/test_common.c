@@ -10,7 +10,7 @@ static void test_version_number_matches_headers(void **state)
 {
     (void)state;
     assert_int_equal(viv_version_number(), VIV_VERSION_NUMBER);
-    /* library.md: MAJOR * 10000 + MINOR * 100 + PATCH. */
+    /* docs/conventions.md: MAJOR * 10000 + MINOR * 100 + PATCH. */
     assert_int_equal(VIV_VERSION_NUMBER,
                      VIV_VERSION_MAJOR * 10000 + VIV_VERSION_MINOR * 100 + VIV_VERSION_PATCH);
 }

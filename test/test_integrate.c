@@ -81,7 +81,7 @@ static void test_fixed_step_global_error_is_fifth_order(void **state)
         err[k] = hypot(y[0] - sin(T), y[1] - cos(T));
         viv_integrator_free(ig);
     }
-    assert_slope(h, err, 5, 5.0, 0.3, "fixed-step global error"); /* integrate.md: 5 +- 0.3 */
+    assert_slope(h, err, 5, 5.0, 0.3, "fixed-step global error"); /* docs/integrate.md: 5 +- 0.3 */
 }
 
 /* The achieved error follows rtol: it falls with rtol (slope near 1 in

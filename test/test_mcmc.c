@@ -101,7 +101,7 @@ static void assert_var(const viv_mcmc *m, long burn, int i, double truth, double
 /* Linear-Gaussian model y = th1 + th2 t, t = 0..4, sigma = 0.5, flat
  * prior (uniform, 100 posterior sd wide each way): the posterior is
  * N(least squares, sigma^2 (G^T G)^-1), covariance [[0.15, -0.05],
- * [-0.05, 0.025]] (mcmc.md; G^T G = [[5, 10], [10, 30]]). */
+ * [-0.05, 0.025]] (docs/mcmc.md; G^T G = [[5, 10], [10, 30]]). */
 static int line_predict(const double *th, double *pred, int chain, void *user)
 {
     (void)chain, (void)user;
@@ -827,7 +827,7 @@ static void test_viv_likelihood_results_do_not_depend_on_threads(void **state)
 
 /* ------------------------------------------------ the VIV calibration */
 
-/* study.md: the true parameters at U_r, g = exp(-((U_r - 6.5)/1.5)^2). */
+/* docs/study.md: the true parameters at U_r, g = exp(-((U_r - 6.5)/1.5)^2). */
 static void truth(double ur, double *cd0, double *cl0)
 {
     double g = exp(-pow((ur - 6.5) / 1.5, 2));

@@ -1,7 +1,7 @@
 /* viv_model: parameters, derived quantities, right-hand side and forces,
- * parameter files and bad input.  Reference numbers come from model.md
+ * parameter files and bad input.  Reference numbers come from docs/model.md
  * (the parameter table and its derived values) and from the equations of
- * model.md coded again, independently, in this file. */
+ * docs/model.md coded again, independently, in this file. */
 #include <math.h>
 #include <stdio.h>
 #include <unistd.h>
@@ -11,7 +11,7 @@
 
 #define PI 3.14159265358979323846
 
-/* model.md, "Parameters and seed defaults", in table order. */
+/* docs/model.md, "Parameters", in the order given there. */
 static const struct {
     const char *name;
     double def;
@@ -39,7 +39,7 @@ static int teardown(void **state)
 }
 
 /* ---------------------------------------------------------------------- */
-/* The equations of model.md, coded here from the page, not from lib/.    */
+/* The equations of docs/model.md, coded here from the page, not from lib/.    */
 
 typedef struct {
     double D, rho, ms, ma, rs, h, St, CL0, CD0, CDfl, Ax, Ay, ex, ey, K, ur;
@@ -122,7 +122,7 @@ static void test_derived_quantities_match_model_md(void **state)
 {
     viv_model *m = *state;
     double v;
-    /* model.md: m = 7.86 kg/m, f_n ~ 1.862 Hz, m* ~ 5.89, zeta ~ 5.0e-4,
+    /* docs/model.md: m = 7.86 kg/m, f_n ~ 1.862 Hz, m* ~ 5.89, zeta ~ 5.0e-4,
      * U ~ 0.85 m/s at U_r = 12. */
     assert_int_equal(viv_model_derived(m, "m", &v), 0);
     assert_rel(v, 7.86, 1e-12);
@@ -226,7 +226,7 @@ static void test_wake_driven_by_host_motion_matches_full_system(void **state)
     }
 }
 
-/* U_r = 0: no flow, no force, the structure stays at rest (model.md). */
+/* U_r = 0: no flow, no force, the structure stays at rest (docs/model.md). */
 static void test_zero_flow_gives_no_force(void **state)
 {
     viv_model *m = *state;

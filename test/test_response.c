@@ -1,6 +1,6 @@
-/* The steady-state response (integrate.md, model.md "Steady-state response
+/* The steady-state response (docs/integrate.md, docs/model.md "Response
  * measures"): agreement with an independent GSL reference (gslref.h),
- * convergence, the expected shape of model.md, sweeps, continuation,
+ * convergence, the expected shape of docs/model.md, sweeps, continuation,
  * sampling, and bad input. */
 #include <math.h>
 #include <stdio.h>
@@ -12,7 +12,7 @@
 
 enum { NS = VIV_MODEL_NSTATE };
 
-/* The reference of issue 2: GSL rk8pd at rtol 1e-12, the window sampled
+/* The reference (docs/integrate.md): GSL rk8pd at rtol 1e-12, the window sampled
  * 2000 times per second with parabola-refined extrema.  Its own sampling
  * error on the amplitudes is about 1e-8 relative (it falls as dt^3:
  * measured 6e-9 at 2000/s against 5e-11 at 10000/s). */
@@ -61,7 +61,7 @@ static void assert_matches_reference(const double out[VIV_NMEASURES], const gslr
     assert_rel(out[VIV_XMEAN_D], ref->xmean_d, rel);
 }
 
-/* (a) issue 2: libviv at rtol 1e-11 agrees with GSL rk8pd at 1e-12
+/* docs/integrate.md: libviv at rtol 1e-11 agrees with GSL rk8pd at 1e-12
  * within 1e-6 relative.  U_r = 3 is off lock-in, 6.4 inside it. */
 static void agrees_with_gsl_rk8pd(double ur)
 {
@@ -86,7 +86,7 @@ static void test_agrees_with_gsl_rk8pd_at_ur_6_4(void **state)
     agrees_with_gsl_rk8pd(6.4);
 }
 
-/* (e) model.md: at rtol 1e-8 (the default, atol 1e-10) the measures agree
+/* docs/integrate.md: at rtol 1e-8 (the default, atol 1e-10) the measures agree
  * with a tight independent reference to about 1e-4 relative. */
 static void test_default_tolerance_converges_to_1e_4(void **state)
 {
@@ -102,7 +102,7 @@ static void test_default_tolerance_converges_to_1e_4(void **state)
     }
 }
 
-/* (b) model.md: U_r = 0 is no flow, no force, and a zero response; the
+/* docs/model.md: U_r = 0 is no flow, no force, and a zero response; the
  * cylinder stays at rest and the wake at its initial state. */
 static void test_zero_flow_gives_zero_response(void **state)
 {
@@ -120,8 +120,8 @@ static void test_zero_flow_gives_zero_response(void **state)
     viv_model_free(m);
 }
 
-/* (f) The shape model.md expects with the defaults (a coarse check, its
- * numbers are model.md's, not tuned): in-line resonance near U_r 2.5 with
+/* The shape docs/model.md expects with the defaults (a coarse check, its
+ * numbers are docs/model.md's, not tuned): in-line resonance near U_r 2.5 with
  * ax_d about 0.15; lock-in from about 4 to 8.5 with fy_fn in 0.95-1.3 and
  * ay_d of order 0.2; small amplitudes past 9. */
 static void test_response_has_the_shape_of_model_md(void **state)
@@ -157,7 +157,7 @@ static viv_response *short_runs(void) { return response_with(1e-7, 1e-10, 60, 20
 static const double sweep_ur[] = {3.0, 5.0, 6.4, 10.0};
 enum { NSWEEP = sizeof sweep_ur / sizeof *sweep_ur };
 
-/* (c) integrate.md: independent runs in parallel, identical for any
+/* docs/integrate.md: independent runs in parallel, bit-identical for any
  * thread count, and each row the same as a single compute. */
 static void test_sweep_rows_do_not_depend_on_threads(void **state)
 {
@@ -214,7 +214,7 @@ static void test_sweep_row_equals_single_compute(void **state)
     assert_sweep_replays(viv_response_sweep, sweep_ur, NSWEEP, 0);
 }
 
-/* (d) integrate.md: a continuation sweep's first run starts from the
+/* docs/integrate.md: a continuation sweep's first run starts from the
  * model's initial state, each next one from the previous final state;
  * replayed here by hand with viv_response_compute and final_state. */
 static void test_continuation_follows_the_previous_final_state(void **state)
@@ -225,7 +225,7 @@ static void test_continuation_follows_the_previous_final_state(void **state)
     assert_sweep_replays(viv_response_continuation, ur, sizeof ur / sizeof *ur, 1);
 }
 
-/* (h) The sampled time history agrees with GSL rk8pd stepped to the same
+/* The sampled time history agrees with GSL rk8pd stepped to the same
  * times: each component within 1e-7 of its scale (its largest magnitude
  * over the samples).  Measured agreement is about 1e-9. */
 static void test_sample_agrees_with_gsl(void **state)

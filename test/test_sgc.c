@@ -96,7 +96,7 @@ static double iso_error(const genz *g, int rule, int level, size_t *points)
 
 /* ------------------------------------------------------------ point counts */
 
-/* sgc.md: d = 2, L = 0 ... 6. */
+/* docs/sgc.md: d = 2, L = 0 ... 6. */
 static void test_cc_point_counts_in_two_dimensions(void **state)
 {
     (void)state;
@@ -390,7 +390,7 @@ static void test_genz_local_rule_errors_fall_with_level(void **state)
     }
 }
 
-/* sgc.md: the corner peak in 4 or more dimensions converges slowly and not
+/* docs/sgc.md: the corner peak in 4 or more dimensions converges slowly and not
  * monotonically; check the trend only. */
 static void test_corner_peak_in_four_dimensions_trends_down(void **state)
 {
@@ -438,7 +438,7 @@ static double iso_error_with_points(const genz *g, int rule, size_t n, size_t *p
     }
 }
 
-/* sgc.md: surplus-adaptive reaches 1e-3 on the discontinuous function
+/* docs/sgc.md: surplus-adaptive reaches 1e-3 on the discontinuous function
  * (d = 2, a = (5, 5), u = (0.5, 0.5)) with fewer points than the
  * isotropic grid: isotropic grids (either rule) with as many points are
  * still far off (the Clenshaw-Curtis rule at its largest level has fewer
@@ -461,7 +461,7 @@ static void test_surplus_adaptive_beats_isotropic_on_discontinuous(void **state)
     assert_true(ecc > 1e-3 && ell > 1e-3);
 }
 
-/* sgc.md: dimension-adaptive reaches 1e-6 on the anisotropic product peak
+/* docs/sgc.md: dimension-adaptive reaches 1e-6 on the anisotropic product peak
  * (d = 4, a = (10, 2, 0.5, 0.1), u = 0.5) with fewer points than isotropic. */
 static void test_dimension_adaptive_beats_isotropic_on_anisotropic_peak(void **state)
 {
@@ -641,7 +641,7 @@ static int constant_cb(const double *x, double *out, void *user)
     return 0;
 }
 
-/* sgc.md: zero variance gives nan indices, not an error. */
+/* docs/sgc.md: zero variance gives nan indices, not an error. */
 static void test_zero_variance_output_has_nan_sobol_indices(void **state)
 {
     (void)state;
@@ -1102,7 +1102,7 @@ static void test_viv_model_context_rejects_unknown_names(void **state)
 
 /* ------------------------------------------------------------ the VIV model */
 
-/* study.md, figure 4, at U_r = 6.4: CD0 = 0.12 (1 + 0.05 xi1), CL0 = 0.3
+/* docs/study.md, figure 4, at U_r = 6.4: CD0 = 0.12 (1 + 0.05 xi1), CL0 = 0.3
  * (1 + 0.05 xi2).  Reference: plain Monte Carlo, 1000 seeded samples
  * (MT19937 with GSL's default seed 0); the standard error of the mean is
  * s / sqrt(N) and that of the standard deviation, by the delta method,

@@ -1,5 +1,5 @@
 /* viv calibrate: Bayesian calibration of model parameters by MCMC on measured
- * or synthetic data (mcmc.md, cli.md). */
+ * or synthetic data (docs/mcmc.md, docs/cli.md). */
 #include <errno.h>
 #include <math.h>
 #include <stdlib.h>

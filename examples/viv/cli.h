@@ -1,7 +1,7 @@
 /*
  * The pieces every `viv` command shares: the command table entry, a
  * table-driven option parser (which also writes `viv CMD --help`), the
- * model options of cli.md, CSV output to stdout or `-o FILE` (temporary
+ * model options of docs/cli.md, CSV output to stdout or `-o FILE` (temporary
  * name + rename), a progress bar, and the exit codes.
  *
  * Adding a command: write `examples/viv/<name>.c` defining
@@ -21,7 +21,7 @@
 
 #include <viv.h>
 
-/** Exit codes (cli.md). */
+/** Exit codes (docs/cli.md). */
 enum { VIV_CLI_OK = 0, VIV_CLI_FAIL = 1, VIV_CLI_USAGE = 2 };
 
 /** One command of the tool. */
@@ -105,7 +105,7 @@ int viv_cli_to_double(const char *s, double *v);
 /* ---------------------------------------------------------- model options */
 
 /**
- * The model options of cli.md, as parsed (apply them with
+ * The model options of docs/cli.md, as parsed (apply them with
  * viv_cli_model_setup).  Its option table points into it: do not copy one.
  */
 typedef struct viv_cli_model {

@@ -1,5 +1,5 @@
 /*
- * viv: the libviv command line tool (cli.md), over the public API only.
+ * viv: the libviv command line tool (docs/cli.md), over the public API only.
  * Each command lives in its own file; this one only dispatches.
  */
 #include <stdio.h>

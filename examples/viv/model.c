@@ -1,4 +1,5 @@
-/* The model options every model command shares (cli.md): --ur, --set, --params, --coupling, tolerances and times. */
+/* The model options every model command shares (docs/cli.md): --ur, --set, --params,
+ * --coupling, tolerances and times. */
 #include "cli.h"
 
 #include <math.h>

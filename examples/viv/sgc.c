@@ -1,4 +1,5 @@
-/* viv sgc: forward UQ of the steady response by sparse-grid collocation (sgc.md, cli.md). */
+/* viv sgc: forward UQ of the steady response by sparse-grid collocation (docs/sgc.md,
+ * docs/cli.md). */
 #include <limits.h>
 #include <math.h>
 #include <stdlib.h>

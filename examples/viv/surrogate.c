@@ -1,4 +1,4 @@
-/* viv surrogate eval: a saved surrogate at points read from stdin (cli.md). */
+/* viv surrogate eval: a saved surrogate at points read from stdin (docs/cli.md). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>

@@ -1,4 +1,4 @@
-/* viv synth: synthetic noisy data t,x_d,y_d from the initial state at one U_r (cli.md). */
+/* viv synth: synthetic noisy data t,x_d,y_d from the initial state at one U_r (docs/cli.md). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -66,7 +66,7 @@ static int synth(const viv_cli_command *cmd, int argc, char **argv)
         {NULL, 0, NULL, NULL, NULL, NULL, NULL},
     };
     viv_cli_model_init(&m);
-    m.t_end = 10; /* synth's own default (cli.md) */
+    m.t_end = 10; /* synth's own default (docs/cli.md) */
     viv_cli_output_init(&o, NULL);
     const viv_cli_option *const tables[] = {m.options, own, o.options, NULL};
     int rc = viv_cli_parse(cmd, argc, argv, tables, 0, NULL);

@@ -42,7 +42,7 @@ enum viv_coupling {
 };
 
 /**
- * Create a model with the seed defaults (`model.md`), acceleration
+ * Create a model with the seed defaults (docs/model.md), acceleration
  * coupling, `U_r = 0` and the default initial state (0,0,0,0,2,0,2,0).
  * @return 0, VIV_EINVAL if `out` is NULL, VIV_ENOMEM.
  */

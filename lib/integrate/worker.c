@@ -1,5 +1,5 @@
-/* The steady-state response of the model (model.md, "Steady-state
- * response measures"), measured on the dense output of each step. */
+/* The steady-state response of the model (docs/model.md, "Response
+ * measures"), measured on the dense output of each step. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>

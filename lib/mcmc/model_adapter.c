@@ -1,5 +1,5 @@
 /* The VIV pieces of the calibration: synthetic data from the model, and
- * the two observation models of mcmc.md -- (a) the time series of x/D,
+ * the two observation models of docs/mcmc.md -- (a) the time series of x/D,
  * y/D at the sample times from the initial state, (b) the steady-state
  * measures ax_d, ay_d, fy_fn at a set of U_r -- as the Gaussian likelihood
  * of a sampler.  Every chain runs the model in its own workspace. */

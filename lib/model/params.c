@@ -11,7 +11,7 @@ typedef struct {
     int min_open; /* 1: value > min, 0: value >= min */
 } param_desc;
 
-/* Seed defaults and valid ranges (model.md); every maximum is +Inf. */
+/* Seed defaults and valid ranges (docs/model.md); every maximum is +Inf. */
 static const param_desc params[P_COUNT] = {
     {"D", "m", 0.0381, 0, 1},       {"rho", "kg/m^3", 1000, 0, 1},
     {"ms", "kg/m", 6.72, 0, 1},     {"ma", "kg/m", 1.14, 0, 0},

@@ -1,6 +1,6 @@
 /* make bench: libviv's Dormand-Prince integrator against GSL's rkf45,
  * rkck and rk8pd on the VIV model, side by side in the same run,
- * single-threaded (integrate.md, "How fast").
+ * single-threaded (docs/integrate.md, "How fast").
  *
  *  1. The job: the 200 s run at U_r = 3, 5, 6.4, 7, 10 and its ay_d.
  *     libviv measures on its dense output (viv_response_compute); GSL

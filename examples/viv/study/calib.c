@@ -1,4 +1,4 @@
-/* The calibration pieces of the study (study.md, "Synthetic experiment"
+/* The calibration pieces of the study (docs/study.md, "Synthetic experiment"
  * and "Calibration"): the true parameters, the synthetic data, and a DRAM
  * calibration of CD0, CL0 at one U_r, shared by the figure parts. */
 #include <math.h>
@@ -84,10 +84,10 @@ static int progress_cb(long done, long total, void *user)
     return 0;
 }
 
-/* The uniform priors of CD0 and CL0 (study.md). */
+/* The uniform priors of CD0 and CL0 (docs/study.md). */
 static const double prior[2][2] = {{0.06, 0.24}, {0.15, 0.60}};
 
-/* Priors, chains and data: study.md's calibration on a ready sampler. */
+/* Priors, chains and data: docs/study.md's calibration on a ready sampler. */
 static int configure(viv_mcmc *m, const viv_study_calib *c, viv_mcmc_obs *obs,
                      const viv_study_series *s)
 {
@@ -210,7 +210,7 @@ static int max_threads(void)
 #endif
 }
 
-/* study.md's report of a finished run. */
+/* docs/study.md's report of a finished run. */
 static void summarize(viv_study_point *p)
 {
     viv_model *def = NULL;

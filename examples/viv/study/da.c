@@ -1,4 +1,4 @@
-/* Surrogate-accelerated calibration at U_r = 6.4 (study.md, last
+/* Surrogate-accelerated calibration at U_r = 6.4 (docs/study.md, "Calibration", last
  * paragraph; beyond the seed):
  *  1. a collocation surrogate of log SS_q over the prior box: viv_sgc's
  *     dimension-adaptive Clenshaw-Curtis grid on (CD0, CL0), fed by ask /
@@ -24,7 +24,7 @@
 #include "study.h"
 
 #define UR 6.4
-#define SIGMA 0.05 /* the noise of the synthetic data (study.md) */
+#define SIGMA 0.05 /* the noise of the synthetic data (docs/study.md) */
 /* Surrogate: relative tolerance of the dimension-adaptive run on log SS_q,
  * largest 1-D level, and point budget (each point is one 10 s likelihood
  * run, ~1200 in all: under a second).  The exact stage then keeps ~99 % of

@@ -1,7 +1,7 @@
 /* Figure 4: forward UQ, CD0 = 0.12 (1 + 0.05 xi1), CL0 = 0.3 (1 + 0.05 xi2),
  * xi uniform on [-1, 1]^2, Smolyak Clenshaw-Curtis collocation at every
  * U_r in [0, 12] step 0.25: mean +- 2 sd of ax_d, ay_d and the Sobol
- * indices of CD0 and CL0.  Verified (study.md) at U_r = 3, 6.4 and 10
+ * indices of CD0 and CL0.  Verified (docs/study.md) at U_r = 3, 6.4 and 10
  * against plain Monte Carlo with 1000 seeded samples, an independent
  * stream at each (MT19937, seeds 0, 1, 2). */
 #include <math.h>

@@ -1,4 +1,4 @@
-/* Figure 4b: screening (study.md, table row 4b; beyond the seed).  All
+/* Figure 4b: screening (docs/study.md, table row 4b; beyond the seed).  All
  * nine empirical parameters St, CL0, CD0, CDfl, Ax, Ay, ex, ey, K at
  * nominal (1 + 0.05 xi), xi uniform on [-1, 1]^9, at U_r = 1, 2, ..., 12:
  * the total Sobol indices of ax_d and ay_d by dimension-adaptive

@@ -1,7 +1,7 @@
 /* Figures 6 and 7 at U_r = 6.4: one DRAM calibration of CD0, CL0 on the
- * data of figure 5 (study.md), then
+ * data of figure 5 (docs/study.md), then
  *  - fig6_posterior: kernel densities of the pooled chains after burn-in,
- *    truth marked; fig6_summary: the per-point report of study.md; and
+ *    truth marked; fig6_summary: the per-point report of docs/study.md; and
  *    fig6_tolerance: the posterior means with the likelihood's
  *    integration tolerances tightened tenfold (by reweighting the draws);
  *  - fig7_chains: each chain's running relative error |mean_k - truth| /
@@ -85,7 +85,7 @@ static int write_fig6(const viv_study *st, const viv_mcmc *m, long burn, const d
     return rc == VIV_CLI_OK ? viv_study_plot(st, "fig6_posterior", script) : rc;
 }
 
-/* study.md's report for the point: mean, sd, 95 %, ESS, R-hat, acceptance, truth inside. */
+/* docs/study.md's report for the point: mean, sd, 95 %, ESS, R-hat, acceptance, truth inside. */
 static int write_summary(const viv_study *st, const viv_study_point *p)
 {
     viv_cli_output o;
@@ -139,7 +139,7 @@ static int write_fig7(const viv_study *st, const viv_mcmc *m, long burn, const d
 #define NCHECK 2000
 #define NCHECK_QUICK 250
 
-/* study.md: tightening the tolerances tenfold moves the posterior means by
+/* docs/study.md: tightening the tolerances tenfold moves the posterior means by
  * less than a tenth of a posterior sd.  The posterior under the tight
  * tolerances is the loose one reweighted by exp(logL_tight - logL_loose)
  * (importance sampling on the same draws: no new chains, and no Monte

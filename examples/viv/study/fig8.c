@@ -1,12 +1,12 @@
 /* Figure 8: CD0(U_r) and CL0(U_r) at every calibration point -- nominal,
- * truth, posterior mean with its 95 % interval -- and study.md's report
+ * truth, posterior mean with its 95 % interval -- and docs/study.md's report
  * per point (fig8_parameters.csv), with the calibration's verification:
  * truth coverage, R-hat and ESS. */
 #include <math.h>
 
 #include "study.h"
 
-/* R-hat bound of study.md; --quick's 2 x 1000 chains are held to a looser one. */
+/* R-hat bound of docs/study.md; --quick's 2 x 1000 chains are held to a looser one. */
 #define RHAT_MAX 1.01
 #define RHAT_MAX_QUICK 1.1
 
@@ -46,7 +46,7 @@ static void rows(FILE *fp, const void *data)
     viv_study_report_rows(fp, r->p, r->n);
 }
 
-/* study.md: the truth inside the 95 % interval at most points, R-hat < 1.01 everywhere. */
+/* docs/study.md: the truth inside the 95 % interval at most points, R-hat < 1.01 everywhere. */
 static void verify(const viv_study *st, const viv_study_point *const *p, size_t n)
 {
     static const char *const names[2] = {"CD0", "CL0"};

@@ -8,7 +8,7 @@
 
 #include "study.h"
 
-/* Posterior draws per point (study.md), fewer with --quick. */
+/* Posterior draws per point (docs/study.md), fewer with --quick. */
 #define DRAWS 200
 #define DRAWS_QUICK 20
 

@@ -238,7 +238,7 @@ static size_t sorted_points(const viv_study_shared *sh, const viv_study_point **
     return n;
 }
 
-/* study.md's report per calibration point, as a table. */
+/* docs/study.md's report per calibration point, as a table. */
 static void calibration_table(FILE *fp, const viv_study_shared *sh)
 {
     static const char *const names[2] = {"CD0", "CL0"};
@@ -246,7 +246,7 @@ static void calibration_table(FILE *fp, const viv_study_shared *sh)
     size_t n = sorted_points(sh, p);
     if (n == 0)
         return;
-    fputs("\n## Calibration per point\n\nDRAM on the synthetic data (study.md); pooled chains "
+    fputs("\n## Calibration per point\n\nDRAM on the synthetic data (docs/study.md); pooled chains "
           "after burn-in. Time: wall-clock seconds of the point's run on its thread.\n\n"
           "| U_r | param | truth | mean | sd | 95 % interval | ESS | R-hat | accept | truth "
           "inside | time [s] |\n|---|---|---|---|---|---|---|---|---|---|---|\n",

@@ -1,5 +1,5 @@
 /*
- * viv study: the seed study (study.md) as a table of parts, one figure
+ * viv study: the seed study (docs/study.md) as a table of parts, one figure
  * (or a few close ones) each, one function per file (<fig>.c).
  *
  * Adding a figure: write `study/figN.c` defining
@@ -93,7 +93,7 @@ int viv_study_model(viv_model **model, viv_response **response);
 #define VIV_STUDY_RTOL 3e-5
 #define VIV_STUDY_ATOL 3e-8
 
-/** The true parameters of the synthetic experiment at `ur` (study.md). */
+/** The true parameters of the synthetic experiment at `ur` (docs/study.md). */
 void viv_study_truth(double ur, double *cd0, double *cl0);
 
 /** A time series: `n` samples of t, x/D, y/D (one allocation, owned by `t`). */
@@ -119,7 +119,7 @@ typedef struct viv_study_calib {
     int pilot; /**< the starts: the best cells of a pilot x pilot grid on the prior box */
 } viv_study_calib;
 
-/** study.md's settings at `ur` (4 chains x 10000, pilot 16; --quick 2 x 1000, pilot 8). */
+/** docs/study.md's settings at `ur` (4 chains x 10000, pilot 16; --quick 2 x 1000, pilot 8). */
 void viv_study_calib_default(viv_study_calib *c, const viv_study *st, double ur);
 
 /** Calibration points: U_r = 1, 2, ..., 12 and 6.4 (--quick: 2, 4, 6.4). */
@@ -127,7 +127,7 @@ void viv_study_calib_default(viv_study_calib *c, const viv_study *st, double ur)
 /** The calibration points of the run, ascending, into `ur`; returns how many. */
 size_t viv_study_calib_points(const viv_study *st, double ur[VIV_STUDY_MAX_POINTS]);
 
-/** One calibrated point: the sampler with its samples and study.md's report. */
+/** One calibrated point: the sampler with its samples and docs/study.md's report. */
 typedef struct viv_study_point {
     double ur;
     viv_mcmc *m;                         /**< DRAM run, samples kept */
