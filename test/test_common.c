@@ -32,6 +32,7 @@ static void test_status_codes_have_fixed_numbers_and_names(void **state)
         int code, number;
         const char *word; /* a word the name must contain */
     } table[] = {
+        {VIV_STOPPED, 1, "stop"},
         {VIV_OK, 0, ""},           {VIV_EINVAL, -1, "invalid"},  {VIV_ENOMEM, -2, "memory"},
         {VIV_ESTEP, -3, "step"},   {VIV_EMAXSTEPS, -4, "step"},  {VIV_ENONFINITE, -5, ""},
         {VIV_ECALLBACK, -6, "callback"}, {VIV_EIO, -7, ""},      {VIV_EFORMAT, -8, ""},
@@ -53,8 +54,31 @@ static void test_unknown_status_is_unknown_error(void **state)
 {
     (void)state;
     assert_string_equal(viv_strerror(-12), "unknown error");
-    assert_string_equal(viv_strerror(1), "unknown error");
+    assert_string_equal(viv_strerror(2), "unknown error");
     assert_string_equal(viv_strerror(-2147483647 - 1), "unknown error");
+}
+
+/* common.h: the module-specific "stopped" codes are the one positive VIV_STOPPED. */
+static void test_stopped_codes_are_viv_stopped(void **state)
+{
+    (void)state;
+    assert_int_equal(VIV_STOPPED, 1);
+    assert_int_equal(VIV_INTEGRATOR_STOPPED, VIV_STOPPED);
+    assert_int_equal(VIV_MCMC_STOPPED, VIV_STOPPED);
+    assert_non_null(strstr(viv_strerror(VIV_STOPPED), "stopped"));
+}
+
+/* A failing call records its message in the thread's last error. */
+static void test_failing_call_sets_last_errmsg(void **state)
+{
+    (void)state;
+    assert_non_null(viv_last_errmsg());
+    viv_response *r;
+    assert_int_equal(viv_response_new(&r), 0);
+    assert_int_equal(viv_response_set_times(r, 10, 20), VIV_EINVAL);
+    assert_non_null(strstr(viv_last_errmsg(), "window = 20"));
+    assert_string_equal(viv_last_errmsg(), viv_response_errmsg(r));
+    viv_response_free(r);
 }
 
 int main(void)
@@ -64,6 +88,8 @@ int main(void)
         cmocka_unit_test(test_version_string_is_major_minor_patch),
         cmocka_unit_test(test_status_codes_have_fixed_numbers_and_names),
         cmocka_unit_test(test_unknown_status_is_unknown_error),
+        cmocka_unit_test(test_stopped_codes_are_viv_stopped),
+        cmocka_unit_test(test_failing_call_sets_last_errmsg),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -573,7 +573,8 @@ static void test_bad_calls_are_refused(void **state)
     double t0, t1;
     viv_integrator_last_step(ig, &t0, &t1);
     assert_int_equal(viv_integrator_dense(ig, t1 + 1, y), VIV_EINVAL);
-    assert_non_null(strstr(viv_integrator_errmsg(ig), "outside the last step"));
+    /* dense() takes a const handle: the message is the thread's, not the handle's */
+    assert_non_null(strstr(viv_last_errmsg(), "outside the last step"));
     assert_int_equal(viv_integrator_dense(ig, NAN, y), VIV_EINVAL);
     assert_int_equal(viv_integrator_dense(ig, t1, NULL), VIV_EINVAL);
     assert_int_equal(viv_integrator_step(NULL, 1), VIV_EINVAL);

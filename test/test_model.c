@@ -3,6 +3,8 @@
  * (the parameter table and its derived values) and from the equations of
  * model.md coded again, independently, in this file. */
 #include <math.h>
+#include <pthread.h>
+#include <sched.h>
 #include <stdio.h>
 #include <unistd.h>
 
@@ -319,17 +321,67 @@ static void test_bad_parameter_values_are_refused(void **state)
     }
 }
 
+/* One thread failing again and again on the shared const model with its own name. */
+typedef struct {
+    const viv_model *model;
+    const char *name;
+    pthread_barrier_t *start;
+    int own; /* failures whose message named this thread's parameter */
+} failing_thread;
+
+enum { NFAIL = 2000 };
+
+static void *fail_repeatedly(void *arg)
+{
+    failing_thread *t = arg;
+    pthread_barrier_wait(t->start);
+    for (int i = 0; i < NFAIL; i++) {
+        double v;
+        if (viv_model_get(t->model, t->name, &v) == VIV_EINVAL &&
+            strstr(viv_last_errmsg(), t->name))
+            t->own++;
+        sched_yield();
+    }
+    return NULL;
+}
+
+/* common.h: a const handle is never written; the message of a failing call
+ * on one goes to the calling thread's last error.  Two threads fail at once
+ * on one shared model with different names: each reads its own message
+ * every time, and the handle's message stays as it was. */
+static void test_const_model_failures_keep_each_threads_message(void **state)
+{
+    viv_model *m = *state;
+    assert_int_equal(viv_model_set(m, "Dx", 1), VIV_EINVAL); /* the handle's last error */
+    pthread_barrier_t start;
+    assert_int_equal(pthread_barrier_init(&start, NULL, 2), 0);
+    failing_thread t[2] = {{m, "alpha_param", &start, 0}, {m, "beta_param", &start, 0}};
+    pthread_t id[2];
+    for (int k = 0; k < 2; k++)
+        assert_int_equal(pthread_create(&id[k], NULL, fail_repeatedly, &t[k]), 0);
+    for (int k = 0; k < 2; k++)
+        assert_int_equal(pthread_join(id[k], NULL), 0);
+    pthread_barrier_destroy(&start);
+    assert_int_equal(t[0].own, NFAIL);
+    assert_int_equal(t[1].own, NFAIL);
+    assert_non_null(strstr(viv_model_errmsg(m), "'Dx'"));
+    /* this thread's own last error is still the set() above */
+    assert_non_null(strstr(viv_last_errmsg(), "'Dx'"));
+}
+
 static void test_unknown_parameter_name_is_named(void **state)
 {
     viv_model *m = *state;
     double v = 42;
     assert_int_equal(viv_model_set(m, "cl0", 0.3), VIV_EINVAL); /* case-sensitive */
     assert_non_null(strstr(viv_model_errmsg(m), "'cl0'"));
+    /* get and derived take a const handle: the message is the thread's only */
     assert_int_equal(viv_model_get(m, "Strouhal", &v), VIV_EINVAL);
-    assert_non_null(strstr(viv_model_errmsg(m), "Strouhal"));
+    assert_non_null(strstr(viv_last_errmsg(), "Strouhal"));
     assert_true(v == 42);
     assert_int_equal(viv_model_derived(m, "fz", &v), VIV_EINVAL);
-    assert_non_null(strstr(viv_model_errmsg(m), "fz"));
+    assert_non_null(strstr(viv_last_errmsg(), "fz"));
+    assert_non_null(strstr(viv_model_errmsg(m), "'cl0'")); /* unchanged */
     assert_int_equal(viv_model_set(m, NULL, 1), VIV_EINVAL);
 }
 
@@ -499,6 +551,8 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_bad_flow_is_refused, setup, teardown),
         cmocka_unit_test_setup_teardown(test_null_arguments_are_refused, setup, teardown),
         cmocka_unit_test_setup_teardown(test_nonfinite_state_is_refused, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_const_model_failures_keep_each_threads_message, setup,
+                                        teardown),
         cmocka_unit_test_setup_teardown(test_param_file_is_read, setup, teardown),
         cmocka_unit_test_setup_teardown(test_param_file_round_trips_exactly, setup, teardown),
         cmocka_unit_test_setup_teardown(test_malformed_param_files_name_the_line, setup,

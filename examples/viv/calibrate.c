@@ -176,8 +176,8 @@ static int run_calibration(const char *cmd, calib_args *a, viv_mcmc *m)
     viv_cli_progress_end(&bar);
     if (st != 0)
         return viv_cli_fail(cmd, "%s: %s", a->resume ? "resume" : "run", viv_mcmc_errmsg(m));
-    if (viv_mcmc_write_chains(m, chains))
-        return viv_cli_fail(cmd, "%s", viv_mcmc_errmsg(m));
+    if (viv_mcmc_write_chains(m, chains)) /* a const call: its message is the thread's */
+        return viv_cli_fail(cmd, "%s", viv_last_errmsg());
     remove(stream);
     rc = write_table(cmd, a->out, "summary.csv", m, a->burn, write_summary);
     if (rc == VIV_CLI_OK)

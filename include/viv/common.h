@@ -4,13 +4,26 @@
  *
  * Conventions used throughout libviv:
  *  - Every fallible function returns an `int` status: 0 on success, a
- *    negative `VIV_E...` code on failure.  `viv_strerror()` names a code.
+ *    negative `VIV_E...` code on failure, a positive code (#VIV_STOPPED)
+ *    when it finished early as asked (not an error).  `viv_strerror()`
+ *    names a code.
  *  - Handles are opaque.  Every `*_new` has a `*_free` that accepts NULL.
- *    A handle keeps a human-readable message for its last error, read
- *    with the module's `*_errmsg()` call.
+ *  - Error messages.  A failing call records a human-readable message in
+ *    the calling thread's "last error", read with viv_last_errmsg().  A
+ *    failing call on a non-const handle also keeps it in the handle, read
+ *    with the module's `*_errmsg()` call.  A `const` handle is never
+ *    written, not even its message, so that many threads may share one
+ *    (e.g. a `const viv_model *`) and each still reads its own message.
+ *    Only a NULL handle fails with the bare code and no message.
  *  - A function that fails leaves its handle and outputs unchanged.
- *  - The library never prints, exits or aborts and keeps no mutable global
- *    state: separate handles may be used from separate threads at once.
+ *  - Logging.  The library never prints, exits or aborts.  Handles with
+ *    something to report besides errors (viv_response, viv_sgc, viv_mcmc)
+ *    take a #viv_log_fn with their `*_set_log` call; without one they are
+ *    silent.  The callback is called only in the thread that called into
+ *    the handle, never from worker threads.  A new handle (a copy or a
+ *    loaded one included) starts without a callback.
+ *  - The library keeps no mutable global state besides each thread's last
+ *    error: separate handles may be used from separate threads at once.
  */
 #ifndef VIV_COMMON_H
 #define VIV_COMMON_H
@@ -36,8 +49,13 @@ extern "C" {
 #define VIV_API
 #endif
 
-/** Status codes.  The numbers are part of the ABI and never change. */
+/**
+ * Status codes.  The numbers are part of the ABI and never change: 0 is
+ * success, negative codes are errors, positive codes mean "finished early
+ * as asked, not an error".
+ */
 enum viv_status {
+    VIV_STOPPED = 1,      /**< a callback stopped the run early (not an error) */
     VIV_OK = 0,           /**< success */
     VIV_EINVAL = -1,      /**< invalid argument (NULL, NaN, out of range, unknown name) */
     VIV_ENOMEM = -2,      /**< out of memory */
@@ -64,6 +82,27 @@ VIV_API int viv_version_number(void);
  */
 VIV_API const char *viv_strerror(int code);
 
+/**
+ * The message of the last failing call made by the calling thread ("" if
+ * none yet), e.g. "unknown parameter 'Dx'".  Every failure that has a
+ * message records it here, whatever the handle, const or not: this is
+ * where the message of a failing call on a `const` handle goes.  Like
+ * `errno`, it is meaningful right after a call failed (successful calls
+ * may change it) and each thread has its own.  Never NULL; valid until
+ * the thread's next libviv call.
+ */
+VIV_API const char *viv_last_errmsg(void);
+
+/**
+ * Marks an export kept only for compatibility or for the library's own
+ * tests: calling it warns at compile time (GCC, clang).
+ */
+#if defined(__GNUC__) && !defined(VIV_BUILDING_LIBRARY)
+#define VIV_DEPRECATED __attribute__((deprecated))
+#else
+#define VIV_DEPRECATED
+#endif
+
 /** Severity of a log message. */
 enum viv_log_level {
     VIV_LOG_ERROR = 0,
@@ -74,8 +113,11 @@ enum viv_log_level {
 
 /**
  * A log callback: the library's only way to tell the host anything besides
- * return codes.  `message` is valid during the call only.  Handles that
- * produce diagnostics have a `*_set_log` call taking one of these.
+ * return codes.  `level` is a #viv_log_level value, `message` one line
+ * without a trailing newline, valid during the call only.  Handles that
+ * produce diagnostics (viv_response, viv_sgc, viv_mcmc) have a `*_set_log`
+ * call taking one of these; it is called in the thread that called into
+ * the handle.
  */
 typedef void (*viv_log_fn)(int level, const char *message, void *user);
 

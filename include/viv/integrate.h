@@ -49,7 +49,7 @@ typedef int (*viv_event_handler_fn)(int event, double t, const double *y, int di
 typedef struct viv_integrator viv_integrator;
 
 /** Returned (positive) by step and evolve when an event handler stopped the run. */
-#define VIV_INTEGRATOR_STOPPED 1
+#define VIV_INTEGRATOR_STOPPED VIV_STOPPED
 
 /**
  * Create an integrator for a system of dimension `n >= 1`.  Defaults:

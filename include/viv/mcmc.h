@@ -60,7 +60,7 @@ enum viv_mcmc_sampler {
 };
 
 /** Returned (positive) by run and resume when the progress callback stopped the run. */
-#define VIV_MCMC_STOPPED 1
+#define VIV_MCMC_STOPPED VIV_STOPPED
 
 /**
  * A user log-likelihood: store `log pi(v | theta)` (the prior is added by

@@ -12,10 +12,30 @@
 /* Room for one error message per handle. */
 #define VIV_ERRMSG_SIZE 256
 
-/* Format a message into buf (size VIV_ERRMSG_SIZE) and return code, so
- * that `return vivp_fail(h->err, VIV_EINVAL, "rtol = %g ...", rtol);` reads
- * as one statement. */
+/* Format a message into the calling thread's last error (viv_last_errmsg)
+ * and, when buf is not NULL, into buf (size VIV_ERRMSG_SIZE: a non-const
+ * handle's message), and return code, so that
+ * `return vivp_fail(h->err, VIV_EINVAL, "rtol = %g ...", rtol);` reads as
+ * one statement.  A call on a const handle passes buf = NULL: a const
+ * handle is never written.  The arguments may point into buf or at
+ * viv_last_errmsg(). */
 int vivp_fail(char *buf, int code, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+
+/* Empty the calling thread's last error, before a callback whose failure
+ * may or may not leave a message there. */
+void vivp_clear_errmsg(void);
+
+/* A handle's log callback (viv_log_fn): silent while fn is NULL.  A small
+ * value that a handle embeds and that its *_set_log call fills. */
+typedef struct {
+    viv_log_fn fn;
+    void *user;
+} vivp_logger;
+
+/* Format one message and pass it to the callback, if any (log.c).  Call
+ * it only in the thread that called into the handle. */
+void vivp_log(const vivp_logger *log, int level, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
 
 /* 1 when x is neither NaN nor infinite. */

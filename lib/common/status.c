@@ -1,8 +1,15 @@
 /* Status codes, error messages and version. */
 #include <stdarg.h>
 #include <stdio.h>
+#include <string.h>
 
 #include "internal.h"
+
+/* The positive codes: finished early, not an error. */
+static const char *const stopped_names[] = {
+    "success",
+    "stopped early by a callback",
+};
 
 static const char *const status_names[] = {
     "success",
@@ -22,7 +29,10 @@ static const char *const status_names[] = {
 const char *viv_strerror(int code)
 {
     int n = (int)(sizeof status_names / sizeof status_names[0]);
-    if (code > 0 || code <= -n) /* not -code >= n: -INT_MIN overflows */
+    int np = (int)(sizeof stopped_names / sizeof stopped_names[0]);
+    if (code >= 0)
+        return code < np ? stopped_names[code] : "unknown error";
+    if (code <= -n) /* not -code >= n: -INT_MIN overflows */
         return "unknown error";
     return status_names[-code];
 }
@@ -38,12 +48,26 @@ const char *viv_version_string(void)
 
 int viv_version_number(void) { return VIV_VERSION_NUMBER; }
 
+/* The calling thread's last error: thread-local, so that threads failing
+ * at once on one shared const handle each keep their own message, and
+ * static storage, so that recording a failure never allocates. */
+static __thread char last_error[VIV_ERRMSG_SIZE];
+
+const char *viv_last_errmsg(void) { return last_error; }
+
+void vivp_clear_errmsg(void) { last_error[0] = '\0'; }
+
 int vivp_fail(char *buf, int code, const char *fmt, ...)
 {
+    /* Formatted aside first: an argument may be buf or the last error. */
+    char msg[VIV_ERRMSG_SIZE];
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(buf, VIV_ERRMSG_SIZE, fmt, ap);
+    vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
+    memcpy(last_error, msg, sizeof msg);
+    if (buf)
+        memcpy(buf, msg, sizeof msg);
     return code;
 }
 

@@ -29,7 +29,7 @@ int viv_integrator_dense(const viv_integrator *ig, double t, double *y)
 {
     if (!ig)
         return VIV_EINVAL;
-    char *err = ((viv_integrator *)ig)->err;
+    char *err = NULL; /* const handle: viv_last_errmsg() only */
     if (!y)
         return vivp_fail(err, VIV_EINVAL, "viv_integrator_dense: output is NULL");
     if (ig->naccept == 0)

@@ -37,14 +37,14 @@ int vivp_output_open(viv_mcmc *m, FILE **f)
 
 /* Rows [from, to) of every chain, chain by chain, flushed so that a killed
  * run keeps them. */
-int vivp_output_rows(const viv_mcmc *m, FILE *f, long from, long to)
+int vivp_output_rows(viv_mcmc *m, FILE *f, long from, long to)
 {
     int bad = 0;
     for (int k = 0; k < m->nchains; k++)
         for (long it = from; it < to; it++)
             bad |= write_row(m, f, k, it);
     if (bad || fflush(f) != 0)
-        return vivp_fail(((viv_mcmc *)m)->err, VIV_EIO, "cannot write the sample stream %s",
+        return vivp_fail(m->err, VIV_EIO, "cannot write the sample stream %s",
                         m->out_path);
     return VIV_OK;
 }
@@ -87,6 +87,6 @@ int viv_mcmc_write_chains(const viv_mcmc *m, const char *path)
     if (!m || !path)
         return VIV_EINVAL;
     if (!m->chains)
-        return vivp_fail(((viv_mcmc *)m)->err, VIV_ESTATE, "no samples: run the sampler first");
-    return vivp_write_atomic(((viv_mcmc *)m)->err, path, chains_writer, m);
+        return vivp_fail(NULL, VIV_ESTATE, "no samples: run the sampler first");
+    return vivp_write_atomic(NULL, path, chains_writer, m); /* const: viv_last_errmsg() only */
 }

@@ -72,9 +72,9 @@ int viv_mcmc_prior_logpdf(const viv_mcmc *m, const double *theta, double *logp)
     double s = 0;
     for (int i = 0; i < m->d; i++) {
         if (m->prior[i].kind == PRIOR_NONE)
-            return vivp_fail(((viv_mcmc *)m)->err, VIV_EINVAL, "no prior for %s", m->names[i]);
+            return vivp_fail(NULL, VIV_EINVAL, "no prior for %s", m->names[i]);
         if (!vivp_finite(theta[i]))
-            return VIV_EINVAL;
+            return vivp_fail(NULL, VIV_EINVAL, "%s = %g is not finite", m->names[i], theta[i]);
         s += vivp_prior_logpdf(&m->prior[i], theta[i]);
     }
     *logp = s;

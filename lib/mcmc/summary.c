@@ -16,7 +16,7 @@ const char *viv_mcmc_stat_name(int stat)
 /* Shared argument checks of the result functions; writes the message. */
 static int check_results(const viv_mcmc *m, long burn, int param, long min_after)
 {
-    char *err = ((viv_mcmc *)m)->err;
+    char *err = NULL; /* const handle: viv_last_errmsg() only */
     if (!m->chains)
         return vivp_fail(err, VIV_ESTATE, "no samples: run the sampler first");
     if (param < 0 || param >= m->d)
@@ -31,7 +31,7 @@ static int check_results(const viv_mcmc *m, long burn, int param, long min_after
 static int check_chain(const viv_mcmc *m, int chain, int lo)
 {
     if (chain < lo || chain >= m->nchains)
-        return vivp_fail(((viv_mcmc *)m)->err, VIV_EINVAL, "chain %d outside %d..%d", chain, lo,
+        return vivp_fail(NULL, VIV_EINVAL, "chain %d outside %d..%d", chain, lo,
                         m->nchains - 1);
     return VIV_OK;
 }
@@ -168,7 +168,7 @@ int viv_mcmc_kde(const viv_mcmc *m, long burn, int param, const double *x, size_
     if (rc != 0)
         return rc;
     if (!vivp_all_finite(x, n))
-        return vivp_fail(((viv_mcmc *)m)->err, VIV_EINVAL, "KDE points must be finite");
+        return vivp_fail(NULL, VIV_EINVAL, "KDE points must be finite");
     double *v, mean, sd;
     size_t total;
     if ((rc = pooled(m, 0, m->nchains, burn, param, &v, &total, &mean, &sd)) != 0)

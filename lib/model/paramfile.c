@@ -87,7 +87,7 @@ int viv_model_write_params(const viv_model *model, const char *path)
 {
     if (!model)
         return VIV_EINVAL;
-    char *err = ((viv_model *)model)->err;
+    char *err = NULL; /* a const handle: the message goes to viv_last_errmsg() only */
     if (!path)
         return vivp_fail(err, VIV_EINVAL, "parameter file path is NULL");
     size_t len = strlen(path);

@@ -123,7 +123,7 @@ int viv_model_get(const viv_model *model, const char *name, double *value)
 {
     if (!model)
         return VIV_EINVAL;
-    char *err = ((viv_model *)model)->err;
+    char *err = NULL; /* const handle: viv_last_errmsg() only */
     if (!name || !value)
         return vivp_fail(err, VIV_EINVAL, "viv_model_get: name or output is NULL");
     int i = param_index(name);
@@ -226,7 +226,7 @@ int viv_model_derived(const viv_model *model, const char *name, double *value)
 {
     if (!model)
         return VIV_EINVAL;
-    char *err = ((viv_model *)model)->err;
+    char *err = NULL; /* const handle: viv_last_errmsg() only */
     if (!name || !value)
         return vivp_fail(err, VIV_EINVAL, "viv_model_derived: name or output is NULL");
     const double *p = model->p;

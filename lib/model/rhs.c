@@ -106,11 +106,11 @@ int viv_model_rhs(const viv_model *model, double t, const double s[VIV_MODEL_NST
     (void)t;
     if (check_model(model))
         return VIV_EINVAL;
-    viv_model *m = (viv_model *)model; /* only its error message is written */
+    /* A const handle: the messages go to viv_last_errmsg() only. */
     if (!s || !ds)
-        return vivp_fail(m->err, VIV_EINVAL, "viv_model_rhs: state or output is NULL");
+        return vivp_fail(NULL, VIV_EINVAL, "viv_model_rhs: state or output is NULL");
     if (!vivp_all_finite(s, VIV_MODEL_NSTATE))
-        return vivp_fail(m->err, VIV_EINVAL, "viv_model_rhs: state is not finite");
+        return vivp_fail(NULL, VIV_EINVAL, "viv_model_rhs: state is not finite");
     viv_model_coeffs c;
     vivp_model_coeffs_init(model, &c);
     vivp_model_coeffs_rhs(&c, s, ds);
@@ -133,7 +133,7 @@ int viv_model_forces(const viv_model *model, const double s[VIV_MODEL_NSTATE], d
     if (check_model(model))
         return VIV_EINVAL;
     if (!s)
-        return vivp_fail(((viv_model *)model)->err, VIV_EINVAL, "viv_model_forces: state is NULL");
+        return vivp_fail(NULL, VIV_EINVAL, "viv_model_forces: state is NULL");
     return viv_model_fluid_force(model, s[1], s[3], s[4], s[6], out);
 }
 
@@ -142,12 +142,11 @@ int viv_model_fluid_force(const viv_model *model, double xdot, double ydot, doub
 {
     if (check_model(model))
         return VIV_EINVAL;
-    viv_model *m = (viv_model *)model;
-    if (!out)
-        return vivp_fail(m->err, VIV_EINVAL, "viv_model_forces: output is NULL");
+    if (!out) /* a const handle: viv_last_errmsg() only */
+        return vivp_fail(NULL, VIV_EINVAL, "viv_model_forces: output is NULL");
     double in[4] = {xdot, ydot, w, q};
     if (!vivp_all_finite(in, 4))
-        return vivp_fail(m->err, VIV_EINVAL, "viv_model_forces: state is not finite");
+        return vivp_fail(NULL, VIV_EINVAL, "viv_model_forces: state is not finite");
     viv_model_coeffs c;
     vivp_model_coeffs_init(model, &c);
     fluid_force(&c, xdot, ydot, w, q, out);
@@ -159,11 +158,10 @@ int viv_model_wake_rhs(const viv_model *model, const double wake[4], const doubl
 {
     if (check_model(model))
         return VIV_EINVAL;
-    viv_model *m = (viv_model *)model;
-    if (!wake || !motion || !dwake)
-        return vivp_fail(m->err, VIV_EINVAL, "viv_model_wake_rhs: an argument is NULL");
+    if (!wake || !motion || !dwake) /* a const handle: viv_last_errmsg() only */
+        return vivp_fail(NULL, VIV_EINVAL, "viv_model_wake_rhs: an argument is NULL");
     if (!vivp_all_finite(wake, 4) || !vivp_all_finite(motion, 6))
-        return vivp_fail(m->err, VIV_EINVAL, "viv_model_wake_rhs: wake or motion is not finite");
+        return vivp_fail(NULL, VIV_EINVAL, "viv_model_wake_rhs: wake or motion is not finite");
     viv_model_coeffs c;
     vivp_model_coeffs_init(model, &c);
     double cx, cy;

@@ -65,7 +65,7 @@ static int write_fig6(const viv_study *st, const viv_mcmc *m, long burn, const d
     for (int i = 0; i < 2 && rc == VIV_CLI_OK; i++) {
         double s[VIV_MCMC_NSTATS], x[NGRID], dens[NGRID];
         if (viv_mcmc_summary(m, burn, -1, i, s)) {
-            rc = viv_cli_fail("study", "figure 6: %s", viv_mcmc_errmsg(m));
+            rc = viv_cli_fail("study", "figure 6: %s", viv_last_errmsg());
             break;
         }
         double lo = fmin(s[VIV_MCMC_MEAN] - 5 * s[VIV_MCMC_SD], truth[i]);
@@ -73,7 +73,7 @@ static int write_fig6(const viv_study *st, const viv_mcmc *m, long burn, const d
         for (int k = 0; k < NGRID; k++)
             x[k] = lo + (hi - lo) * k / (NGRID - 1);
         if (viv_mcmc_kde(m, burn, i, x, NGRID, dens))
-            rc = viv_cli_fail("study", "figure 6: %s", viv_mcmc_errmsg(m));
+            rc = viv_cli_fail("study", "figure 6: %s", viv_last_errmsg());
         for (int k = 0; k < NGRID && rc == VIV_CLI_OK; k++) {
             double row[3] = {i, x[k], dens[k]};
             viv_cli_csv_row(o.fp, row, 3);
@@ -113,7 +113,7 @@ static int write_fig7(const viv_study *st, const viv_mcmc *m, long burn, const d
             double *lp = malloc((size_t)n * sizeof *lp);
             if (!lp || viv_mcmc_get_chain(m, k, theta, lp) || viv_mcmc_running_mean(m, k, 0, run) ||
                 viv_mcmc_running_mean(m, k, 1, run + n))
-                rc = viv_cli_fail("study", "figure 7: %s", viv_mcmc_errmsg(m));
+                rc = viv_cli_fail("study", "figure 7: %s", viv_last_errmsg());
             for (long t = 0; t < n && rc == VIV_CLI_OK; t++) {
                 double row[7] = {k,
                                  t,
