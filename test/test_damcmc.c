@@ -62,6 +62,11 @@ static long total(const viv_mcmc *m, int which)
     return n;
 }
 
+/* viv_mcmc_da_alpha and viv_mcmc_dr_alpha2 are deprecated, test-only
+ * exports (mcmc.h): this section is the test they exist for. */
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wdeprecated-declarations"
+
 /* ----------------------------------------------- detailed balance, exactly */
 
 /* On 4 states with a target pi and a different screening pi*, build the
@@ -132,6 +137,8 @@ static void test_da_alpha_edge_cases(void **state)
     /* pi(y)/pi(x) = e^-1, pi*(x)/pi*(y) = e^0.25 */
     assert_rel(viv_mcmc_da_alpha(0, -1, -0.25, 0), exp(-1.25), 1e-15);
 }
+
+#pragma GCC diagnostic pop
 
 /* ------------------------------------------------ the exact posterior */
 

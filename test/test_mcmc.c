@@ -349,6 +349,11 @@ static void test_kde_and_running_mean_of_a_normal_posterior(void **state)
     viv_mcmc_free(m);
 }
 
+/* viv_mcmc_da_alpha and viv_mcmc_dr_alpha2 are deprecated, test-only
+ * exports (mcmc.h): this section is the test they exist for. */
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wdeprecated-declarations"
+
 /* ----------------------------------------- delayed rejection, exactly */
 
 /* On 4 states with an arbitrary target pi, first-stage proposal q1(x, y)
@@ -416,6 +421,8 @@ static void test_dr_alpha2_edge_cases(void **state)
     double a = viv_mcmc_dr_alpha2(0, -INFINITY, -1, -0.5, -0.5, -0.2, -0.2, 0, 0);
     assert_rel(a, exp(-1 - 0.2 + 0.5), 1e-15);
 }
+
+#pragma GCC diagnostic pop
 
 /* ------------------------------------------------ threads and resume */
 

@@ -1059,6 +1059,125 @@ static void test_callback_error_names_the_point(void **state)
     viv_sgc_grid_free(s);
 }
 
+/* A failing model run inside viv_sgc_run keeps its reason: the input range
+ * puts Ay near 1e300, so the first step of every point overflows and the
+ * integrator's message (through viv_sgc_model_point) reaches the caller. */
+static void test_failed_model_run_keeps_the_integrators_reason(void **state)
+{
+    (void)state;
+    viv_model *m;
+    viv_sgc_model *ctx;
+    const char *names[1] = {"Ay"};
+    assert_int_equal(viv_model_new(&m), VIV_OK);
+    assert_int_equal(viv_model_set_ur(m, 6), VIV_OK);
+    assert_int_equal(viv_sgc_model_new(&ctx, m, NULL, 1, names, NULL, 0), VIV_OK);
+    viv_sgc *s;
+    assert_int_equal(viv_sgc_grid_new(&s, 1, VIV_NMEASURES), VIV_OK);
+    assert_int_equal(viv_sgc_set_input_range(s, 0, 1e299, 1e300), VIV_OK);
+    assert_int_equal(viv_sgc_grid_isotropic(s, VIV_SGC_RULE_CLENSHAW_CURTIS, 1), VIV_OK);
+    viv_test_log log = {0};
+    assert_int_equal(viv_sgc_set_log(s, viv_test_log_fn, &log), VIV_OK);
+    assert_int_equal(viv_sgc_run(s, viv_sgc_model_point, ctx, VIV_SGC_THREAD_SAFE), VIV_ECALLBACK);
+    const char *msg = viv_sgc_errmsg(s);
+    assert_non_null(strstr(msg, "at point 0 (p = [5.5e+299])"));
+    assert_non_null(strstr(msg, ": U_r = 6: non-finite state or derivative"));
+    assert_string_equal(viv_last_errmsg(), msg);
+    /* the log has one warning per failed point, the first with the reason */
+    assert_int_equal(log.calls, 3);
+    assert_int_equal(log.level, VIV_LOG_WARNING);
+    assert_non_null(strstr(log.all, "non-finite state"));
+    assert_non_null(strstr(log.last, "at point 2"));
+    viv_sgc_grid_free(s);
+    viv_sgc_model_free(ctx);
+    viv_model_free(m);
+}
+
+/* A callback that fails without a libviv message gets none appended (no
+ * stale message from an earlier failure of the thread). */
+static void test_failed_callback_without_message_adds_none(void **state)
+{
+    (void)state;
+    viv_sgc *s = fixed_grid(2, 1, 0, 2);
+    double v;
+    viv_model *m;
+    assert_int_equal(viv_model_new(&m), VIV_OK);
+    assert_int_equal(viv_model_get(m, "nope", &v), VIV_EINVAL); /* a stale last error */
+    assert_int_equal(viv_sgc_run(s, failing_cb, NULL, 0), VIV_ECALLBACK);
+    assert_null(strstr(viv_sgc_errmsg(s), "nope"));
+    assert_string_equal(strchr(viv_sgc_errmsg(s), ']'), "])");
+    viv_model_free(m);
+    viv_sgc_grid_free(s);
+}
+
+/* A linear model: the level-1 local linear grid is exact, no surplus. */
+static int linear_cb(const double *p, double *out, void *user)
+{
+    (void)user;
+    out[0] = 1 + p[0] - 2 * p[1];
+    return 0;
+}
+
+/* Adaptive runs that stop short of their tolerance say so in the log, at
+ * warning level; a converged one logs at info level. */
+static void test_adaptive_stop_at_budget_is_logged(void **state)
+{
+    (void)state;
+    viv_sgc *s;
+    viv_test_log log = {0};
+    assert_int_equal(viv_sgc_grid_new(&s, 2, 1), VIV_OK);
+    assert_int_equal(viv_sgc_set_log(s, viv_test_log_fn, &log), VIV_OK);
+    assert_int_equal(viv_sgc_set_budget(s, 100), VIV_OK);
+    assert_int_equal(viv_sgc_grid_adapt_surplus(s, 1e-6, 30), VIV_OK);
+    assert_int_equal(viv_sgc_run(s, step_cb, NULL, 0), VIV_OK);
+    assert_int_equal(log.calls, 1);
+    assert_int_equal(log.level, VIV_LOG_WARNING);
+    assert_non_null(strstr(log.last, "point budget (100)"));
+    assert_int_equal(viv_sgc_grid_adapt_surplus(s, 1e-6, 2), VIV_OK);
+    assert_int_equal(viv_sgc_run(s, step_cb, NULL, 0), VIV_OK);
+    assert_int_equal(log.calls, 2);
+    assert_non_null(strstr(log.last, "maximum level 2"));
+    assert_int_equal(viv_sgc_grid_adapt_surplus(s, 0.5, 30), VIV_OK);
+    assert_int_equal(viv_sgc_run(s, linear_cb, NULL, 0), VIV_OK);
+    assert_int_equal(log.calls, 3);
+    assert_int_equal(log.level, VIV_LOG_INFO);
+    assert_non_null(strstr(log.last, "converged"));
+    viv_sgc_grid_free(s);
+}
+
+/* Without a log callback the library prints nothing (stdout and stderr
+ * are checked through a file while runs fail and stop at the budget). */
+static void test_without_log_callback_nothing_is_printed(void **state)
+{
+    (void)state;
+    char path[] = "/tmp/viv_test_quietXXXXXX";
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    fflush(stdout);
+    fflush(stderr);
+    int out = dup(1), err = dup(2);
+    assert_true(out >= 0 && err >= 0);
+    dup2(fd, 1);
+    dup2(fd, 2);
+    viv_sgc *s;
+    int ok = viv_sgc_grid_new(&s, 2, 1) == VIV_OK && viv_sgc_set_budget(s, 100) == VIV_OK &&
+             viv_sgc_grid_adapt_surplus(s, 1e-6, 30) == VIV_OK &&
+             viv_sgc_run(s, step_cb, NULL, 0) == VIV_OK &&
+             viv_sgc_grid_isotropic(s, 0, 2) == VIV_OK &&
+             viv_sgc_run(s, failing_cb, NULL, 0) == VIV_ECALLBACK;
+    viv_sgc_grid_free(s);
+    fflush(stdout);
+    fflush(stderr);
+    dup2(out, 1);
+    dup2(err, 2);
+    close(out);
+    close(err);
+    off_t size = lseek(fd, 0, SEEK_END);
+    close(fd);
+    remove(path);
+    assert_true(ok);
+    assert_int_equal(size, 0);
+}
+
 static void test_results_need_all_values(void **state)
 {
     (void)state;
@@ -1207,6 +1326,10 @@ int main(void)
         cmocka_unit_test(test_over_budget_grid_is_refused_with_its_count),
         cmocka_unit_test(test_bad_input_ranges_are_rejected),
         cmocka_unit_test(test_callback_error_names_the_point),
+        cmocka_unit_test(test_failed_model_run_keeps_the_integrators_reason),
+        cmocka_unit_test(test_failed_callback_without_message_adds_none),
+        cmocka_unit_test(test_adaptive_stop_at_budget_is_logged),
+        cmocka_unit_test(test_without_log_callback_nothing_is_printed),
         cmocka_unit_test(test_results_need_all_values),
         cmocka_unit_test(test_viv_model_context_rejects_unknown_names),
         cmocka_unit_test(test_viv_collocation_matches_monte_carlo),

@@ -6,6 +6,7 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -33,5 +34,23 @@ static inline int viv_test_fast(void)
         if (!(fabs(a_ - b_) <= (rel) * fabs(b_)))                                                  \
             fail_msg("%s = %.17g, expected %.17g within %g relative", #a, a_, b_, (double)(rel));  \
     } while (0)
+
+/* A log callback (viv_log_fn) that records what it receives. */
+typedef struct {
+    int calls;
+    int level;      /* of the last message */
+    char last[512]; /* the last message */
+    char all[4096]; /* every message, one per line (cut when full) */
+} viv_test_log;
+
+static inline void viv_test_log_fn(int level, const char *message, void *user)
+{
+    viv_test_log *r = user;
+    size_t len = strlen(r->all);
+    r->calls++;
+    r->level = level;
+    snprintf(r->last, sizeof r->last, "%s", message);
+    snprintf(r->all + len, sizeof r->all - len, "%s\n", message);
+}
 
 #endif

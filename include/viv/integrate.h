@@ -153,7 +153,15 @@ typedef struct viv_response viv_response;
  */
 VIV_API int viv_response_new(viv_response **out);
 VIV_API void viv_response_free(viv_response *r);
+/** The message of the last error on this handle ("" if none).  Never NULL. */
 VIV_API const char *viv_response_errmsg(const viv_response *r);
+/**
+ * Log callback (NULL: silent, the default), called in the calling thread
+ * with warnings a host may want besides the status: every failed run of a
+ * sweep, whose row is NaN (the error names only the first), and where a
+ * continuation stopped.
+ */
+VIV_API int viv_response_set_log(viv_response *r, viv_log_fn fn, void *user);
 
 /** Integration tolerances, `rtol > 0`, `atol >= 0`. */
 VIV_API int viv_response_set_tolerances(viv_response *r, double rtol, double atol);

@@ -169,8 +169,10 @@ VIV_API int viv_mcmc_set_screening(viv_mcmc *m, viv_mcmc_loglik_fn f, void *user
  * balance.  Logs of the exact target `lp_*` and of the screening one
  * `lpa_*` at the current point `x` and the screened move `y`.  Returns
  * `min(1, pi(y) pi*(x) / (pi(x) pi*(y)))`; 0 when `pi(y) = 0`.
+ * @deprecated Test-only: kept exported for the ABI, not part of the API
+ * a host should use (the sampler applies it itself).
  */
-VIV_API double viv_mcmc_da_alpha(double lp_x, double lp_y, double lpa_x, double lpa_y);
+VIV_API VIV_DEPRECATED double viv_mcmc_da_alpha(double lp_x, double lp_y, double lpa_x, double lpa_y);
 
 /** Delayed-acceptance counters of one chain, read with viv_mcmc_get_screen_counts(). */
 enum viv_mcmc_screen_count {
@@ -399,8 +401,10 @@ VIV_API int viv_mcmc_geweke(const double *x, size_t n, double *z);
  * `min(1, pi(y2) q1(y2,y1) q2(y2,y1,x) [1 - a1(y2,y1)] /
  *          (pi(x) q1(x,y1) q2(x,y1,y2) [1 - a1(x,y1)]))`
  * with `a1` the first-stage probability; 0 when the numerator is 0.
+ * @deprecated Test-only: kept exported for the ABI, not part of the API
+ * a host should use (the sampler applies it itself).
  */
-VIV_API double viv_mcmc_dr_alpha2(double lp_x, double lp_y1, double lp_y2, double lq1_x_y1,
+VIV_API VIV_DEPRECATED double viv_mcmc_dr_alpha2(double lp_x, double lp_y1, double lp_y2, double lq1_x_y1,
                                   double lq1_y1_x, double lq1_y2_y1, double lq1_y1_y2,
                                   double lq2_fwd, double lq2_rev);
 

@@ -104,7 +104,9 @@ typedef struct viv_sgc viv_sgc;
 /**
  * A model: fill `out[m]` with the outputs at the parameters `param[d]`
  * (the mapped inputs).  Return 0 on success, anything else is an error
- * (viv_sgc_run() then fails with VIV_ECALLBACK and names the point).
+ * (viv_sgc_run() then fails with VIV_ECALLBACK and names the point; when
+ * the callback failed because a libviv call failed, that call's message,
+ * from the callback thread's viv_last_errmsg(), follows).
  */
 typedef int (*viv_sgc_fn)(const double *param, double *out, void *user);
 
@@ -253,12 +255,24 @@ VIV_API int viv_sgc_grid_weights(viv_sgc *s, double *weights);
  * an adaptive grid, repeat until it stops.  `flags` may hold
  * #VIV_SGC_THREAD_SAFE to evaluate a batch in parallel.  A callback error
  * is VIV_ECALLBACK and a non-finite output VIV_ENONFINITE, each with a
- * message naming the first such point (in point order) and its parameters;
- * the values of that batch are then not loaded.
+ * message naming the first such point (in point order) and its parameters,
+ * and for a callback error the reason the callback's libviv call gave
+ * (e.g. "the model returned -3 at point 7 (p = [0.9, 0.4]): U_r = 6: step
+ * size ... at t = ..."); the values of that batch are then not loaded.
+ * Every failed point of the batch is also logged (viv_sgc_set_log()).
  */
 VIV_API int viv_sgc_run(viv_sgc *s, viv_sgc_fn fn, void *user, int flags);
 /** Model runs (callback calls) made by viv_sgc_run() since the grid was chosen. */
 VIV_API int viv_sgc_get_runs(const viv_sgc *s, size_t *runs);
+/**
+ * Log callback (NULL: silent, the default), called in the calling thread:
+ * a warning when an adaptive run stops at the budget or the maximum level
+ * without meeting its tolerance (info when it converges), from
+ * viv_sgc_grid_load_values() and viv_sgc_run(), and one warning per failed
+ * point of a viv_sgc_run() batch.  A handle from viv_sgc_load() starts
+ * silent.
+ */
+VIV_API int viv_sgc_set_log(viv_sgc *s, viv_log_fn fn, void *user);
 /**@}*/
 
 /**

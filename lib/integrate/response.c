@@ -47,6 +47,14 @@ void viv_response_free(viv_response *r)
 
 const char *viv_response_errmsg(const viv_response *r) { return r ? r->err : ""; }
 
+int viv_response_set_log(viv_response *r, viv_log_fn fn, void *user)
+{
+    if (!r)
+        return VIV_EINVAL;
+    r->log = (vivp_logger){fn, fn ? user : NULL};
+    return VIV_OK;
+}
+
 int viv_response_set_tolerances(viv_response *r, double rtol, double atol)
 {
     if (!r)
@@ -179,6 +187,10 @@ int viv_response_sweep(viv_response *r, const viv_model *model, const double *ur
     r->nfev = 0;
     for (int k = 0; k < nt; k++)
         r->nfev += w[k].nfev;
+    for (size_t i = 0; i < n; i++) /* the error names the first only */
+        if (status[i])
+            vivp_log(&r->log, VIV_LOG_WARNING, "sweep: the run at U_r = %g (row %zu) failed (%s); "
+                     "its row is NaN", ur[i], i, viv_strerror(status[i]));
     for (size_t i = 0; i < n && rc == 0; i++)
         if (status[i]) { /* run it again, alone, for its message */
             double row[VIV_NMEASURES];
@@ -214,6 +226,9 @@ int viv_response_continuation(viv_response *r, const viv_model *model, const dou
     for (size_t i = 0; i < n && rc == 0; i++) {
         m->ur = ur[i];
         rc = vivp_worker_measure(&r->main, r, m, s, out + i * VIV_NMEASURES, s, r->err);
+        if (rc && i + 1 < n)
+            vivp_log(&r->log, VIV_LOG_WARNING, "continuation: stopped at U_r = %g (row %zu); "
+                     "rows %zu ... %zu are not run (NaN)", ur[i], i, i + 1, n - 1);
     }
     r->nfev = r->main.nfev;
     viv_model_free(m);

@@ -21,6 +21,7 @@ struct viv_response {
     int threads;
     viv_worker main; /* for single runs */
     long nfev;
+    vivp_logger log; /* silent until viv_response_set_log */
     char err[VIV_ERRMSG_SIZE];
 };
 

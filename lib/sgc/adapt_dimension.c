@@ -100,7 +100,7 @@ static int expand(viv_sgc *s, size_t b)
     return added;
 }
 
-int vivp_sgc_adapt_dimension_step(viv_sgc *s)
+static int step(viv_sgc *s)
 {
     for (;;) {
         /* not before the root has been expanded: f(0) alone says nothing */
@@ -131,4 +131,12 @@ int vivp_sgc_adapt_dimension_step(viv_sgc *s)
             return VIV_OK;
         }
     }
+}
+
+int vivp_sgc_adapt_dimension_step(viv_sgc *s)
+{
+    int rc = step(s);
+    if (rc == 0 && s->status != VIV_SGC_NEEDS_VALUES)
+        vivp_sgc_log_stop(s);
+    return rc;
 }

@@ -183,7 +183,7 @@ static int refine_point(viv_sgc *s, size_t p, group *g)
     return added;
 }
 
-int vivp_sgc_adapt_surplus_step(viv_sgc *s)
+static int step(viv_sgc *s)
 {
     if (s->hit_budget) { /* the last batch was cut by the budget */
         s->status = VIV_SGC_BUDGET;
@@ -220,4 +220,12 @@ int vivp_sgc_adapt_surplus_step(viv_sgc *s)
                     : s->hit_max_level ? VIV_SGC_MAX_LEVEL
                                        : VIV_SGC_CONVERGED;
     return VIV_OK;
+}
+
+int vivp_sgc_adapt_surplus_step(viv_sgc *s)
+{
+    int rc = step(s);
+    if (rc == 0 && s->status != VIV_SGC_NEEDS_VALUES)
+        vivp_sgc_log_stop(s);
+    return rc;
 }

@@ -2,6 +2,7 @@
  * parallel when the caller allows it, and load the values; adaptive grids
  * loop until they stop.  Each point writes only its own row and the first
  * failure is found in point order, so nothing depends on the threads. */
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -21,17 +22,38 @@ static int run_batch(viv_sgc *s, viv_sgc_fn fn, void *user, int nt)
     if ((rc = viv_sgc_grid_needed_points(s, NULL, param)) != 0)
         goto done;
     long long nn = (long long)n;
+    /* The reason of the first failed point (in point order, whatever the
+     * threads): what a failing callback left in its thread's last error,
+     * e.g. the integrator's message from viv_sgc_model_point. */
+    char why[VIV_ERRMSG_SIZE] = "";
+    size_t why_at = SIZE_MAX;
 #pragma omp parallel for num_threads(nt) schedule(dynamic, 1) if (nt > 1)
     for (long long k = 0; k < nn; k++) {
+        vivp_clear_errmsg(); /* a callback that sets no message leaves none */
         status[k] = fn(param + (size_t)k * d, out + (size_t)k * m, user);
+        if (status[k]) {
+#pragma omp critical(vivp_sgc_why)
+            if ((size_t)k < why_at) {
+                why_at = (size_t)k;
+                memcpy(why, viv_last_errmsg(), sizeof why);
+            }
+        }
     }
     s->runs += n;
+    for (size_t k = 0; k < n; k++)
+        if (status[k]) {
+            char at[200];
+            vivp_sgc_describe(param + k * d, (int)d, at, sizeof at);
+            vivp_log(&s->log, VIV_LOG_WARNING, "the model returned %d at point %zu (p = [%s])%s%s",
+                     status[k], s->nloaded + k, at, k == why_at && *why ? ": " : "",
+                     k == why_at ? why : "");
+        }
     for (size_t k = 0; k < n; k++) {
         char at[200];
         vivp_sgc_describe(param + k * d, (int)d, at, sizeof at);
         if (status[k]) {
-            rc = vivp_fail(s->err, VIV_ECALLBACK, "the model returned %d at point %zu (p = [%s])",
-                          status[k], s->nloaded + k, at);
+            rc = vivp_fail(s->err, VIV_ECALLBACK, "the model returned %d at point %zu (p = [%s])%s%s",
+                          status[k], s->nloaded + k, at, *why ? ": " : "", why);
             goto done;
         }
         for (size_t o = 0; o < m; o++)

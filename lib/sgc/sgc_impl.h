@@ -115,8 +115,12 @@ struct viv_sgc {
     double *dmat[VIV_SGC_MAX_LEVEL_CC + 1]; /* 1-D difference transforms */
     double *stats; /* mean[m], var[m], s1[m d], st[m d] once computed */
     size_t runs;
+    vivp_logger log; /* silent until viv_sgc_set_log */
     char err[VIV_ERRMSG_SIZE];
 };
+
+/* log.c: report why an adaptive run stopped (status just became final). */
+void vivp_sgc_log_stop(const viv_sgc *s);
 
 /* grid.c */
 void vivp_sgc_clear(viv_sgc *s);
