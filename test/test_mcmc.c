@@ -788,7 +788,7 @@ static void test_observation_models_predict_the_response(void **state)
 
 /* Per-chain workspaces: the VIV likelihood gives the same chains for any
  * number of threads (short runs: 3 samples up to 2 s). */
-static viv_mcmc *short_viv_run(int threads, viv_mcmc_obs **obs)
+static viv_mcmc *short_viv_run(int threads, viv_mcmc_obs **obs, int chains_after_attach)
 {
     viv_model *model = NULL;
     assert_int_equal(viv_model_new(&model), VIV_OK);
@@ -805,11 +805,13 @@ static viv_mcmc *short_viv_run(int threads, viv_mcmc_obs **obs)
     assert_int_equal(viv_mcmc_new(&m, 2), VIV_OK);
     assert_int_equal(viv_mcmc_set_prior_uniform(m, 0, 0.06, 0.24), VIV_OK);
     assert_int_equal(viv_mcmc_set_prior_uniform(m, 1, 0.15, 0.60), VIV_OK);
-    assert_int_equal(viv_mcmc_set_chains(m, 3), VIV_OK);
+    assert_int_equal(viv_mcmc_set_chains(m, chains_after_attach ? 1 : 3), VIV_OK);
     assert_int_equal(viv_mcmc_set_samples(m, 40), VIV_OK);
     assert_int_equal(viv_mcmc_set_block(m, 7), VIV_OK);
     assert_int_equal(viv_mcmc_set_threads(m, threads), VIV_OK);
     assert_int_equal(viv_mcmc_obs_attach(*obs, m, sigma), VIV_OK);
+    if (chains_after_attach)
+        assert_int_equal(viv_mcmc_set_chains(m, 3), VIV_OK);
     assert_int_equal(viv_mcmc_run(m), VIV_OK);
     return m;
 }
@@ -818,7 +820,7 @@ static void test_viv_likelihood_results_do_not_depend_on_threads(void **state)
 {
     (void)state;
     viv_mcmc_obs *o1, *o2;
-    viv_mcmc *a = short_viv_run(1, &o1), *b = short_viv_run(3, &o2);
+    viv_mcmc *a = short_viv_run(1, &o1, 0), *b = short_viv_run(3, &o2, 0);
     long c1[3][VIV_MCMC_NCOUNTS], c2[3][VIV_MCMC_NCOUNTS];
     double *sa = all_samples(a, c1), *sb = all_samples(b, c2);
     assert_memory_equal(sa, sb, sizeof *sa * 3 * 40 * 3);
@@ -830,6 +832,91 @@ static void test_viv_likelihood_results_do_not_depend_on_threads(void **state)
     viv_mcmc_free(b);
     viv_mcmc_obs_free(o1);
     viv_mcmc_obs_free(o2);
+}
+
+/* viv_mcmc_set_chains after viv_mcmc_obs_attach (1 chain, then 3) works:
+ * the run gives the chains of the same sampler configured before attach. */
+static void test_set_chains_after_attach_works(void **state)
+{
+    (void)state;
+    viv_mcmc_obs *o1, *o2;
+    viv_mcmc *a = short_viv_run(2, &o1, 0), *b = short_viv_run(2, &o2, 1);
+    long c1[3][VIV_MCMC_NCOUNTS], c2[3][VIV_MCMC_NCOUNTS];
+    double *sa = all_samples(a, c1), *sb = all_samples(b, c2);
+    assert_memory_equal(sa, sb, sizeof *sa * 3 * 40 * 3);
+    assert_memory_equal(c1, c2, sizeof c1);
+    assert_int_equal(c2[2][VIV_MCMC_FAILED], 0);
+    /* data changed after the attach: refused, with the reason */
+    double t[2] = {0.5, 1}, x[2] = {0, 0};
+    assert_int_equal(viv_mcmc_obs_set_series(o2, t, x, x, 2), VIV_OK);
+    assert_int_equal(viv_mcmc_run(b), VIV_ESTATE);
+    assert_non_null(strstr(viv_mcmc_errmsg(b), "attach it again"));
+    free(sa);
+    free(sb);
+    viv_mcmc_free(a);
+    viv_mcmc_free(b);
+    viv_mcmc_obs_free(o1);
+    viv_mcmc_obs_free(o2);
+}
+
+/* A log-likelihood that fails, through a failing libviv call, above 0.8. */
+static int failing_loglik(const double *th, double *logl, int chain, void *user)
+{
+    (void)chain;
+    double v;
+    *logl = -0.5 * (th[0] - 0.5) * (th[0] - 0.5) / 0.01;
+    if (th[0] > 0.8)
+        return viv_model_get(user, "no_such_param", &v); /* const model: thread's message */
+    return 0;
+}
+
+/* Failed target evaluations (rejected, the run goes on) are logged as
+ * warnings, with the failing call's message. */
+static void test_failed_target_evaluations_are_logged(void **state)
+{
+    (void)state;
+    viv_model *model;
+    assert_int_equal(viv_model_new(&model), VIV_OK);
+    viv_mcmc *m = make_sampler(1, failing_loglik, 0, 1, VIV_MCMC_RWM, 2, 300, 5);
+    assert_int_equal(viv_mcmc_set_loglik(m, failing_loglik, model), VIV_OK);
+    double start[1] = {0.5};
+    for (int k = 0; k < 2; k++)
+        assert_int_equal(viv_mcmc_set_start(m, k, start), VIV_OK);
+    assert_int_equal(viv_mcmc_set_threads(m, 2), VIV_OK);
+    viv_test_log log = {0};
+    assert_int_equal(viv_mcmc_set_log(m, viv_test_log_fn, &log), VIV_OK);
+    assert_int_equal(viv_mcmc_run(m), VIV_OK);
+    long c[2][VIV_MCMC_NCOUNTS];
+    assert_int_equal(viv_mcmc_get_counts(m, 0, c[0]), VIV_OK);
+    assert_int_equal(viv_mcmc_get_counts(m, 1, c[1]), VIV_OK);
+    assert_true(c[0][VIV_MCMC_FAILED] + c[1][VIV_MCMC_FAILED] > 0);
+    assert_true(log.calls >= 1);
+    assert_int_equal(log.level, VIV_LOG_WARNING);
+    assert_non_null(strstr(log.all, "target evaluations failed"));
+    assert_non_null(strstr(log.all, "last failure: unknown parameter 'no_such_param'"));
+    viv_mcmc_free(m);
+    viv_model_free(model);
+}
+
+static int stop_at_once(long done, long total, void *user)
+{
+    (void)done, (void)total, (void)user;
+    return 1;
+}
+
+/* A run the progress callback stops is VIV_STOPPED and says so at info level. */
+static void test_stopped_run_is_logged(void **state)
+{
+    (void)state;
+    viv_mcmc *m = make_sampler(2, banana, -60, 60, VIV_MCMC_DRAM, 2, 1000, 3);
+    viv_test_log log = {0};
+    assert_int_equal(viv_mcmc_set_log(m, viv_test_log_fn, &log), VIV_OK);
+    assert_int_equal(viv_mcmc_set_progress(m, stop_at_once, NULL), VIV_OK);
+    assert_int_equal(viv_mcmc_run(m), VIV_STOPPED);
+    assert_int_equal(log.calls, 1);
+    assert_int_equal(log.level, VIV_LOG_INFO);
+    assert_non_null(strstr(log.last, "stopped by the progress callback after 100 of 1000"));
+    viv_mcmc_free(m);
 }
 
 /* ------------------------------------------------ the VIV calibration */
@@ -923,6 +1010,9 @@ int main(void)
         cmocka_unit_test(test_observation_model_bad_input),
         cmocka_unit_test(test_observation_models_predict_the_response),
         cmocka_unit_test(test_viv_likelihood_results_do_not_depend_on_threads),
+        cmocka_unit_test(test_set_chains_after_attach_works),
+        cmocka_unit_test(test_failed_target_evaluations_are_logged),
+        cmocka_unit_test(test_stopped_run_is_logged),
         cmocka_unit_test(test_viv_calibration_recovers_the_truth),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -244,6 +244,16 @@ VIV_API int viv_mcmc_set_threads(viv_mcmc *m, int threads);
 VIV_API int viv_mcmc_set_block(viv_mcmc *m, long block);
 /** Progress callback (may be NULL). */
 VIV_API int viv_mcmc_set_progress(viv_mcmc *m, viv_mcmc_progress_fn f, void *user);
+/**
+ * Log callback (NULL: silent, the default), called in the thread that
+ * called run/resume, between blocks: a warning for each block in which
+ * target evaluations failed or were not finite (rejected proposals; with
+ * the last failure's message when the target's libviv call gave one, as
+ * the VIV observation model's does), a warning when the initial proposal
+ * covariance had to be regularised, and a note when the progress
+ * callback stopped the run.
+ */
+VIV_API int viv_mcmc_set_log(viv_mcmc *m, viv_log_fn fn, void *user);
 /**@}*/
 
 /** @name Output and checkpoints */
@@ -485,8 +495,9 @@ VIV_API int viv_mcmc_obs_predict(viv_mcmc_obs *obs, const double *theta, double 
  * observations and one `sigma` per group -- model (a): `sigma[0]` for
  * `x/D`, `sigma[1]` for `y/D`; model (b): `sigma[0..2]` for `ax_d`,
  * `ay_d`, `fy_fn` (each finite, `> 0`).  Allocates one workspace per chain
- * of `m` (set the number of chains first); `obs` must outlive the runs
- * of `m` and must not be changed meanwhile.
+ * of `m`, and more at the start of a run if viv_mcmc_set_chains() added
+ * chains since; `obs` must outlive the runs of `m` and its data must not
+ * be changed meanwhile (a run then fails with VIV_ESTATE: attach again).
  */
 VIV_API int viv_mcmc_obs_attach(viv_mcmc_obs *obs, viv_mcmc *m, const double *sigma);
 

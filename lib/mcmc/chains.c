@@ -158,8 +158,13 @@ static int init_chains(viv_mcmc *m, viv_chain **out)
         return VIV_ENOMEM;
     }
     vivp_mcmc_cov0(m, cov);
+    int regularised = vivp_cholesky(cov, d, 0.0, cov + d * d) != 0; /* the factor is redone */
     if (vivp_cholesky_reg(cov, d, cov + d * d, c[0].work) != 0)
         rc = vivp_fail(m->err, VIV_EINVAL, "initial proposal covariance not positive definite");
+    else if (regularised)
+        vivp_log(&m->log, VIV_LOG_WARNING,
+                 "the initial proposal covariance is not positive definite: regularised with a "
+                 "diagonal jitter");
     for (int k = 0; k < m->nchains && rc == 0; k++)
         rc = chain_init(m, &c[k], k, cov + d * d);
     free(cov);
@@ -194,6 +199,39 @@ static void run_block(viv_mcmc *m, long from, long to)
             vivp_mcmc_step(m, &m->chains[k], k, it);
 }
 
+/* Failed and non-finite target values of every chain so far. */
+static void count_failures(const viv_mcmc *m, long *failed, long *nonfinite)
+{
+    *failed = *nonfinite = 0;
+    for (int k = 0; k < m->nchains; k++) {
+        *failed += m->chains[k].s.counts[VIV_MCMC_FAILED];
+        *nonfinite += m->chains[k].s.counts[VIV_MCMC_NONFINITE];
+    }
+}
+
+/* Warn about the block's failed or non-finite target values (they are
+ * rejected proposals, so the run goes on), with the last reason seen. */
+static void log_failures(viv_mcmc *m, long from, long to, long failed0, long nonfinite0)
+{
+    long failed, nonfinite;
+    count_failures(m, &failed, &nonfinite);
+    if (failed == failed0 && nonfinite == nonfinite0)
+        return;
+    const char *why = "";
+    for (int k = 0; k < m->nchains; k++)
+        if (m->chains[k].why[0]) {
+            why = m->chains[k].why;
+            break;
+        }
+    vivp_log(&m->log, VIV_LOG_WARNING,
+             "iterations %ld ... %ld: %ld target evaluations failed, %ld were not finite "
+             "(rejected)%s%s",
+             from, to - 1, failed - failed0, nonfinite - nonfinite0, *why ? "; last failure: " : "",
+             why);
+    for (int k = 0; k < m->nchains; k++)
+        m->chains[k].why[0] = '\0';
+}
+
 /* The blocks from m->done to the end, with streaming, checkpoints and progress. */
 static int run_blocks(viv_mcmc *m, FILE *out)
 {
@@ -203,7 +241,10 @@ static int run_blocks(viv_mcmc *m, FILE *out)
         long from = m->done, to = (from / m->block + 1) * m->block;
         if (to > m->nsamples)
             to = m->nsamples;
+        long failed0, nonfinite0;
+        count_failures(m, &failed0, &nonfinite0);
         run_block(m, from, to);
+        log_failures(m, from, to, failed0, nonfinite0);
         m->done = to;
         if (out)
             rc = vivp_output_rows(m, out, from, to);
@@ -213,8 +254,11 @@ static int run_blocks(viv_mcmc *m, FILE *out)
         if (rc == 0 && m->progress && m->progress(to, m->nsamples, m->progress_user) != 0) {
             if (m->ckpt_path && !due)
                 rc = vivp_checkpoint_write(m);
-            if (rc == 0)
+            if (rc == 0) {
                 rc = VIV_MCMC_STOPPED;
+                vivp_log(&m->log, VIV_LOG_INFO, "stopped by the progress callback after %ld of "
+                         "%ld iterations", to, m->nsamples);
+            }
         }
     }
     return rc;
@@ -234,12 +278,24 @@ static int continue_run(viv_mcmc *m)
     return rc;
 }
 
+/* The target's own preparation for this run (the VIV workspaces). */
+static int prepare_target(viv_mcmc *m)
+{
+    if (m->target == TARGET_GAUSSIAN && m->gauss.prepare)
+        return m->gauss.prepare(m, m->gauss.user);
+    return VIV_OK;
+}
+
 int viv_mcmc_run(viv_mcmc *m)
 {
     if (!m)
         return VIV_EINVAL;
     viv_chain *c = NULL;
-    int rc = init_chains(m, &c);
+    int rc = check_config(m);
+    if (rc == 0)
+        rc = prepare_target(m);
+    if (rc == 0)
+        rc = init_chains(m, &c);
     if (rc != 0)
         return rc;
     vivp_chains_install(m, c, 1);
@@ -251,6 +307,8 @@ int viv_mcmc_resume(viv_mcmc *m, const char *path)
     if (!m || !path)
         return m ? vivp_fail(m->err, VIV_EINVAL, "checkpoint file name is NULL") : VIV_EINVAL;
     int rc = check_config(m);
+    if (rc == 0)
+        rc = prepare_target(m);
     if (rc == 0)
         rc = vivp_checkpoint_read(m, path);
     return rc == 0 ? continue_run(m) : rc;

@@ -300,6 +300,13 @@ int viv_mcmc_set_progress(viv_mcmc *m, viv_mcmc_progress_fn f, void *user)
     return VIV_OK;
 }
 
+int viv_mcmc_set_log(viv_mcmc *m, viv_log_fn fn, void *user)
+{
+    CHECK_HANDLE(m);
+    m->log = (vivp_logger){fn, fn ? user : NULL};
+    return VIV_OK;
+}
+
 /* Replace *dst by a copy of path (NULL clears). */
 static int set_path(viv_mcmc *m, char **dst, const char *path)
 {

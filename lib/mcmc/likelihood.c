@@ -45,7 +45,8 @@ int viv_mcmc_set_gaussian(viv_mcmc *m, viv_mcmc_predict_fn f, void *user, size_t
                    malloc(sizeof(int) * n),
                    ngroups,
                    malloc(sizeof(double) * ngroups),
-                   0.0};
+                   0.0,
+                   NULL};
     if (!g.obs || !g.group || !g.inv2s2) {
         vivp_gauss_clear(&g);
         return VIV_ENOMEM;
@@ -97,11 +98,15 @@ void vivp_mcmc_logpost(const viv_mcmc *m, viv_chain *c, int chain, const double 
     }
     double logl = 0;
     c->s.screen[VIV_MCMC_TARGET_RUNS]++;
+    if (m->log.fn) /* so that a failure without a message leaves none */
+        vivp_clear_errmsg();
     int rc = m->target == TARGET_GAUSSIAN
                  ? gauss_loglik(&m->gauss, theta, c->work + 4 * m->d, chain, &logl)
                  : m->loglik(theta, &logl, chain, m->loglik_user);
     if (rc != 0) {
         c->s.counts[VIV_MCMC_FAILED]++;
+        if (m->log.fn) /* this thread's last error: the callback's libviv failure, if any */
+            memcpy(c->why, viv_last_errmsg(), sizeof c->why);
         return;
     }
     if (!vivp_finite(logl)) {

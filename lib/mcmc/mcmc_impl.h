@@ -32,6 +32,10 @@ typedef struct {
     int ngroups;
     double *inv2s2; /* 1 / (2 sigma_g^2) per group */
     double lognorm; /* -sum_i log(sigma_g(i) sqrt(2 pi)) */
+    /* Called by run and resume in the calling thread before any chain
+     * starts (NULL: none): the VIV observation model sizes its per-chain
+     * workspaces for the sampler's chains there (model_adapter.c). */
+    int (*prepare)(viv_mcmc *m, void *user);
 } viv_gauss;
 
 /* One chain's complete state: everything a checkpoint saves besides the
@@ -53,6 +57,9 @@ typedef struct {
     double *work;    /* 4d + pred: y1, y2, z, scratch, then the prediction */
     double *samples; /* samples * (d + 1): logpost, theta */
     gsl_rng *rng;
+    /* For the log (not checkpointed): the last failed target's message in
+     * this chain, written only by the chain's thread. */
+    char why[VIV_ERRMSG_SIZE];
 } viv_chain;
 
 struct viv_mcmc {
@@ -84,6 +91,7 @@ struct viv_mcmc {
     /* run state */
     viv_chain *chains; /* nchains, NULL before a run */
     long done;         /* iterations done per chain */
+    vivp_logger log;   /* silent until viv_mcmc_set_log */
     char err[VIV_ERRMSG_SIZE];
 };
 

@@ -396,6 +396,31 @@ static int predict_cb(const double *theta, double *pred, int chain, void *user)
     return predict(o, &o->ws[chain], theta, pred);
 }
 
+/* Before each run of the sampler (its calling thread): one workspace per
+ * chain of the sampler as it is now, so that viv_mcmc_set_chains after the
+ * attach works, and a clear error if the data were changed since. */
+static int prepare_cb(viv_mcmc *m, void *user)
+{
+    viv_mcmc_obs *o = user;
+    if (o->observe < 0 || o->n * (size_t)data_cols[o->observe] != m->gauss.n)
+        return vivp_fail(m->err, VIV_ESTATE,
+                        "the observation model's data changed after viv_mcmc_obs_attach: attach "
+                        "it again");
+    if (o->nws >= m->nchains)
+        return VIV_OK;
+    obs_ws *ws = realloc(o->ws, sizeof *ws * (size_t)m->nchains);
+    if (!ws)
+        return vivp_fail(m->err, VIV_ENOMEM, "out of memory for %d chain workspaces", m->nchains);
+    o->ws = ws;
+    for (; o->nws < m->nchains; o->nws++) {
+        int rc = ws_init(o, &o->ws[o->nws], o->observe == VIV_MCMC_OBS_SERIES ? o->n : 0);
+        if (rc != 0)
+            return vivp_fail(m->err, rc, "cannot make the workspace of chain %d: %s", o->nws,
+                            viv_strerror(rc));
+    }
+    return VIV_OK;
+}
+
 int viv_mcmc_obs_attach(viv_mcmc_obs *o, viv_mcmc *m, const double *sigma)
 {
     if (!o || !m)
@@ -438,5 +463,6 @@ int viv_mcmc_obs_attach(viv_mcmc_obs *o, viv_mcmc *m, const double *sigma)
     free_chain_ws(o);
     o->ws = ws;
     o->nws = nch;
+    m->gauss.prepare = prepare_cb;
     return VIV_OK;
 }
