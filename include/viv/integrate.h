@@ -48,7 +48,7 @@ typedef int (*viv_event_handler_fn)(int event, double t, const double *y, int di
 /** Opaque integrator handle. */
 typedef struct viv_integrator viv_integrator;
 
-/** Returned (positive) by step and evolve when an event handler stopped the run. */
+/** Returned (positive, #VIV_STOPPED) by step and evolve when an event handler stopped the run. */
 #define VIV_INTEGRATOR_STOPPED VIV_STOPPED
 
 /**
@@ -119,6 +119,7 @@ VIV_API int viv_integrator_last_step(const viv_integrator *ig, double *t0, doubl
 /**
  * The continuous solution at `t` inside the last accepted step (4th-order
  * dense output of DOPRI5; exact at both ends).  VIV_EINVAL outside it.
+ * On failure the message is in viv_last_errmsg() (a const handle is not written).
  */
 VIV_API int viv_integrator_dense(const viv_integrator *ig, double t, double *y);
 /**

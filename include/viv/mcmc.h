@@ -59,7 +59,7 @@ enum viv_mcmc_sampler {
     VIV_MCMC_DRAM = 3 /**< delayed rejection + adaptive Metropolis (default) */
 };
 
-/** Returned (positive) by run and resume when the progress callback stopped the run. */
+/** Returned (positive, #VIV_STOPPED) by run and resume when the progress callback stopped it. */
 #define VIV_MCMC_STOPPED VIV_STOPPED
 
 /**
@@ -121,6 +121,7 @@ VIV_API int viv_mcmc_set_prior_lognormal(viv_mcmc *m, int i, double mu, double s
 /**
  * The log prior density at `theta` (`d` values) into `*logp`: `-Inf`
  * outside the support.  VIV_EINVAL if a prior is unset or `theta` not finite.
+ * On failure the message is in viv_last_errmsg() (a const handle is not written).
  */
 VIV_API int viv_mcmc_prior_logpdf(const viv_mcmc *m, const double *theta, double *logp);
 /**@}*/
@@ -172,7 +173,8 @@ VIV_API int viv_mcmc_set_screening(viv_mcmc *m, viv_mcmc_loglik_fn f, void *user
  * @deprecated Test-only: kept exported for the ABI, not part of the API
  * a host should use (the sampler applies it itself).
  */
-VIV_API VIV_DEPRECATED double viv_mcmc_da_alpha(double lp_x, double lp_y, double lpa_x, double lpa_y);
+VIV_API VIV_DEPRECATED double viv_mcmc_da_alpha(double lp_x, double lp_y, double lpa_x,
+                                                double lpa_y);
 
 /** Delayed-acceptance counters of one chain, read with viv_mcmc_get_screen_counts(). */
 enum viv_mcmc_screen_count {
@@ -188,6 +190,7 @@ enum viv_mcmc_screen_count {
  * off only #VIV_MCMC_TARGET_RUNS is nonzero) into `counts[VIV_MCMC_NSCREEN]`.
  * Like viv_mcmc_get_counts(), over iterations 1 ... (the evaluations at
  * the start are not counted).
+ * On failure the message is in viv_last_errmsg() (a const handle is not written).
  */
 VIV_API int viv_mcmc_get_screen_counts(const viv_mcmc *m, int chain,
                                        long counts[VIV_MCMC_NSCREEN]);
@@ -307,6 +310,7 @@ VIV_API long viv_mcmc_iterations(const viv_mcmc *m);
  * The samples of `chain`, iterations `0 ... iterations-1`: `theta` gets
  * `iterations * d` values row by row, `logpost` (may be NULL) the
  * log-posterior of each.
+ * On failure the message is in viv_last_errmsg() (a const handle is not written).
  */
 VIV_API int viv_mcmc_get_chain(const viv_mcmc *m, int chain, double *theta, double *logpost);
 
@@ -322,7 +326,10 @@ enum viv_mcmc_count {
 };
 /** Number of counters. */
 #define VIV_MCMC_NCOUNTS 7
-/** The counters of `chain` into `counts[VIV_MCMC_NCOUNTS]`. */
+/**
+ * The counters of `chain` into `counts[VIV_MCMC_NCOUNTS]`.
+ * On failure the message is in viv_last_errmsg() (a const handle is not written).
+ */
 VIV_API int viv_mcmc_get_counts(const viv_mcmc *m, int chain, long counts[VIV_MCMC_NCOUNTS]);
 
 /** Statistics of one parameter, read with viv_mcmc_summary(). */
@@ -350,27 +357,34 @@ VIV_API const char *viv_mcmc_stat_name(int stat);
  * all chains pooled when `chain` is -1, into `out[VIV_MCMC_NSTATS]`.
  * Needs at least 4 iterations after `burn`.  The integrated
  * autocorrelation time uses Sokal's adaptive window (`M >= 5 tau`).
+ * On failure the message is in viv_last_errmsg() (a const handle is not written).
  */
 VIV_API int viv_mcmc_summary(const viv_mcmc *m, long burn, int chain, int param,
                              double out[VIV_MCMC_NSTATS]);
-/** Correlation matrix of the parameters (`d*d` values), chains pooled. */
+/**
+ * Correlation matrix of the parameters (`d*d` values), chains pooled.
+ * On failure the message is in viv_last_errmsg() (a const handle is not written).
+ */
 VIV_API int viv_mcmc_correlation(const viv_mcmc *m, long burn, double *corr);
 /**
  * Gaussian kernel density estimate of parameter `param`, chains pooled,
  * at the `n` points `x` into `density`; bandwidth by Silverman's rule
  * `0.9 min(sd, IQR/1.34) N^(-1/5)`.
+ * On failure the message is in viv_last_errmsg() (a const handle is not written).
  */
 VIV_API int viv_mcmc_kde(const viv_mcmc *m, long burn, int param, const double *x, size_t n,
                          double *density);
 /**
  * Running mean of parameter `param` in `chain` over iterations
  * `0 ... iterations-1` (`out[k]` = mean of iterations 0..k).
+ * On failure the message is in viv_last_errmsg() (a const handle is not written).
  */
 VIV_API int viv_mcmc_running_mean(const viv_mcmc *m, int chain, int param, double *out);
 /**
  * Write every sample to the CSV file `path`, header
  * `chain,iter,logpost,<names>`, rows by chain then iteration (`%.17g`);
  * through a temporary name, renamed when complete.
+ * On failure the message is in viv_last_errmsg() (a const handle is not written).
  */
 VIV_API int viv_mcmc_write_chains(const viv_mcmc *m, const char *path);
 /**@}*/
@@ -414,9 +428,10 @@ VIV_API int viv_mcmc_geweke(const double *x, size_t n, double *z);
  * @deprecated Test-only: kept exported for the ABI, not part of the API
  * a host should use (the sampler applies it itself).
  */
-VIV_API VIV_DEPRECATED double viv_mcmc_dr_alpha2(double lp_x, double lp_y1, double lp_y2, double lq1_x_y1,
-                                  double lq1_y1_x, double lq1_y2_y1, double lq1_y1_y2,
-                                  double lq2_fwd, double lq2_rev);
+VIV_API VIV_DEPRECATED double viv_mcmc_dr_alpha2(double lp_x, double lp_y1, double lp_y2,
+                                                 double lq1_x_y1, double lq1_y1_x,
+                                                 double lq1_y2_y1, double lq1_y1_y2,
+                                                 double lq2_fwd, double lq2_rev);
 
 /* ------------------------------------------------------------------------ */
 

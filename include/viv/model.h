@@ -17,7 +17,9 @@
  * The coupling `(c_x, c_y)` is `(x'', y'')`, `W (x', y')` or `W^2 (x, y)`.
  *
  * A handle is not thread-safe for writing; functions taking a
- * `const viv_model *` may be called from many threads at once.
+ * `const viv_model *` may be called from many threads at once (they never
+ * write the handle: a failing one leaves its message in the calling
+ * thread's viv_last_errmsg(), not in viv_model_errmsg()).
  */
 #ifndef VIV_MODEL_H
 #define VIV_MODEL_H
@@ -61,7 +63,10 @@ VIV_API const char *viv_model_errmsg(const viv_model *model);
 /**@{*/
 /** Set a parameter.  Unknown names and values outside the valid range are VIV_EINVAL. */
 VIV_API int viv_model_set(viv_model *model, const char *name, double value);
-/** Read a parameter into `*value`. */
+/**
+ * Read a parameter into `*value`.
+ * On failure the message is in viv_last_errmsg() (a const handle is not written).
+ */
 VIV_API int viv_model_get(const viv_model *model, const char *name, double *value);
 /** Number of parameters (15). */
 VIV_API int viv_model_param_count(void);
@@ -79,7 +84,10 @@ VIV_API int viv_model_param_info(int index, const char **name, const char **unit
  * line; on any error the model is unchanged.
  */
 VIV_API int viv_model_read_params(viv_model *model, const char *path);
-/** Write every parameter as `NAME = VALUE` lines (round-trips exactly). */
+/**
+ * Write every parameter as `NAME = VALUE` lines (round-trips exactly).
+ * On failure the message is in viv_last_errmsg() (a const handle is not written).
+ */
 VIV_API int viv_model_write_params(const viv_model *model, const char *path);
 /**@}*/
 
@@ -109,12 +117,16 @@ VIV_API int viv_model_get_initial_state(const viv_model *model, double state[VIV
  * (natural frequency, Hz), `omega_n` (rad/s), `mstar` (mass ratio
  * `ms / (pi rho D^2 / 4)`), `zeta` (damping ratio), `U` (flow speed, m/s)
  * and `OmegaF` (shedding angular frequency, rad/s).
+ * On failure the message is in viv_last_errmsg() (a const handle is not written).
  */
 VIV_API int viv_model_derived(const viv_model *model, const char *name, double *value);
 
 /** @name Right-hand side and forces */
 /**@{*/
-/** `ds = f(s)` for the full 8-state system (the system is autonomous; `t` is unused). */
+/**
+ * `ds = f(s)` for the full 8-state system (the system is autonomous; `t` is unused).
+ * On failure the message is in viv_last_errmsg() (a const handle is not written).
+ */
 VIV_API int viv_model_rhs(const viv_model *model, double t, const double s[VIV_MODEL_NSTATE],
                           double ds[VIV_MODEL_NSTATE]);
 
@@ -128,6 +140,7 @@ VIV_API int viv_model_rhs_callback(double t, const double *s, double *ds, void *
 /**
  * Instantaneous fluid coefficients and forces per unit length at state `s`:
  * `out = (C_L, C_D, F_x [N/m], F_y [N/m])`.
+ * On failure the message is in viv_last_errmsg() (a const handle is not written).
  */
 VIV_API int viv_model_forces(const viv_model *model, const double s[VIV_MODEL_NSTATE],
                              double out[4]);
@@ -139,6 +152,7 @@ VIV_API int viv_model_forces(const viv_model *model, const double s[VIV_MODEL_NS
  * `wake = (w, w', q, q')`, `motion = (x, x', x'', y, y', y'')` (only the
  * entries the coupling needs are read; all must be finite), output
  * `dwake = d/dt wake`.
+ * On failure the message is in viv_last_errmsg() (a const handle is not written).
  */
 VIV_API int viv_model_wake_rhs(const viv_model *model, const double wake[4],
                                const double motion[6], double dwake[4]);
@@ -147,6 +161,7 @@ VIV_API int viv_model_wake_rhs(const viv_model *model, const double wake[4],
  * The fluid force the wake puts on the structure: from the cylinder
  * velocity `(x', y')` and the wake variables `(w, q)`, `out = (C_L, C_D,
  * F_x, F_y)` as in viv_model_forces().
+ * On failure the message is in viv_last_errmsg() (a const handle is not written).
  */
 VIV_API int viv_model_fluid_force(const viv_model *model, double xdot, double ydot, double w,
                                   double q, double out[4]);

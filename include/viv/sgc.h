@@ -317,8 +317,9 @@ VIV_API int viv_sgc_save(viv_sgc *s, const char *path);
  * (status #VIV_SGC_COMPLETE).  A missing file is VIV_EIO; a wrong
  * version, a bad checksum, a truncated or otherwise malformed file is
  * VIV_EFORMAT.  `errmsg` (may be NULL) receives the reason, cut to
- * `errmsg_size` bytes.  The loaded handle's surrogate evaluates to the
- * same numbers, bit for bit, as the saved one.
+ * `errmsg_size` bytes (it is also in viv_last_errmsg()).  The loaded
+ * handle's surrogate evaluates to the same numbers, bit for bit, as the
+ * saved one.
  */
 VIV_API int viv_sgc_load(viv_sgc **out, const char *path, char *errmsg, size_t errmsg_size);
 /**@}*/
@@ -332,7 +333,8 @@ typedef struct viv_sgc_model viv_sgc_model;
  * tolerances and times; NULL for the defaults of viv_response_new()),
  * its `nparam` (1 ... #VIV_SGC_MAX_DIM) uncertain parameters set by name
  * (`names` are model parameter names, copied).  Unknown names are
- * VIV_EINVAL.  `errmsg` (may be NULL) receives the reason of a failure.
+ * VIV_EINVAL.  `errmsg` (may be NULL) receives the reason of a failure
+ * (it is also in viv_last_errmsg()).
  */
 VIV_API int viv_sgc_model_new(viv_sgc_model **out, const viv_model *model,
                               const viv_response *response, int nparam,

@@ -52,8 +52,9 @@ static int run_batch(viv_sgc *s, viv_sgc_fn fn, void *user, int nt)
         char at[200];
         vivp_sgc_describe(param + k * d, (int)d, at, sizeof at);
         if (status[k]) {
-            rc = vivp_fail(s->err, VIV_ECALLBACK, "the model returned %d at point %zu (p = [%s])%s%s",
-                          status[k], s->nloaded + k, at, *why ? ": " : "", why);
+            rc = vivp_fail(s->err, VIV_ECALLBACK,
+                          "the model returned %d at point %zu (p = [%s])%s%s", status[k],
+                          s->nloaded + k, at, *why ? ": " : "", why);
             goto done;
         }
         for (size_t o = 0; o < m; o++)

@@ -25,8 +25,8 @@ void vivp_sgc_log_stop(const viv_sgc *s)
                  s->max_level, s->np, s->tol);
         break;
     case VIV_SGC_CONVERGED:
-        vivp_log(&s->log, VIV_LOG_INFO, "adaptive run converged to the tolerance %g with %zu points",
-                 s->tol, s->np);
+        vivp_log(&s->log, VIV_LOG_INFO,
+                 "adaptive run converged to the tolerance %g with %zu points", s->tol, s->np);
         break;
     default:
         break;

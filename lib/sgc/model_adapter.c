@@ -15,8 +15,10 @@ struct viv_sgc_model {
     char **names;
 };
 
+/* The message into the caller's buffer and the thread's last error. */
 static int fail_msg(char *buf, size_t size, int code, const char *what)
 {
+    vivp_fail(NULL, code, "%s", what);
     if (buf && size)
         snprintf(buf, size, "%s", what);
     return code;

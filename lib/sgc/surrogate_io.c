@@ -479,8 +479,9 @@ int viv_sgc_load(viv_sgc **out, const char *path, char *errmsg, size_t errmsg_si
     free(buf);
     if (rc) {
         viv_sgc_grid_free(s);
+        vivp_fail(NULL, rc, "%s%s%s", path ? path : "", path ? ": " : "", err);
         if (errmsg && errmsg_size)
-            snprintf(errmsg, errmsg_size, "%s%s%s", path ? path : "", path ? ": " : "", err);
+            snprintf(errmsg, errmsg_size, "%s", viv_last_errmsg());
         return rc;
     }
     *out = s;
