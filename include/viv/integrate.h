@@ -48,8 +48,8 @@ typedef int (*viv_event_handler_fn)(int event, double t, const double *y, int di
 /** Opaque integrator handle. */
 typedef struct viv_integrator viv_integrator;
 
-/** Returned (positive) by step and evolve when an event handler stopped the run. */
-#define VIV_INTEGRATOR_STOPPED 1
+/** Returned (positive, #VIV_STOPPED) by step and evolve when an event handler stopped the run. */
+#define VIV_INTEGRATOR_STOPPED VIV_STOPPED
 
 /**
  * Create an integrator for a system of dimension `n >= 1`.  Defaults:
@@ -119,6 +119,7 @@ VIV_API int viv_integrator_last_step(const viv_integrator *ig, double *t0, doubl
 /**
  * The continuous solution at `t` inside the last accepted step (4th-order
  * dense output of DOPRI5; exact at both ends).  VIV_EINVAL outside it.
+ * On failure the message is in viv_last_errmsg() (a const handle is not written).
  */
 VIV_API int viv_integrator_dense(const viv_integrator *ig, double t, double *y);
 /**
@@ -153,7 +154,15 @@ typedef struct viv_response viv_response;
  */
 VIV_API int viv_response_new(viv_response **out);
 VIV_API void viv_response_free(viv_response *r);
+/** The message of the last error on this handle ("" if none).  Never NULL. */
 VIV_API const char *viv_response_errmsg(const viv_response *r);
+/**
+ * Log callback (NULL: silent, the default), called in the calling thread
+ * with warnings a host may want besides the status: every failed run of a
+ * sweep, whose row is NaN (the error names only the first), and where a
+ * continuation stopped.
+ */
+VIV_API int viv_response_set_log(viv_response *r, viv_log_fn fn, void *user);
 
 /** Integration tolerances, `rtol > 0`, `atol >= 0`. */
 VIV_API int viv_response_set_tolerances(viv_response *r, double rtol, double atol);

@@ -104,7 +104,9 @@ typedef struct viv_sgc viv_sgc;
 /**
  * A model: fill `out[m]` with the outputs at the parameters `param[d]`
  * (the mapped inputs).  Return 0 on success, anything else is an error
- * (viv_sgc_run() then fails with VIV_ECALLBACK and names the point).
+ * (viv_sgc_run() then fails with VIV_ECALLBACK and names the point; when
+ * the callback failed because a libviv call failed, that call's message,
+ * from the callback thread's viv_last_errmsg(), follows).
  */
 typedef int (*viv_sgc_fn)(const double *param, double *out, void *user);
 
@@ -253,12 +255,24 @@ VIV_API int viv_sgc_grid_weights(viv_sgc *s, double *weights);
  * an adaptive grid, repeat until it stops.  `flags` may hold
  * #VIV_SGC_THREAD_SAFE to evaluate a batch in parallel.  A callback error
  * is VIV_ECALLBACK and a non-finite output VIV_ENONFINITE, each with a
- * message naming the first such point (in point order) and its parameters;
- * the values of that batch are then not loaded.
+ * message naming the first such point (in point order) and its parameters,
+ * and for a callback error the reason the callback's libviv call gave
+ * (e.g. "the model returned -3 at point 7 (p = [0.9, 0.4]): U_r = 6: step
+ * size ... at t = ..."); the values of that batch are then not loaded.
+ * Every failed point of the batch is also logged (viv_sgc_set_log()).
  */
 VIV_API int viv_sgc_run(viv_sgc *s, viv_sgc_fn fn, void *user, int flags);
 /** Model runs (callback calls) made by viv_sgc_run() since the grid was chosen. */
 VIV_API int viv_sgc_get_runs(const viv_sgc *s, size_t *runs);
+/**
+ * Log callback (NULL: silent, the default), called in the calling thread:
+ * a warning when an adaptive run stops at the budget or the maximum level
+ * without meeting its tolerance (info when it converges), from
+ * viv_sgc_grid_load_values() and viv_sgc_run(), and one warning per failed
+ * point of a viv_sgc_run() batch.  A handle from viv_sgc_load() starts
+ * silent.
+ */
+VIV_API int viv_sgc_set_log(viv_sgc *s, viv_log_fn fn, void *user);
 /**@}*/
 
 /**
@@ -303,8 +317,9 @@ VIV_API int viv_sgc_save(viv_sgc *s, const char *path);
  * (status #VIV_SGC_COMPLETE).  A missing file is VIV_EIO; a wrong
  * version, a bad checksum, a truncated or otherwise malformed file is
  * VIV_EFORMAT.  `errmsg` (may be NULL) receives the reason, cut to
- * `errmsg_size` bytes.  The loaded handle's surrogate evaluates to the
- * same numbers, bit for bit, as the saved one.
+ * `errmsg_size` bytes (it is also in viv_last_errmsg()).  The loaded
+ * handle's surrogate evaluates to the same numbers, bit for bit, as the
+ * saved one.
  */
 VIV_API int viv_sgc_load(viv_sgc **out, const char *path, char *errmsg, size_t errmsg_size);
 /**@}*/
@@ -318,7 +333,8 @@ typedef struct viv_sgc_model viv_sgc_model;
  * tolerances and times; NULL for the defaults of viv_response_new()),
  * its `nparam` (1 ... #VIV_SGC_MAX_DIM) uncertain parameters set by name
  * (`names` are model parameter names, copied).  Unknown names are
- * VIV_EINVAL.  `errmsg` (may be NULL) receives the reason of a failure.
+ * VIV_EINVAL.  `errmsg` (may be NULL) receives the reason of a failure
+ * (it is also in viv_last_errmsg()).
  */
 VIV_API int viv_sgc_model_new(viv_sgc_model **out, const viv_model *model,
                               const viv_response *response, int nparam,
