@@ -118,14 +118,16 @@ struct viv_sgc {
     char err[VIV_ERRMSG_SIZE];
 };
 
-/* grid.c */
+/* handle.c */
 void vivp_sgc_clear(viv_sgc *s);
+int vivp_sgc_map_xi(const viv_sgc *s, const double *xi, double *param, char *err);
+
+/* grid.c */
 int vivp_sgc_reserve_points(viv_sgc *s, size_t extra);
 int vivp_sgc_add_block(viv_sgc *s, const uint32_t *lev, int active);
 int vivp_sgc_add_point(viv_sgc *s, const uint32_t *idx);
 size_t vivp_sgc_find_block(const viv_sgc *s, const uint32_t *lev);
 double vivp_sgc_node(const viv_sgc *s, uint32_t j);
-int vivp_sgc_map_xi(const viv_sgc *s, const double *xi, double *param, char *err);
 /* "a, b, ..." of d values (%.10g), for messages. */
 void vivp_sgc_describe(const double *v, int d, char *buf, size_t size);
 int vivp_sgc_require_values(viv_sgc *s);     /* a surrogate exists (adaptive: of the loaded points) */
