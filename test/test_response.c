@@ -102,6 +102,28 @@ static void test_default_tolerance_converges_to_1e_4(void **state)
     }
 }
 
+/* The public default macros hold the documented defaults (model.md: 200 s
+ * measured over the last 50 s; rtol 1e-8, atol 1e-10), and a new handle
+ * uses them: its run equals, bit for bit, one with the macros set. */
+static void test_new_response_uses_the_default_macros(void **state)
+{
+    (void)state;
+    assert_true(VIV_RESPONSE_RTOL_DEFAULT == 1e-8 && VIV_RESPONSE_ATOL_DEFAULT == 1e-10);
+    assert_true(VIV_RESPONSE_T_END_DEFAULT == 200 && VIV_RESPONSE_WINDOW_DEFAULT == 50);
+    viv_model *m = model_at(6.4);
+    viv_response *fresh = NULL;
+    assert_int_equal(viv_response_new(&fresh), VIV_OK);
+    viv_response *set = response_with(VIV_RESPONSE_RTOL_DEFAULT, VIV_RESPONSE_ATOL_DEFAULT,
+                                      VIV_RESPONSE_T_END_DEFAULT, VIV_RESPONSE_WINDOW_DEFAULT);
+    double a[VIV_NMEASURES], b[VIV_NMEASURES];
+    assert_int_equal(viv_response_compute(fresh, m, a, NULL), VIV_OK);
+    assert_int_equal(viv_response_compute(set, m, b, NULL), VIV_OK);
+    assert_memory_equal(a, b, sizeof a);
+    viv_response_free(fresh);
+    viv_response_free(set);
+    viv_model_free(m);
+}
+
 /* (b) model.md: U_r = 0 is no flow, no force, and a zero response; the
  * cylinder stays at rest and the wake at its initial state. */
 static void test_zero_flow_gives_zero_response(void **state)
@@ -381,6 +403,7 @@ int main(void)
         cmocka_unit_test(test_agrees_with_gsl_rk8pd_at_ur_3),
         cmocka_unit_test(test_agrees_with_gsl_rk8pd_at_ur_6_4),
         cmocka_unit_test(test_default_tolerance_converges_to_1e_4),
+        cmocka_unit_test(test_new_response_uses_the_default_macros),
         cmocka_unit_test(test_zero_flow_gives_zero_response),
         cmocka_unit_test(test_response_has_the_shape_of_model_md),
         cmocka_unit_test(test_sweep_rows_do_not_depend_on_threads),

@@ -104,6 +104,9 @@ int viv_cli_to_double(const char *s, double *v);
 
 /* ---------------------------------------------------------- model options */
 
+/** Number of wake couplings (`enum viv_coupling`). */
+#define VIV_CLI_NCOUPLINGS (VIV_COUPLING_DISPLACEMENT + 1)
+
 /**
  * The model options of cli.md, as parsed (apply them with
  * viv_cli_model_setup).  Its option table points into it: do not copy one.
@@ -114,9 +117,11 @@ typedef struct viv_cli_model {
     const char *params;     /**< --params FILE or NULL */
     const char **sets;      /**< --set NAME=VALUE strings, in order */
     size_t nsets, sets_cap;
-    int coupling;           /**< index into the coupling names, -1 = not given */
-    double rtol, atol;      /**< defaults 1e-8, 1e-10 */
-    double t_end, window;   /**< defaults 200, 50 */
+    int coupling;           /**< a viv_coupling value, -1 = not given */
+    /** The --coupling choices: viv_coupling_name() of each, NULL-terminated. */
+    const char *couplings[VIV_CLI_NCOUPLINGS + 1];
+    double rtol, atol;      /**< defaults VIV_RESPONSE_{RTOL,ATOL}_DEFAULT */
+    double t_end, window;   /**< defaults VIV_RESPONSE_{T_END,WINDOW}_DEFAULT */
     /* Built by viv_cli_model_setup(): */
     viv_model *model;
     viv_response *response;

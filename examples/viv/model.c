@@ -7,7 +7,9 @@
 
 /* ---------------------------------------------------------- model options */
 
-static const char *const coupling_names[] = {"acceleration", "velocity", "displacement", NULL};
+/* The text of a macro's value, for the defaults in the help. */
+#define STR_(x) #x
+#define STR(x) STR_(x)
 
 /* Grow `*buf` (of `*cap` elements of `size`) to hold `need`. */
 static int reserve(void *buf, size_t *cap, size_t need, size_t size)
@@ -129,10 +131,13 @@ void viv_cli_model_init(viv_cli_model *m)
 {
     memset(m, 0, sizeof *m);
     m->coupling = -1;
-    m->rtol = 1e-8;
-    m->atol = 1e-10;
-    m->t_end = 200;
-    m->window = 50;
+    /* The choices are the library's names, in viv_coupling order. */
+    for (int i = 0; i < VIV_CLI_NCOUPLINGS; i++)
+        m->couplings[i] = viv_coupling_name(i);
+    m->rtol = VIV_RESPONSE_RTOL_DEFAULT;
+    m->atol = VIV_RESPONSE_ATOL_DEFAULT;
+    m->t_end = VIV_RESPONSE_T_END_DEFAULT;
+    m->window = VIV_RESPONSE_WINDOW_DEFAULT;
     const viv_cli_option table[9] = {
         {"--ur", VIV_CLI_CALL, m, "START:STOP:STEP|VALUE",
          "reduced velocities (repeatable, kept in order)", NULL, parse_ur},
@@ -142,12 +147,15 @@ void viv_cli_model_init(viv_cli_model *m)
          "a model parameter (repeatable, overrides --params)",
          NULL, parse_set},
         {"--coupling", VIV_CLI_CHOICE, &m->coupling, NULL, "wake coupling (default acceleration)",
-         coupling_names, NULL},
-        {"--rtol", VIV_CLI_DOUBLE, &m->rtol, "R", "relative tolerance (default 1e-8)", NULL, NULL},
-        {"--atol", VIV_CLI_DOUBLE, &m->atol, "A", "absolute tolerance (default 1e-10)", NULL, NULL},
-        {"--t-end", VIV_CLI_DOUBLE, &m->t_end, "S", "simulated time [s] (default 200)", NULL, NULL},
-        {"--window", VIV_CLI_DOUBLE, &m->window, "S", "measuring window [s] (default 50)", NULL,
-         NULL},
+         m->couplings, NULL},
+        {"--rtol", VIV_CLI_DOUBLE, &m->rtol, "R",
+         "relative tolerance (default " STR(VIV_RESPONSE_RTOL_DEFAULT) ")", NULL, NULL},
+        {"--atol", VIV_CLI_DOUBLE, &m->atol, "A",
+         "absolute tolerance (default " STR(VIV_RESPONSE_ATOL_DEFAULT) ")", NULL, NULL},
+        {"--t-end", VIV_CLI_DOUBLE, &m->t_end, "S",
+         "simulated time [s] (default " STR(VIV_RESPONSE_T_END_DEFAULT) ")", NULL, NULL},
+        {"--window", VIV_CLI_DOUBLE, &m->window, "S",
+         "measuring window [s] (default " STR(VIV_RESPONSE_WINDOW_DEFAULT) ")", NULL, NULL},
         {NULL, 0, NULL, NULL, NULL, NULL, NULL},
     };
     memcpy(m->options, table, sizeof table);
@@ -188,14 +196,12 @@ int viv_cli_model_setup(const char *cmd, viv_cli_model *m)
 {
     if (viv_model_new(&m->model) || viv_response_new(&m->response))
         return viv_cli_fail(cmd, "out of memory creating the model");
-    int coupling;
     if (m->params && viv_model_read_params(m->model, m->params))
         return viv_cli_fail(cmd, "--params '%s': %s", m->params, viv_model_errmsg(m->model));
     int rc = apply_sets(cmd, m);
     if (rc)
         return rc;
-    if (m->coupling >= 0 && (viv_coupling_from_name(coupling_names[m->coupling], &coupling) ||
-                             viv_model_set_coupling(m->model, coupling)))
+    if (m->coupling >= 0 && viv_model_set_coupling(m->model, m->coupling))
         return viv_cli_fail(cmd, "--coupling: %s", viv_model_errmsg(m->model));
     if (viv_response_set_tolerances(m->response, m->rtol, m->atol))
         return viv_cli_usage_error(cmd, "--rtol %g --atol %g: %s", m->rtol, m->atol,

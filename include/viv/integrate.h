@@ -148,8 +148,22 @@ VIV_API const char *viv_measure_name(int measure);
 typedef struct viv_response viv_response;
 
 /**
- * Create a response handle.  Defaults: `rtol = 1e-8`, `atol = 1e-10`,
- * `t_end = 200` s, `window = 50` s, OpenMP's default number of threads.
+ * @name Defaults of a response run
+ * The settings of a new viv_response, and of every model run of the
+ * library that is not given its own (viv_sgc_model_new() without a
+ * response, viv_mcmc_obs_new()).
+ */
+/**@{*/
+#define VIV_RESPONSE_RTOL_DEFAULT 1e-8    /**< relative tolerance */
+#define VIV_RESPONSE_ATOL_DEFAULT 1e-10   /**< absolute tolerance */
+#define VIV_RESPONSE_T_END_DEFAULT 200.0  /**< simulated time [s] */
+#define VIV_RESPONSE_WINDOW_DEFAULT 50.0  /**< measuring window at its end [s] */
+/**@}*/
+
+/**
+ * Create a response handle.  Defaults: #VIV_RESPONSE_RTOL_DEFAULT,
+ * #VIV_RESPONSE_ATOL_DEFAULT, #VIV_RESPONSE_T_END_DEFAULT,
+ * #VIV_RESPONSE_WINDOW_DEFAULT, OpenMP's default number of threads.
  */
 VIV_API int viv_response_new(viv_response **out);
 VIV_API void viv_response_free(viv_response *r);

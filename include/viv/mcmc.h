@@ -418,9 +418,10 @@ enum viv_mcmc_observe {
 /**
  * Create an observation model on a copy of `model` (its parameters, `U_r`,
  * coupling and initial state; calibrated parameters are overridden per
- * evaluation).  Defaults: the integrator tolerances of viv_response
- * (`rtol = 1e-8`, `atol = 1e-10`), `t_end = 200`, `window = 50` for the
- * measures, no data, no calibrated parameters.
+ * evaluation).  Defaults: those of viv_response (#VIV_RESPONSE_RTOL_DEFAULT,
+ * #VIV_RESPONSE_ATOL_DEFAULT, and #VIV_RESPONSE_T_END_DEFAULT,
+ * #VIV_RESPONSE_WINDOW_DEFAULT for the measures), no data, no calibrated
+ * parameters.
  */
 VIV_API int viv_mcmc_obs_new(viv_mcmc_obs **out, const viv_model *model);
 /** Free an observation model and its workspaces.  NULL is allowed. */

@@ -29,10 +29,10 @@ int viv_response_new(viv_response **out)
         free(r);
         return VIV_ENOMEM;
     }
-    r->rtol = 1e-8;
-    r->atol = 1e-10;
-    r->t_end = 200;
-    r->window = 50;
+    r->rtol = VIV_RESPONSE_RTOL_DEFAULT;
+    r->atol = VIV_RESPONSE_ATOL_DEFAULT;
+    r->t_end = VIV_RESPONSE_T_END_DEFAULT;
+    r->window = VIV_RESPONSE_WINDOW_DEFAULT;
     *out = r;
     return VIV_OK;
 }

@@ -9,6 +9,7 @@
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
 
+#include "integrate/model_run.h"
 #include "mcmc_impl.h"
 
 /* What one thread needs to run the model. */
@@ -24,9 +25,10 @@ static const char *const headers[2] = {"t,x_d,y_d", "ur,ax_d,ay_d,fy_fn"};
 
 struct viv_mcmc_obs {
     viv_model *base;
-    double rtol, atol, t_end, window;
+    vivp_run_settings run;
     int nparam;
     char (*pnames)[VIV_MCMC_NAME_SIZE];
+    const char **pnv; /* pointers to the pnames, for vivp_model_set_named */
     int observe; /* -1 before any data */
     size_t n;
     double *x;    /* n sample times or U_r values */
@@ -47,12 +49,7 @@ static void ws_free(obs_ws *w)
 
 static int ws_configure(const viv_mcmc_obs *o, obs_ws *w)
 {
-    int rc = viv_response_set_tolerances(w->resp, o->rtol, o->atol);
-    if (rc == 0)
-        rc = viv_response_set_times(w->resp, o->t_end, o->window);
-    if (rc == 0)
-        rc = viv_response_set_threads(w->resp, 1);
-    return rc;
+    return vivp_run_configure(w->resp, &o->run);
 }
 
 /* A workspace for n series samples. */
@@ -98,10 +95,7 @@ int viv_mcmc_obs_new(viv_mcmc_obs **out, const viv_model *model)
     viv_mcmc_obs *o = calloc(1, sizeof *o);
     if (!o)
         return VIV_ENOMEM;
-    o->rtol = 1e-8;
-    o->atol = 1e-10;
-    o->t_end = 200;
-    o->window = 50;
+    vivp_run_settings_of(NULL, &o->run);
     o->observe = -1;
     int rc = viv_model_copy(&o->base, model);
     if (rc == 0)
@@ -122,6 +116,7 @@ void viv_mcmc_obs_free(viv_mcmc_obs *o)
     ws_free(&o->main);
     viv_model_free(o->base);
     free(o->pnames);
+    free(o->pnv);
     free(o->x);
     free(o->data);
     free(o);
@@ -143,12 +138,18 @@ int viv_mcmc_obs_set_params(viv_mcmc_obs *o, const char *const *names, int n)
                             names[i] ? names[i] : "(null)");
     }
     char(*p)[VIV_MCMC_NAME_SIZE] = calloc((size_t)n, sizeof *p);
-    if (!p)
+    const char **pv = calloc((size_t)n, sizeof *pv);
+    if (!p || !pv) {
+        free(p);
+        free(pv);
         return VIV_ENOMEM;
+    }
     for (int i = 0; i < n; i++)
-        strcpy(p[i], names[i]);
+        pv[i] = strcpy(p[i], names[i]);
     free(o->pnames);
+    free(o->pnv);
     o->pnames = p;
+    o->pnv = pv;
     o->nparam = n;
     return VIV_OK;
 }
@@ -163,12 +164,12 @@ static int configure_all(viv_mcmc_obs *o)
 }
 
 /* Apply the new options; on failure restore the old ones (valid before). */
-static int reconfigure(viv_mcmc_obs *o, const double old[4])
+static int reconfigure(viv_mcmc_obs *o, const vivp_run_settings *old)
 {
     int rc = configure_all(o);
     if (rc != 0) {
         vivp_fail(o->err, rc, "%s", viv_response_errmsg(o->main.resp));
-        o->rtol = old[0], o->atol = old[1], o->t_end = old[2], o->window = old[3];
+        o->run = *old;
         configure_all(o);
     }
     return rc;
@@ -181,10 +182,10 @@ int viv_mcmc_obs_set_tolerances(viv_mcmc_obs *o, double rtol, double atol)
     if (!(rtol > 0) || !(atol >= 0) || !vivp_finite(rtol) || !vivp_finite(atol))
         return vivp_fail(o->err, VIV_EINVAL, "tolerances rtol = %g > 0, atol = %g >= 0 required",
                         rtol, atol);
-    double old[4] = {o->rtol, o->atol, o->t_end, o->window};
-    o->rtol = rtol;
-    o->atol = atol;
-    return reconfigure(o, old);
+    vivp_run_settings old = o->run;
+    o->run.rtol = rtol;
+    o->run.atol = atol;
+    return reconfigure(o, &old);
 }
 
 int viv_mcmc_obs_set_times(viv_mcmc_obs *o, double t_end, double window)
@@ -194,10 +195,10 @@ int viv_mcmc_obs_set_times(viv_mcmc_obs *o, double t_end, double window)
     if (!(window > 0 && window <= t_end) || !vivp_finite(t_end))
         return vivp_fail(o->err, VIV_EINVAL, "times: 0 < window = %g <= t_end = %g required", window,
                         t_end);
-    double old[4] = {o->rtol, o->atol, o->t_end, o->window};
-    o->t_end = t_end;
-    o->window = window;
-    return reconfigure(o, old);
+    vivp_run_settings old = o->run;
+    o->run.t_end = t_end;
+    o->run.window = window;
+    return reconfigure(o, &old);
 }
 
 /* Take n rows of the abscissa x and the columns cols (ncol of them). */
@@ -321,9 +322,8 @@ static int run_series(obs_ws *w, const double *t, size_t n, double *x_d, double 
 /* The prediction in workspace w (errors named in err when not NULL). */
 static int predict(const viv_mcmc_obs *o, obs_ws *w, const double *theta, double *pred)
 {
-    for (int i = 0; i < o->nparam; i++)
-        if (viv_model_set(w->model, o->pnames[i], theta[i]) != 0)
-            return VIV_EINVAL;
+    if (vivp_model_set_named(w->model, o->nparam, o->pnv, theta) != 0)
+        return VIV_EINVAL;
     if (o->observe == VIV_MCMC_OBS_SERIES)
         return run_series(w, o->x, o->n, pred, pred + o->n);
     int rc = VIV_OK;

@@ -5,12 +5,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "integrate/response_impl.h"
+#include "integrate/model_run.h"
 #include "sgc_impl.h"
 
 struct viv_sgc_model {
     viv_model *model;
-    double rtol, atol, t_end, window;
+    vivp_run_settings run;
     int nparam;
     char **names;
 };
@@ -67,10 +67,7 @@ int viv_sgc_model_new(viv_sgc_model **out, const viv_model *model, const viv_res
         }
         memcpy(c->names[i], names[i], len);
     }
-    c->rtol = response ? response->rtol : 1e-8;
-    c->atol = response ? response->atol : 1e-10;
-    c->t_end = response ? response->t_end : 200;
-    c->window = response ? response->window : 50;
+    vivp_run_settings_of(response, &c->run);
     *out = c;
     return VIV_OK;
 }
@@ -80,20 +77,6 @@ int viv_sgc_model_point(const double *param, double *out, void *user)
     const viv_sgc_model *c = user;
     if (!c || !param || !out)
         return VIV_EINVAL;
-    viv_model *m = NULL;
-    viv_response *r = NULL;
-    int rc = viv_model_copy(&m, c->model);
-    for (int i = 0; rc == 0 && i < c->nparam; i++)
-        rc = viv_model_set(m, c->names[i], param[i]);
-    if (rc == 0)
-        rc = viv_response_new(&r);
-    if (rc == 0)
-        rc = viv_response_set_tolerances(r, c->rtol, c->atol);
-    if (rc == 0)
-        rc = viv_response_set_times(r, c->t_end, c->window);
-    if (rc == 0)
-        rc = viv_response_compute(r, m, out, NULL);
-    viv_response_free(r);
-    viv_model_free(m);
-    return rc;
+    return vivp_model_run(c->model, c->nparam, (const char *const *)c->names, param, &c->run, out,
+                          NULL);
 }

@@ -6,7 +6,7 @@
 static const double urs[] = {3, 5, 6.4, 8, 10};
 #define NUR (sizeof urs / sizeof urs[0])
 #define LAST 10.0 /* seconds of trajectory, ending at t_end */
-#define T_END 200.0
+#define T_END VIV_RESPONSE_T_END_DEFAULT
 
 static const char plot[] =
     "set terminal pngcairo size 1800,1100 font ',14' linewidth 2\n"

@@ -13,8 +13,8 @@
 #define DRAWS_QUICK 20
 
 /* The accurate runs use viv_response's default tolerances, as figure 2. */
-#define TIGHT_RTOL 1e-8
-#define TIGHT_ATOL 1e-10
+#define TIGHT_RTOL VIV_RESPONSE_RTOL_DEFAULT
+#define TIGHT_ATOL VIV_RESPONSE_ATOL_DEFAULT
 
 static const char *const names[2] = {"CD0", "CL0"};
 

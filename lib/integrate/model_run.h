@@ -1,0 +1,32 @@
+/* One model run with named parameters overridden: what the two VIV adapters
+ * (sgc/model_adapter.c, mcmc/model_adapter.c) share. */
+#ifndef VIV_MODEL_RUN_H
+#define VIV_MODEL_RUN_H
+
+#include "viv/integrate.h"
+#include "viv/model.h"
+
+/* The settings of a response run. */
+typedef struct {
+    double rtol, atol, t_end, window;
+} vivp_run_settings;
+
+/* The settings of `r`, or the VIV_RESPONSE_*_DEFAULT when `r` is NULL. */
+void vivp_run_settings_of(const viv_response *r, vivp_run_settings *s);
+
+/* Give response `r` the settings `s`, one thread (an adapter's runs are
+ * already one per thread). */
+int vivp_run_configure(viv_response *r, const vivp_run_settings *s);
+
+/* Set `names[i] = values[i]` (i < n) on `model`; stops at the first refused value. */
+int vivp_model_set_named(viv_model *model, int n, const char *const *names,
+                         const double *values);
+
+/* Copy `base`, set the n named parameters, and compute its measures into
+ * `out` with a fresh response of settings `s`.  Safe to call from many
+ * threads on one `base`.  On failure the reason (the response's or the
+ * model's message) goes into `err` (VIV_ERRMSG_SIZE bytes) when not NULL. */
+int vivp_model_run(const viv_model *base, int n, const char *const *names, const double *values,
+                   const vivp_run_settings *s, double out[VIV_NMEASURES], char *err);
+
+#endif
