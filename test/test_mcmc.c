@@ -712,6 +712,93 @@ static void test_malformed_data_files_name_the_line(void **state)
     remove(path);
 }
 
+/* The output-pointer getters give the handle's state, agree with the older
+ * direct-value forms, and follow a run (3 parameters, 2 chains, 10 iterations). */
+static void test_getters_report_the_sampler_state(void **state)
+{
+    (void)state;
+    viv_mcmc *m = make_sampler(3, flat, 0, 1, VIV_MCMC_RWM, 2, 10, 1);
+    int d = 0, chains = 0;
+    long it = -1;
+    const char *name = NULL;
+    assert_int_equal(viv_mcmc_get_dim(m, &d), VIV_OK);
+    assert_int_equal(d, 3);
+    assert_int_equal(viv_mcmc_get_chains(m, &chains), VIV_OK);
+    assert_int_equal(chains, 2);
+    assert_int_equal(viv_mcmc_get_iterations(m, &it), VIV_OK);
+    assert_int_equal(it, 0);
+    assert_int_equal(viv_mcmc_get_param_name(m, 2, &name), VIV_OK);
+    assert_string_equal(name, "p2");
+    assert_int_equal(viv_mcmc_set_param_name(m, 1, "CD0"), VIV_OK);
+    assert_int_equal(viv_mcmc_get_param_name(m, 1, &name), VIV_OK);
+    assert_string_equal(name, "CD0");
+    assert_ptr_equal(name, viv_mcmc_param_name(m, 1));
+    assert_int_equal(viv_mcmc_run(m), VIV_OK);
+    assert_int_equal(viv_mcmc_get_iterations(m, &it), VIV_OK);
+    assert_int_equal(it, 10);
+    assert_int_equal(viv_mcmc_iterations(m), it);
+    assert_int_equal(viv_mcmc_dim(m), d);
+    assert_int_equal(viv_mcmc_chains(m), chains);
+    viv_mcmc_free(m);
+}
+
+/* NULL handles, NULL outputs and bad indices are VIV_EINVAL, outputs untouched. */
+static void test_getters_refuse_bad_arguments_and_leave_outputs(void **state)
+{
+    (void)state;
+    viv_mcmc *m = NULL;
+    assert_int_equal(viv_mcmc_new(&m, 2), VIV_OK);
+    int d = -7, chains = -7;
+    long it = -7;
+    const char *name = "unchanged";
+    assert_int_equal(viv_mcmc_get_dim(NULL, &d), VIV_EINVAL);
+    assert_int_equal(viv_mcmc_get_dim(m, NULL), VIV_EINVAL);
+    assert_int_equal(viv_mcmc_get_chains(NULL, &chains), VIV_EINVAL);
+    assert_int_equal(viv_mcmc_get_chains(m, NULL), VIV_EINVAL);
+    assert_int_equal(viv_mcmc_get_iterations(NULL, &it), VIV_EINVAL);
+    assert_int_equal(viv_mcmc_get_iterations(m, NULL), VIV_EINVAL);
+    assert_int_equal(viv_mcmc_get_param_name(NULL, 0, &name), VIV_EINVAL);
+    assert_int_equal(viv_mcmc_get_param_name(m, 0, NULL), VIV_EINVAL);
+    assert_int_equal(viv_mcmc_get_param_name(m, -1, &name), VIV_EINVAL);
+    assert_int_equal(viv_mcmc_get_param_name(m, 2, &name), VIV_EINVAL);
+    assert_int_equal(d, -7);
+    assert_int_equal(chains, -7);
+    assert_int_equal(it, -7);
+    assert_string_equal(name, "unchanged");
+    viv_mcmc_free(m);
+}
+
+/* The observation model's getters: VIV_ESTATE before data, then the data's
+ * model and rows; NULL is VIV_EINVAL; every failure leaves the output. */
+static void test_observation_getters(void **state)
+{
+    (void)state;
+    viv_mcmc_obs *o = make_obs();
+    int observe = -7;
+    size_t n = 99;
+    assert_int_equal(viv_mcmc_obs_get_observe(o, &observe), VIV_ESTATE);
+    assert_int_equal(observe, -7);
+    assert_int_equal(viv_mcmc_obs_get_size(o, &n), VIV_OK);
+    assert_int_equal(n, 0);
+    const double t[2] = {0, 0.1}, x[2] = {0, 0.01}, y[2] = {0, 0.02};
+    assert_int_equal(viv_mcmc_obs_set_series(o, t, x, y, 2), VIV_OK);
+    assert_int_equal(viv_mcmc_obs_get_observe(o, &observe), VIV_OK);
+    assert_int_equal(observe, VIV_MCMC_OBS_SERIES);
+    assert_int_equal(viv_mcmc_obs_observe(o), observe);
+    assert_int_equal(viv_mcmc_obs_get_size(o, &n), VIV_OK);
+    assert_int_equal(n, 2);
+    assert_int_equal(viv_mcmc_obs_size(o), n);
+    observe = -7;
+    n = 99;
+    assert_int_equal(viv_mcmc_obs_get_observe(NULL, &observe), VIV_EINVAL);
+    assert_int_equal(viv_mcmc_obs_get_observe(o, NULL), VIV_EINVAL);
+    assert_int_equal(viv_mcmc_obs_get_size(NULL, &n), VIV_EINVAL);
+    assert_int_equal(viv_mcmc_obs_get_size(o, NULL), VIV_EINVAL);
+    assert_int_equal(observe, -7);
+    assert_int_equal(n, 99);
+    viv_mcmc_obs_free(o);
+}
+
 static void test_observation_model_bad_input(void **state)
 {
     (void)state;
@@ -913,6 +1000,9 @@ int main(void)
         cmocka_unit_test(test_bad_settings_are_rejected_with_a_message),
         cmocka_unit_test(test_start_outside_the_prior_is_rejected),
         cmocka_unit_test(test_malformed_data_files_name_the_line),
+        cmocka_unit_test(test_getters_report_the_sampler_state),
+        cmocka_unit_test(test_getters_refuse_bad_arguments_and_leave_outputs),
+        cmocka_unit_test(test_observation_getters),
         cmocka_unit_test(test_observation_model_bad_input),
         cmocka_unit_test(test_observation_models_predict_the_response),
         cmocka_unit_test(test_viv_likelihood_results_do_not_depend_on_threads),

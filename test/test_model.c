@@ -266,6 +266,24 @@ static void test_coupling_names(void **state)
     assert_int_equal(viv_model_get_coupling(NULL), VIV_EINVAL);
 }
 
+/* viv_model_get_coupling_mode follows viv_model_set_coupling, agrees with
+ * the older viv_model_get_coupling, and refuses NULL leaving the output. */
+static void test_coupling_mode_getter(void **state)
+{
+    viv_model *m = *state;
+    int c = -7;
+    assert_int_equal(viv_model_get_coupling_mode(m, &c), VIV_OK);
+    assert_int_equal(c, VIV_COUPLING_ACCELERATION);
+    assert_int_equal(viv_model_set_coupling(m, VIV_COUPLING_DISPLACEMENT), VIV_OK);
+    assert_int_equal(viv_model_get_coupling_mode(m, &c), VIV_OK);
+    assert_int_equal(c, VIV_COUPLING_DISPLACEMENT);
+    assert_int_equal(viv_model_get_coupling(m), c);
+    c = -7;
+    assert_int_equal(viv_model_get_coupling_mode(NULL, &c), VIV_EINVAL);
+    assert_int_equal(viv_model_get_coupling_mode(m, NULL), VIV_EINVAL);
+    assert_int_equal(c, -7);
+}
+
 static void test_initial_state_default_and_set(void **state)
 {
     viv_model *m = *state;
@@ -492,6 +510,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_zero_flow_gives_no_force, setup, teardown),
         cmocka_unit_test_setup_teardown(test_flow_speed_sets_reduced_velocity, setup, teardown),
         cmocka_unit_test_setup_teardown(test_coupling_names, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_coupling_mode_getter, setup, teardown),
         cmocka_unit_test_setup_teardown(test_initial_state_default_and_set, setup, teardown),
         cmocka_unit_test_setup_teardown(test_copy_is_independent, setup, teardown),
         cmocka_unit_test_setup_teardown(test_bad_parameter_values_are_refused, setup, teardown),

@@ -108,9 +108,21 @@ VIV_API const char *viv_mcmc_errmsg(const viv_mcmc *m);
 /**@{*/
 /** Name parameter `i` (copied; at most 63 characters, no comma or quote). */
 VIV_API int viv_mcmc_set_param_name(viv_mcmc *m, int i, const char *name);
-/** Name of parameter `i` (owned by the handle), NULL when out of range. */
+/**
+ * The name of parameter `i` (owned by the handle, valid until it is renamed
+ * or the handle freed) into `*name`.
+ * @return 0, VIV_EINVAL (NULL handle or `name`, `i` outside 0 ... d-1;
+ * `*name` is then unchanged).
+ */
+VIV_API int viv_mcmc_get_param_name(const viv_mcmc *m, int i, const char **name);
+/** Number of parameters `d` into `*dim`; VIV_EINVAL (unchanged) for NULL. */
+VIV_API int viv_mcmc_get_dim(const viv_mcmc *m, int *dim);
+/**
+ * Name of parameter `i`, NULL when out of range: same as
+ * viv_mcmc_get_param_name(), kept for compatibility.
+ */
 VIV_API const char *viv_mcmc_param_name(const viv_mcmc *m, int i);
-/** Number of parameters `d` (VIV_EINVAL for NULL). */
+/** `d`, or VIV_EINVAL for NULL: same as viv_mcmc_get_dim(), kept for compatibility. */
 VIV_API int viv_mcmc_dim(const viv_mcmc *m);
 /** Uniform prior on `[lo, hi]`, finite, `lo < hi`. */
 VIV_API int viv_mcmc_set_prior_uniform(viv_mcmc *m, int i, double lo, double hi);
@@ -221,7 +233,12 @@ VIV_API int viv_mcmc_set_dr_scale(viv_mcmc *m, double scale);
  * results of a previous run.
  */
 VIV_API int viv_mcmc_set_chains(viv_mcmc *m, int chains);
-/** Number of chains (VIV_EINVAL for NULL). */
+/** Number of chains into `*chains`; VIV_EINVAL (unchanged) for NULL. */
+VIV_API int viv_mcmc_get_chains(const viv_mcmc *m, int *chains);
+/**
+ * Number of chains, or VIV_EINVAL for NULL: same as viv_mcmc_get_chains(),
+ * kept for compatibility.
+ */
 VIV_API int viv_mcmc_chains(const viv_mcmc *m);
 /** Iterations per chain, `>= 1` (the starting point is iteration 0). */
 VIV_API int viv_mcmc_set_samples(viv_mcmc *m, long samples);
@@ -285,7 +302,15 @@ VIV_API int viv_mcmc_run(viv_mcmc *m);
  * unchanged.
  */
 VIV_API int viv_mcmc_resume(viv_mcmc *m, const char *path);
-/** Iterations done per chain (0 before a run). */
+/**
+ * Iterations done per chain (0 before a run) into `*iterations`; VIV_EINVAL
+ * (unchanged) for NULL.
+ */
+VIV_API int viv_mcmc_get_iterations(const viv_mcmc *m, long *iterations);
+/**
+ * Iterations done per chain, 0 for NULL: same as viv_mcmc_get_iterations(),
+ * kept for compatibility.
+ */
 VIV_API long viv_mcmc_iterations(const viv_mcmc *m);
 /**@}*/
 
@@ -456,9 +481,23 @@ VIV_API int viv_mcmc_obs_set_measures(viv_mcmc_obs *obs, const double *ur, const
  * VIV_EFORMAT with a message naming the line; the data are then unchanged.
  */
 VIV_API int viv_mcmc_obs_read(viv_mcmc_obs *obs, const char *path, int observe);
-/** The observation model in use (a `viv_mcmc_observe` value), VIV_ESTATE before any data. */
+/**
+ * The observation model in use (a `viv_mcmc_observe` value) into `*observe`.
+ * @return 0, VIV_EINVAL (NULL), VIV_ESTATE (no data yet); `*observe` is
+ * unchanged on failure.
+ */
+VIV_API int viv_mcmc_obs_get_observe(const viv_mcmc_obs *obs, int *observe);
+/**
+ * Number of data rows (sample times or `U_r` values; 0 before any data)
+ * into `*n`; VIV_EINVAL (unchanged) for NULL.
+ */
+VIV_API int viv_mcmc_obs_get_size(const viv_mcmc_obs *obs, size_t *n);
+/**
+ * The observation model, VIV_EINVAL for NULL, VIV_ESTATE before any data:
+ * same as viv_mcmc_obs_get_observe(), kept for compatibility.
+ */
 VIV_API int viv_mcmc_obs_observe(const viv_mcmc_obs *obs);
-/** Number of data rows (sample times or `U_r` values); 0 before any data. */
+/** Number of data rows, 0 for NULL: same as viv_mcmc_obs_get_size(), kept for compatibility. */
 VIV_API size_t viv_mcmc_obs_size(const viv_mcmc_obs *obs);
 
 /**

@@ -86,7 +86,17 @@ VIV_API int viv_model_write_params(const viv_model *model, const char *path);
 /** @name Coupling, flow and initial state */
 /**@{*/
 VIV_API int viv_model_set_coupling(viv_model *model, int coupling);
-/** The coupling in use (a `viv_coupling` value), or VIV_EINVAL for NULL. */
+/**
+ * The coupling in use (a `viv_coupling` value) into `*coupling`; VIV_EINVAL
+ * (unchanged) for NULL.  The getter of viv_model_set_coupling() in the
+ * output-pointer form: the name viv_model_get_coupling was taken by the
+ * older form, whose return type the ABI keeps.
+ */
+VIV_API int viv_model_get_coupling_mode(const viv_model *model, int *coupling);
+/**
+ * The coupling in use, or VIV_EINVAL for NULL: same as
+ * viv_model_get_coupling_mode(), kept for compatibility.
+ */
 VIV_API int viv_model_get_coupling(const viv_model *model);
 /** Parse "acceleration", "velocity" or "displacement". */
 VIV_API int viv_coupling_from_name(const char *name, int *coupling);

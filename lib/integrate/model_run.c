@@ -47,7 +47,9 @@ int vivp_model_run(const viv_model *base, int n, const char *const *names, const
         rc = viv_response_compute(r, m, out, NULL);
     if (rc != 0 && err) {
         const char *why = r ? viv_response_errmsg(r) : "";
-        snprintf(err, VIV_ERRMSG_SIZE, "%s", *why ? why : m ? viv_model_errmsg(m) : "out of memory");
+        if (!*why)
+            why = m ? viv_model_errmsg(m) : "out of memory";
+        snprintf(err, VIV_ERRMSG_SIZE, "%s", why);
     }
     viv_response_free(r);
     viv_model_free(m);

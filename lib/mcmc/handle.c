@@ -68,6 +68,30 @@ int viv_mcmc_chains(const viv_mcmc *m) { return m ? m->nchains : VIV_EINVAL; }
 
 long viv_mcmc_iterations(const viv_mcmc *m) { return m ? m->done : 0; }
 
+int viv_mcmc_get_dim(const viv_mcmc *m, int *dim)
+{
+    if (!m || !dim)
+        return VIV_EINVAL;
+    *dim = m->d;
+    return VIV_OK;
+}
+
+int viv_mcmc_get_chains(const viv_mcmc *m, int *chains)
+{
+    if (!m || !chains)
+        return VIV_EINVAL;
+    *chains = m->nchains;
+    return VIV_OK;
+}
+
+int viv_mcmc_get_iterations(const viv_mcmc *m, long *iterations)
+{
+    if (!m || !iterations)
+        return VIV_EINVAL;
+    *iterations = m->done;
+    return VIV_OK;
+}
+
 static int bad_index(viv_mcmc *m, int i)
 {
     return vivp_fail(m->err, VIV_EINVAL, "parameter index %d outside 0..%d", i, m->d - 1);
@@ -89,6 +113,14 @@ int viv_mcmc_set_param_name(viv_mcmc *m, int i, const char *name)
 const char *viv_mcmc_param_name(const viv_mcmc *m, int i)
 {
     return (m && i >= 0 && i < m->d) ? m->names[i] : NULL;
+}
+
+int viv_mcmc_get_param_name(const viv_mcmc *m, int i, const char **name)
+{
+    if (!m || !name || i < 0 || i >= m->d)
+        return VIV_EINVAL;
+    *name = m->names[i];
+    return VIV_OK;
 }
 
 /* Shared checks of the three prior setters. */

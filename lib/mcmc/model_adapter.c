@@ -303,6 +303,24 @@ int viv_mcmc_obs_observe(const viv_mcmc_obs *o)
 
 size_t viv_mcmc_obs_size(const viv_mcmc_obs *o) { return o ? o->n : 0; }
 
+int viv_mcmc_obs_get_observe(const viv_mcmc_obs *o, int *observe)
+{
+    if (!o || !observe)
+        return VIV_EINVAL;
+    if (o->observe < 0)
+        return VIV_ESTATE;
+    *observe = o->observe;
+    return VIV_OK;
+}
+
+int viv_mcmc_obs_get_size(const viv_mcmc_obs *o, size_t *n)
+{
+    if (!o || !n)
+        return VIV_EINVAL;
+    *n = o->n;
+    return VIV_OK;
+}
+
 /* ------------------------------------------------------------- running */
 
 /* x/D and y/D at the n times, from the workspace model's initial state. */

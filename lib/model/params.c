@@ -151,6 +151,14 @@ int viv_model_get_coupling(const viv_model *model)
     return model ? model->coupling : VIV_EINVAL;
 }
 
+int viv_model_get_coupling_mode(const viv_model *model, int *coupling)
+{
+    if (!model || !coupling)
+        return VIV_EINVAL;
+    *coupling = model->coupling;
+    return VIV_OK;
+}
+
 const char *viv_coupling_name(int coupling)
 {
     if (coupling < 0 || coupling > VIV_COUPLING_DISPLACEMENT)
