@@ -75,7 +75,8 @@ LINK_VIV := -L$(B)/lib -Wl,-rpath,$(abspath $(B)/lib) -lviv $(OMPFLAGS) $(LDLIBS
 
 # The viv tool: examples/viv/ (commands) and examples/viv/study/ (the seed study).
 VIV_SRC := $(sort $(wildcard examples/viv/*.c examples/viv/study/*.c))
-VIV_OBJ := $(VIV_SRC:%.c=$(B)/obj/%.o)
+# The tool compiles the library's atomic file writer in too (examples/viv/cli.h says why).
+VIV_OBJ := $(VIV_SRC:%.c=$(B)/obj/%.o) $(B)/obj/lib/common/atomic_write.o
 
 $(B)/obj/examples/viv/%.o: examples/viv/%.c $(HEADERS) $(wildcard examples/viv/*.h examples/viv/study/*.h)
 	@mkdir -p $(dir $@)

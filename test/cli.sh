@@ -188,6 +188,12 @@ expect_exit 1 "" simulate --ur 6.4 --set Ay=1e300 --t-end 1 -o "$T/keep.csv"
 expect_eq "-o keeps the old file after a failed run" "$(cat "$T/keep.csv")" "$(cat "$T/ok.csv")"
 expect_exit 1 "cannot create '$T/no/such/dir.csv'" params -o "$T/no/such/dir.csv"
 expect_eq "no temporary files left" "$(find "$T" -name '*.csv.*' | wc -l | tr -d ' ')" 0
+# -o gives a new file the mode fopen would (0666 under the umask); a replaced file keeps its own.
+(umask 022 && "$VIV" params -o "$T/mode.csv")
+expect_eq "-o new file mode" "$(stat -c %a "$T/mode.csv")" 644
+chmod 640 "$T/mode.csv"
+"$VIV" params -o "$T/mode.csv"
+expect_eq "-o replaced file keeps its mode" "$(stat -c %a "$T/mode.csv")" 640
 
 # ------------------------------------------------------- synth, calibrate
 expect_exit 0 "" synth --ur 6.4 --rtol 1e-5 --atol 1e-8 --seed 3 -o "$T/synth.csv"

@@ -21,6 +21,11 @@
 
 #include <viv.h>
 
+/* The library's atomic file replacement, compiled into the tool from the
+ * same source (lib/common/atomic_write.c): the tool cannot call the
+ * library's hidden symbols. */
+#include "../../lib/common/atomic_write.h"
+
 /** Exit codes (cli.md). */
 enum { VIV_CLI_OK = 0, VIV_CLI_FAIL = 1, VIV_CLI_USAGE = 2 };
 
@@ -153,7 +158,7 @@ typedef struct viv_cli_output {
     const char *path; /**< -o FILE, NULL for stdout */
     int quiet, progress;
     FILE *fp;         /**< open while writing */
-    char *tmp, *dest; /**< while open on a file: its temporary and final names */
+    vivp_atomic_file file; /**< while open on a file: its temporary beside the target */
     /**
      * -o FILE, --quiet, --progress, in this order: `options + 1` is the
      * table without -o, for commands that write files of their own.

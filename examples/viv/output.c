@@ -5,7 +5,6 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
 /* ----------------------------------------------------------------- output */
@@ -25,47 +24,15 @@ void viv_cli_output_init(viv_cli_output *o, const char *path)
     memcpy(o->options, table, sizeof table);
 }
 
-/* Forget the temporary file (and remove it when `remove_it`). */
-static void drop_tmp(viv_cli_output *o, int remove_it)
-{
-    if (remove_it)
-        unlink(o->tmp);
-    free(o->tmp);
-    free(o->dest);
-    o->tmp = o->dest = NULL;
-}
-
 int viv_cli_output_open(const char *cmd, viv_cli_output *o)
 {
     if (!o->path) {
         o->fp = stdout;
         return VIV_CLI_OK;
     }
-    size_t len = strlen(o->path);
-    o->dest = malloc(len + 1);
-    o->tmp = malloc(len + 8);
-    if (!o->tmp || !o->dest) {
-        drop_tmp(o, 0);
-        return viv_cli_fail(cmd, "out of memory");
-    }
-    memcpy(o->dest, o->path, len + 1);
-    memcpy(o->tmp, o->path, len);
-    memcpy(o->tmp + len, ".XXXXXX", 8);
-    int fd = mkstemp(o->tmp);
-    if (fd < 0) {
-        int e = errno;
-        drop_tmp(o, 0);
-        return viv_cli_fail(cmd, "cannot create '%s': %s", o->path, strerror(e));
-    }
-    /* mkstemp makes the file private; give it the usual permissions. */
-    mode_t mask = umask(0);
-    umask(mask);
-    if (fchmod(fd, 0666 & ~mask) != 0 || !(o->fp = fdopen(fd, "w"))) {
-        int e = errno;
-        close(fd);
-        drop_tmp(o, 1);
-        return viv_cli_fail(cmd, "cannot write '%s': %s", o->path, strerror(e));
-    }
+    if (vivp_atomic_open(&o->file, o->path) != 0)
+        return viv_cli_fail(cmd, "cannot create '%s': %s", o->path, strerror(errno));
+    o->fp = o->file.fp;
     return VIV_CLI_OK;
 }
 
@@ -79,14 +46,16 @@ int viv_cli_output_close(const char *cmd, viv_cli_output *o, int status)
             return viv_cli_fail(cmd, "writing standard output: %s", strerror(errno));
         return status;
     }
-    int bad = ferror(o->fp);
-    bad |= fclose(o->fp) != 0;
     o->fp = NULL;
-    if (status == VIV_CLI_OK && bad)
-        status = viv_cli_fail(cmd, "writing '%s' failed", o->dest);
-    if (status == VIV_CLI_OK && rename(o->tmp, o->dest) != 0)
-        status = viv_cli_fail(cmd, "cannot rename to '%s': %s", o->dest, strerror(errno));
-    drop_tmp(o, status != VIV_CLI_OK);
+    if (status != VIV_CLI_OK) {
+        vivp_atomic_abort(&o->file);
+        return status;
+    }
+    char *dest = strdup(o->file.path); /* for the message: the commit releases file.path */
+    if (vivp_atomic_commit(&o->file) != 0)
+        status = viv_cli_fail(cmd, "cannot write '%s': %s", dest ? dest : "the output",
+                              strerror(errno));
+    free(dest);
     return status;
 }
 

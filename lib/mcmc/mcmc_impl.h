@@ -134,6 +134,7 @@ double vivp_diag_geweke(const double *x, size_t n, size_t stride);
 /* output.c */
 int vivp_output_open(viv_mcmc *m, FILE **f);
 int vivp_output_rows(const viv_mcmc *m, FILE *f, long from, long to);
+/* `writer` into `path` through common/atomic_write.h; a failure is worded into err. */
 int vivp_write_atomic(char *err, const char *path, int (*writer)(FILE *, const void *),
                      const void *ctx);
 

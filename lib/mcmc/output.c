@@ -1,9 +1,11 @@
 /* CSV output of the samples: streamed block by block while running, and
  * the whole set in chain order after a run (through a temporary file). */
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "common/atomic_write.h"
 #include "mcmc_impl.h"
 
 static int write_header(const viv_mcmc *m, FILE *f)
@@ -52,23 +54,9 @@ int vivp_output_rows(const viv_mcmc *m, FILE *f, long from, long to)
 int vivp_write_atomic(char *err, const char *path, int (*writer)(FILE *, const void *),
                      const void *ctx)
 {
-    size_t len = strlen(path);
-    char *tmp = malloc(len + 8);
-    if (!tmp)
-        return VIV_ENOMEM;
-    snprintf(tmp, len + 8, "%s.tmp", path);
-    FILE *f = fopen(tmp, "wb");
-    int rc = f ? writer(f, ctx) : -1;
-    if (f && fclose(f) != 0)
-        rc = -1;
-    if (rc == 0 && rename(tmp, path) != 0)
-        rc = -1;
-    if (rc != 0) {
-        remove(tmp);
-        free(tmp);
-        return vivp_fail(err, VIV_EIO, "cannot write %s", path);
-    }
-    free(tmp);
+    if (vivp_atomic_write(path, writer, ctx) != 0)
+        return vivp_fail(err, errno == ENOMEM ? VIV_ENOMEM : VIV_EIO, "cannot write %s: %s", path,
+                        strerror(errno));
     return VIV_OK;
 }
 

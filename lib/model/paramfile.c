@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "common/atomic_write.h"
 #include "model_impl.h"
 
 static char *trim(char *s)
@@ -90,31 +91,18 @@ int viv_model_write_params(const viv_model *model, const char *path)
     char *err = ((viv_model *)model)->err;
     if (!path)
         return vivp_fail(err, VIV_EINVAL, "parameter file path is NULL");
-    size_t len = strlen(path);
-    char *tmp = malloc(len + 8);
-    if (!tmp)
-        return vivp_fail(err, VIV_ENOMEM, "out of memory");
-    memcpy(tmp, path, len);
-    memcpy(tmp + len, ".tmpXXX", 8);
-    FILE *f = fopen(tmp, "w");
-    if (!f) {
-        int rc = vivp_fail(err, VIV_EIO, "cannot write %s: %s", tmp, strerror(errno));
-        free(tmp);
-        return rc;
-    }
+    vivp_atomic_file a;
+    if (vivp_atomic_open(&a, path) != 0)
+        return vivp_fail(err, errno == ENOMEM ? VIV_ENOMEM : VIV_EIO, "cannot write %s: %s", path,
+                        strerror(errno));
+    FILE *f = a.fp;
     fprintf(f, "# libviv %s model parameters\n", viv_version_string());
     for (int i = 0; i < P_COUNT; i++) {
         const char *name, *unit;
         viv_model_param_info(i, &name, &unit, NULL, NULL, NULL, NULL);
         fprintf(f, "%-5s = %.17g  # %s\n", name, model->p[i], unit);
     }
-    int bad = ferror(f);
-    bad |= fclose(f) != 0;
-    if (bad || rename(tmp, path) != 0) {
-        remove(tmp);
-        free(tmp);
-        return vivp_fail(err, VIV_EIO, "cannot write %s", path);
-    }
-    free(tmp);
+    if (vivp_atomic_commit(&a) != 0)
+        return vivp_fail(err, VIV_EIO, "cannot write %s: %s", path, strerror(errno));
     return VIV_OK;
 }

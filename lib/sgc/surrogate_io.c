@@ -19,8 +19,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
+#include "common/atomic_write.h"
 #include "sgc_impl.h"
 
 #define MAGIC "viv-sgc-surrogate"
@@ -83,27 +83,17 @@ static void put_map(text *t, int i, const sgc_map *m)
 
 static int write_file(viv_sgc *s, const char *path, const text *t)
 {
-    size_t plen = strlen(path);
-    char *tmp = malloc(plen + 16);
-    if (!tmp)
-        return vivp_fail(s->err, VIV_ENOMEM, "out of memory");
-    memcpy(tmp, path, plen);
-    memcpy(tmp + plen, ".tmp.XXXXXX", 12);
-    int fd = mkstemp(tmp);
-    FILE *f = fd >= 0 ? fdopen(fd, "wb") : NULL;
-    int ok = f && fwrite(t->p, 1, t->len, f) == t->len;
-    if (f)
-        ok = (fclose(f) == 0) && ok;
-    else if (fd >= 0)
-        close(fd);
+    vivp_atomic_file a;
+    int ok = vivp_atomic_open(&a, path) == 0;
+    if (ok && fwrite(t->p, 1, t->len, a.fp) != t->len) {
+        vivp_atomic_abort(&a);
+        ok = 0;
+    }
     if (ok)
-        ok = rename(tmp, path) == 0;
-    int err = errno;
-    if (!ok && fd >= 0)
-        remove(tmp);
-    free(tmp);
+        ok = vivp_atomic_commit(&a) == 0;
     return ok ? VIV_OK
-              : vivp_fail(s->err, VIV_EIO, "cannot write %s: %s", path, strerror(err));
+              : vivp_fail(s->err, errno == ENOMEM ? VIV_ENOMEM : VIV_EIO, "cannot write %s: %s",
+                          path, strerror(errno));
 }
 
 int viv_sgc_save(viv_sgc *s, const char *path)

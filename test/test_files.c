@@ -1,0 +1,279 @@
+/* Files: the one atomic replacement (lib/common/atomic_write.c) that every
+ * writer of the library and the viv tool uses -- a temporary beside the
+ * target, renamed over it.  A new file gets the mode fopen would give
+ * (0666 under the umask), a replaced regular file keeps its mode, nothing
+ * temporary is left behind, and a failed write leaves the old file as it
+ * was.  The helper is hidden in libviv, so this program compiles the same
+ * source in, as the tool does. */
+#include <dirent.h>
+#include <errno.h>
+#include <stdio.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <viv.h>
+
+#include "testutil.h"
+
+#include "../lib/common/atomic_write.c"
+
+/* Set in main before anything runs (and before any thread exists). */
+#define TEST_UMASK 022
+#define NEW_MODE (0666 & ~TEST_UMASK) /* 0644: neither mkstemp's 0600 nor KEPT_MODE */
+#define KEPT_MODE 0640
+
+/* Each test in a directory of its own (make -j2 check runs tests at once). */
+static int make_dir(void **state)
+{
+    const char *base = getenv("TMPDIR");
+    char *dir = malloc(4096);
+    assert_non_null(dir);
+    snprintf(dir, 4096, "%s/viv_test_files_XXXXXX", base && *base ? base : "/tmp");
+    assert_non_null(mkdtemp(dir));
+    *state = dir;
+    return 0;
+}
+
+/* Removes the directory; fails (rmdir) if a test left anything else in it. */
+static int remove_dir(void **state)
+{
+    char *dir = *state, path[4200];
+    snprintf(path, sizeof path, "%s/target", dir);
+    unlink(path);
+    int rc = rmdir(dir);
+    free(dir);
+    return rc;
+}
+
+static void path_in(void **state, const char *name, char *path, size_t size)
+{
+    snprintf(path, size, "%s/%s", (const char *)*state, name);
+}
+
+/* Number of entries in the test's directory besides . and .. */
+static int entries(void **state)
+{
+    DIR *d = opendir(*state);
+    assert_non_null(d);
+    int n = 0;
+    for (struct dirent *e; (e = readdir(d));)
+        n += strcmp(e->d_name, ".") && strcmp(e->d_name, "..");
+    closedir(d);
+    return n;
+}
+
+static int mode_of(const char *path)
+{
+    struct stat st;
+    assert_int_equal(stat(path, &st), 0);
+    return (int)(st.st_mode & 07777);
+}
+
+static void put(const char *path, const char *text, int mode)
+{
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fputs(text, f);
+    assert_int_equal(fclose(f), 0);
+    assert_int_equal(chmod(path, (mode_t)mode), 0);
+}
+
+static void assert_contents(const char *path, const char *want)
+{
+    char buf[256] = {0};
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
+    size_t n = fread(buf, 1, sizeof buf - 1, f);
+    fclose(f);
+    buf[n] = '\0';
+    assert_string_equal(buf, want);
+}
+
+static int write_text(FILE *fp, const void *ctx)
+{
+    return fputs(ctx, fp) == EOF;
+}
+
+/* Writes some text, then fails as a writer whose disk filled up would. */
+static int fail_midway(FILE *fp, const void *ctx)
+{
+    (void)ctx;
+    fputs("partial", fp);
+    errno = ENOSPC;
+    return -1;
+}
+
+static void test_new_file_gets_0666_under_the_umask(void **state)
+{
+    char path[4200];
+    path_in(state, "target", path, sizeof path);
+    assert_int_equal(vivp_atomic_write(path, write_text, "new\n"), 0);
+    assert_int_equal(mode_of(path), NEW_MODE);
+    assert_contents(path, "new\n");
+    assert_int_equal(entries(state), 1);
+}
+
+static void test_replaced_file_keeps_its_mode(void **state)
+{
+    char path[4200];
+    path_in(state, "target", path, sizeof path);
+    put(path, "old\n", KEPT_MODE);
+    assert_int_equal(vivp_atomic_write(path, write_text, "new\n"), 0);
+    assert_int_equal(mode_of(path), KEPT_MODE);
+    assert_contents(path, "new\n");
+    assert_int_equal(entries(state), 1);
+}
+
+static void test_failed_write_leaves_the_old_file_and_no_temporary(void **state)
+{
+    char path[4200];
+    path_in(state, "target", path, sizeof path);
+    put(path, "old\n", KEPT_MODE);
+    errno = 0;
+    assert_int_equal(vivp_atomic_write(path, fail_midway, NULL), -1);
+    assert_int_equal(errno, ENOSPC); /* the writer's reason reaches the caller */
+    assert_contents(path, "old\n");
+    assert_int_equal(mode_of(path), KEPT_MODE);
+    assert_int_equal(entries(state), 1);
+}
+
+/* The rename fails (the target is a directory): the temporary goes too. */
+static void test_failed_rename_leaves_no_temporary(void **state)
+{
+    char path[4200], inner[4300];
+    path_in(state, "target", path, sizeof path);
+    assert_int_equal(mkdir(path, 0755), 0);
+    snprintf(inner, sizeof inner, "%s/keep", path);
+    put(inner, "x", 0644); /* a non-empty directory cannot be replaced */
+    assert_int_equal(vivp_atomic_write(path, write_text, "new\n"), -1);
+    assert_true(errno != 0);
+    assert_int_equal(entries(state), 1);
+    assert_int_equal(unlink(inner), 0);
+    assert_int_equal(rmdir(path), 0);
+}
+
+static void test_unwritable_place_fails_with_errno_and_leaves_nothing(void **state)
+{
+    char path[4200];
+    path_in(state, "no/such/dir", path, sizeof path);
+    vivp_atomic_file a;
+    assert_int_equal(vivp_atomic_open(&a, path), -1);
+    assert_int_equal(errno, ENOENT);
+    assert_int_equal(vivp_atomic_open(&a, ""), -1);
+    assert_int_equal(errno, EINVAL);
+    assert_int_equal(entries(state), 0);
+}
+
+/* Two replacements of one target at once get distinct temporaries beside
+ * it; the last commit wins and abort removes the other's. */
+static void test_concurrent_temporaries_are_distinct_and_beside_the_target(void **state)
+{
+    char path[4200];
+    path_in(state, "target", path, sizeof path);
+    vivp_atomic_file a, b;
+    assert_int_equal(vivp_atomic_open(&a, path), 0);
+    assert_int_equal(vivp_atomic_open(&b, path), 0);
+    assert_string_not_equal(a.tmp, b.tmp);
+    assert_memory_equal(a.tmp, path, strlen(path));
+    assert_memory_equal(b.tmp, path, strlen(path));
+    assert_null(strchr(a.tmp + strlen(path), '/'));
+    assert_int_equal(entries(state), 2);
+    fputs("b\n", b.fp);
+    vivp_atomic_abort(&a);
+    assert_int_equal(vivp_atomic_commit(&b), 0);
+    assert_contents(path, "b\n");
+    assert_int_equal(entries(state), 1);
+}
+
+/* The library's writers go through it: new files 0666 under the umask,
+ * replaced ones keep their mode, nothing else left in the directory. */
+static void assert_writes_like_fopen(void **state, int (*write)(const char *path))
+{
+    char path[4200];
+    path_in(state, "target", path, sizeof path);
+    assert_int_equal(write(path), VIV_OK);
+    assert_int_equal(mode_of(path), NEW_MODE);
+    assert_int_equal(chmod(path, KEPT_MODE), 0);
+    assert_int_equal(write(path), VIV_OK);
+    assert_int_equal(mode_of(path), KEPT_MODE);
+    assert_int_equal(entries(state), 1);
+}
+
+static int write_params(const char *path)
+{
+    viv_model *m = NULL;
+    assert_int_equal(viv_model_new(&m), VIV_OK);
+    int rc = viv_model_write_params(m, path);
+    viv_model_free(m);
+    return rc;
+}
+
+static int write_surrogate(const char *path)
+{
+    viv_sgc *s = NULL;
+    assert_int_equal(viv_sgc_grid_new(&s, 1, 1), VIV_OK);
+    assert_int_equal(viv_sgc_grid_isotropic(s, VIV_SGC_RULE_CLENSHAW_CURTIS, 1), VIV_OK);
+    size_t n = 0;
+    assert_int_equal(viv_sgc_grid_size(s, &n), VIV_OK);
+    double v[8] = {1, 2, 3, 4, 5, 6, 7, 8};
+    assert_true(n <= 8);
+    assert_int_equal(viv_sgc_grid_load_values(s, v), VIV_OK);
+    int rc = viv_sgc_save(s, path);
+    viv_sgc_grid_free(s);
+    return rc;
+}
+
+static int flat(const double *th, double *logl, int chain, void *user)
+{
+    (void)th, (void)chain, (void)user;
+    *logl = 0;
+    return 0;
+}
+
+static int write_chains(const char *path)
+{
+    viv_mcmc *m = NULL;
+    assert_int_equal(viv_mcmc_new(&m, 1), VIV_OK);
+    assert_int_equal(viv_mcmc_set_prior_uniform(m, 0, 0, 1), VIV_OK);
+    assert_int_equal(viv_mcmc_set_loglik(m, flat, NULL), VIV_OK);
+    assert_int_equal(viv_mcmc_set_chains(m, 1), VIV_OK);
+    assert_int_equal(viv_mcmc_set_samples(m, 5), VIV_OK);
+    assert_int_equal(viv_mcmc_run(m), VIV_OK);
+    int rc = viv_mcmc_write_chains(m, path);
+    viv_mcmc_free(m);
+    return rc;
+}
+
+static void test_model_parameter_files_are_written_like_fopen(void **state)
+{
+    assert_writes_like_fopen(state, write_params);
+}
+
+static void test_surrogate_files_are_written_like_fopen(void **state)
+{
+    assert_writes_like_fopen(state, write_surrogate);
+}
+
+static void test_chain_files_are_written_like_fopen(void **state)
+{
+    assert_writes_like_fopen(state, write_chains);
+}
+
+int main(void)
+{
+    umask(TEST_UMASK);
+#define T(name) cmocka_unit_test_setup_teardown(name, make_dir, remove_dir)
+    const struct CMUnitTest tests[] = {
+        T(test_new_file_gets_0666_under_the_umask),
+        T(test_replaced_file_keeps_its_mode),
+        T(test_failed_write_leaves_the_old_file_and_no_temporary),
+        T(test_failed_rename_leaves_no_temporary),
+        T(test_unwritable_place_fails_with_errno_and_leaves_nothing),
+        T(test_concurrent_temporaries_are_distinct_and_beside_the_target),
+        T(test_model_parameter_files_are_written_like_fopen),
+        T(test_surrogate_files_are_written_like_fopen),
+        T(test_chain_files_are_written_like_fopen),
+    };
+#undef T
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
