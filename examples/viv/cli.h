@@ -21,6 +21,11 @@
 
 #include <viv.h>
 
+/* The library's atomic file replacement, compiled into the tool from the
+ * same source (lib/common/atomic_write.c): the tool cannot call the
+ * library's hidden symbols. */
+#include "../../lib/common/atomic_write.h"
+
 /** Exit codes (docs/cli.md). */
 enum { VIV_CLI_OK = 0, VIV_CLI_FAIL = 1, VIV_CLI_USAGE = 2 };
 
@@ -104,6 +109,9 @@ int viv_cli_to_double(const char *s, double *v);
 
 /* ---------------------------------------------------------- model options */
 
+/** Number of wake couplings (`enum viv_coupling`). */
+#define VIV_CLI_NCOUPLINGS (VIV_COUPLING_DISPLACEMENT + 1)
+
 /**
  * The model options of docs/cli.md, as parsed (apply them with
  * viv_cli_model_setup).  Its option table points into it: do not copy one.
@@ -114,9 +122,11 @@ typedef struct viv_cli_model {
     const char *params;     /**< --params FILE or NULL */
     const char **sets;      /**< --set NAME=VALUE strings, in order */
     size_t nsets, sets_cap;
-    int coupling;           /**< index into the coupling names, -1 = not given */
-    double rtol, atol;      /**< defaults 1e-8, 1e-10 */
-    double t_end, window;   /**< defaults 200, 50 */
+    int coupling;           /**< a viv_coupling value, -1 = not given */
+    /** The --coupling choices: viv_coupling_name() of each, NULL-terminated. */
+    const char *couplings[VIV_CLI_NCOUPLINGS + 1];
+    double rtol, atol;      /**< defaults VIV_RESPONSE_{RTOL,ATOL}_DEFAULT */
+    double t_end, window;   /**< defaults VIV_RESPONSE_{T_END,WINDOW}_DEFAULT */
     /* Built by viv_cli_model_setup(): */
     viv_model *model;
     viv_response *response;
@@ -148,7 +158,7 @@ typedef struct viv_cli_output {
     const char *path; /**< -o FILE, NULL for stdout */
     int quiet, progress;
     FILE *fp;         /**< open while writing */
-    char *tmp, *dest; /**< while open on a file: its temporary and final names */
+    vivp_atomic_file file; /**< while open on a file: its temporary beside the target */
     /**
      * -o FILE, --quiet, --progress, in this order: `options + 1` is the
      * table without -o, for commands that write files of their own.
