@@ -11,7 +11,6 @@
 
 #include "study.h"
 
-#define SIGMA 0.05
 #define RATE 50.0   /* Hz */
 #define T_DATA 10.0 /* s */
 
@@ -92,7 +91,7 @@ static int configure(viv_mcmc *m, const viv_study_calib *c, viv_mcmc_obs *obs,
                      const viv_study_series *s)
 {
     static const char *const names[2] = {"CD0", "CL0"};
-    double sigma[2] = {SIGMA, SIGMA};
+    double sigma[2] = {VIV_STUDY_SIGMA, VIV_STUDY_SIGMA};
     return viv_mcmc_set_prior_uniform(m, 0, prior[0][0], prior[0][1]) ||
            viv_mcmc_set_prior_uniform(m, 1, prior[1][0], prior[1][1]) ||
            viv_mcmc_set_chains(m, c->chains) || viv_mcmc_set_samples(m, c->samples) ||
@@ -179,7 +178,7 @@ static int job_init(job *j, const viv_study_calib *c, viv_cli_progress *bar)
     j->m = NULL;
     j->bar = bar;
     j->last = 0;
-    int rc = viv_study_data(c->ur, SIGMA, &j->s);
+    int rc = viv_study_data(c->ur, VIV_STUDY_SIGMA, &j->s);
     if (rc != VIV_CLI_OK)
         return rc;
     rc = truth_obs(c->ur, &j->obs);
@@ -388,7 +387,7 @@ static int loglik_at(viv_mcmc_obs *obs, const viv_study_series *s, const double 
     for (size_t k = 0; k < s->n; k++)
         ss += (s->x[k] - pred[k]) * (s->x[k] - pred[k]) +
               (s->y[k] - pred[s->n + k]) * (s->y[k] - pred[s->n + k]);
-    *logl = -ss / (2 * SIGMA * SIGMA);
+    *logl = -ss / (2 * VIV_STUDY_SIGMA * VIV_STUDY_SIGMA);
     return VIV_CLI_OK;
 }
 
@@ -409,7 +408,7 @@ int viv_study_loglik(double ur, double rtol, double atol, const double *theta, s
                      double *logl)
 {
     viv_study_series s;
-    int rc = viv_study_data(ur, SIGMA, &s), failed = 0;
+    int rc = viv_study_data(ur, VIV_STUDY_SIGMA, &s), failed = 0;
     if (rc != VIV_CLI_OK)
         return rc;
     long nn = (long)n;

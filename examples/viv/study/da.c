@@ -24,7 +24,6 @@
 #include "study.h"
 
 #define UR 6.4
-#define SIGMA 0.05 /* the noise of the synthetic data (study.md) */
 /* Surrogate: relative tolerance of the dimension-adaptive run on log SS_q,
  * largest 1-D level, and point budget (each point is one 10 s likelihood
  * run, ~1200 in all: under a second).  The exact stage then keeps ~99 % of
@@ -42,7 +41,9 @@ static const char plot[] =
     "set multiplot layout 1,2 title 'U_r = 6.4: posterior mean +- sd, exact DRAM against "
     "delayed acceptance with the collocation surrogate'\n"
     "set xrange [-0.5:1.5]\n"
-    "set key bottom center\n"
+    "unset key\n" /* the x tics name the two runs */
+    "set autoscale yfix\n"
+    "set offsets 0, 0, graph 0.08, graph 0.08\n"
     "set xtics ('exact DRAM' 0, 'delayed acceptance' 1)\n"
     "set ylabel 'C_{D0} [-]'\n"
     "plot csv every ::0::0 using (0):2:3 with yerrorbars pt 7 title 'exact', "
@@ -125,8 +126,8 @@ static int make_screen(const viv_study *st, int chains, screen_ctx *sc, size_t *
 static int attach_data(viv_mcmc *m, viv_mcmc_obs **obs, viv_study_series *s)
 {
     viv_model *model = NULL;
-    double sigma[2] = {SIGMA, SIGMA};
-    int rc = viv_study_data(UR, SIGMA, s);
+    double sigma[2] = {VIV_STUDY_SIGMA, VIV_STUDY_SIGMA};
+    int rc = viv_study_data(UR, VIV_STUDY_SIGMA, s);
     if (rc != VIV_CLI_OK)
         return rc;
     int bad = viv_model_new(&model) || viv_model_set_ur(model, UR) ||

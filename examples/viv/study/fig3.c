@@ -8,16 +8,22 @@ static const double urs[] = {3, 5, 6.4, 8, 10};
 #define LAST 10.0 /* seconds of trajectory, ending at t_end */
 #define T_END 200.0
 
+/* Each panel fits its own ranges to the orbit with a 5 % margin (autoscale fix plus
+ * offsets: an orbit never runs along the border) and gets about four x tics, a step
+ * from the data's range, so that the labels stay upright and clear of the axis title. */
 static const char plot[] =
     "set terminal pngcairo size 1800,1100 font ',14' linewidth 2\n"
     "set multiplot layout 2,3 title 'Cylinder trajectories over the last 10 s (seed defaults)'\n"
     "set format x '%.3g'\n"
-    "set xtics rotate by -30\n"
     "set xlabel 'in-line x/D [-]'\n"
     "set ylabel 'cross-flow y/D [-]'\n"
-    "set key below\n"
+    "set autoscale fix\n"
+    "set offsets graph 0.05, graph 0.05, graph 0.05, graph 0.05\n"
     "do for [u in '3 5 6.4 8 10'] {\n"
-    "    plot csv using ($1 == u + 0 ? $3 : 1/0):4 with lines title sprintf('U_r = %s', u)\n"
+    "    stats csv using ($1 == u + 0 ? $3 : 1/0) nooutput\n"
+    "    set xtics nice((STATS_max - STATS_min) / 4)\n"
+    "    set title sprintf('U_r = %s', u)\n"
+    "    plot csv using ($1 == u + 0 ? $3 : 1/0):4 with lines notitle\n"
     "}\n"
     "unset multiplot\n";
 

@@ -38,8 +38,8 @@ static const char plot[] =
     "set ylabel 'Sobol index [-]'\n"
     "set yrange [-0.05:1.05]\n"
     "do for [k = 0:1] {\n"
-    "    set title sprintf('Sobol indices of %s (lines: first order, points: total)', "
-    "k == 0 ? 'a_x/D' : 'a_y/D')\n"
+    "    set key tmargin center horizontal title sprintf('Sobol indices of %s (lines: first "
+    "order, points: total)', k == 0 ? 'a_x/D' : 'a_y/D')\n"
     "    plot csv every 4::k using 1:6 with lines lc 1 title 'S1 C_{D0}', \\\n"
     "         csv every 4::k using 1:7 with lines lc 2 title 'S1 C_{L0}', \\\n"
     "         csv every 4::k using 1:8 with points pt 6 lc 1 title 'ST C_{D0}', \\\n"
@@ -93,33 +93,40 @@ static void moments(const double *y, size_t n, int q, double *mc)
     mc[3] = sd > 0 ? sqrt(fmax(m4 - m2 * m2, 0) / n) / (2 * sd) : 0;
 }
 
-/* n samples of the model at ur into y (n rows of measures), from `seed`. */
-static int sample(const viv_model *model, const viv_response *r, double ur, unsigned long seed,
-                  size_t n, double *y)
+/* n samples of the model at ur into y (n rows of measures), from `seed`: the
+ * parameters of `uq` -- the grid's own names, nominal values (the model's, as
+ * viv_uq_at reads them) and half-widths -- at nominal (1 + delta xi), xi
+ * uniform on [-1, 1], drawn parameter by parameter. */
+static int sample(const viv_model *model, const viv_response *r, const viv_uq *uq, double ur,
+                  unsigned long seed, size_t n, double *y)
 {
-    const char *names[] = {"CD0", "CL0"};
+    const size_t d = (size_t)uq->n;
+    double nominal[VIV_SGC_MAX_DIM];
     viv_model *m = NULL;
     viv_sgc_model *ctx = NULL;
     char err[256];
-    double *p = malloc(2 * n * sizeof *p);
-    int rc = p && viv_model_copy(&m, model) == 0 && viv_model_set_ur(m, ur) == 0 &&
-                     viv_sgc_model_new(&ctx, m, r, 2, names, err, sizeof err) == 0
-                 ? VIV_CLI_OK
-                 : viv_cli_fail("study", "figure 4: cannot set up the Monte Carlo runs");
+    double *p = malloc(d * n * sizeof *p);
+    int rc = p ? VIV_CLI_OK : viv_cli_fail("study", "out of memory");
+    for (size_t i = 0; rc == VIV_CLI_OK && i < d; i++)
+        if (viv_model_get(model, uq->names[i], &nominal[i]))
+            rc = viv_cli_fail("study", "figure 4: no model parameter %s", uq->names[i]);
+    if (rc == VIV_CLI_OK &&
+        !(viv_model_copy(&m, model) == 0 && viv_model_set_ur(m, ur) == 0 &&
+          viv_sgc_model_new(&ctx, m, r, uq->n, uq->names, err, sizeof err) == 0))
+        rc = viv_cli_fail("study", "figure 4: cannot set up the Monte Carlo runs");
     gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
     if (rc == VIV_CLI_OK && !rng)
         rc = viv_cli_fail("study", "out of memory");
     if (rc == VIV_CLI_OK) {
         gsl_rng_set(rng, seed);
-        for (size_t k = 0; k < n; k++) {
-            p[2 * k] = 0.12 * (1 + 0.05 * (2 * gsl_rng_uniform(rng) - 1));
-            p[2 * k + 1] = 0.3 * (1 + 0.05 * (2 * gsl_rng_uniform(rng) - 1));
-        }
+        for (size_t k = 0; k < n; k++)
+            for (size_t i = 0; i < d; i++)
+                p[d * k + i] = nominal[i] * (1 + uq->delta[i] * (2 * gsl_rng_uniform(rng) - 1));
         int failed = 0;
         long nn = (long)n;
 #pragma omp parallel for schedule(dynamic, 4) reduction(| : failed)
         for (long k = 0; k < nn; k++)
-            failed |= viv_sgc_model_point(p + 2 * k, y + k * VIV_NMEASURES, ctx) != 0;
+            failed |= viv_sgc_model_point(p + d * (size_t)k, y + k * VIV_NMEASURES, ctx) != 0;
         if (failed)
             rc = viv_cli_fail("study", "figure 4: a Monte Carlo run failed at U_r = %g", ur);
     }
@@ -148,7 +155,7 @@ static int mc_check(const viv_study *st, const viv_model *m, const viv_response 
     for (size_t i = 0; rc == VIV_CLI_OK && i < NMC; i++) {
         viv_uq_result res;
         if ((rc = viv_uq_at("study", uq, m, r, mc_urs[i], &res, NULL)) ||
-            (rc = sample(m, r, mc_urs[i], i, n, y)))
+            (rc = sample(m, r, uq, mc_urs[i], i, n, y)))
             break;
         for (int q = VIV_AX_D; q <= VIV_AY_D; q++) {
             double mc[4];

@@ -47,7 +47,7 @@ static const char plot[] =
     "set xlabel 'reduced velocity U_r [-]'\n"
     "set ylabel 'total Sobol index S_T [-]'\n"
     "set yrange [-0.05:1.05]\n"
-    "set key top left font ',11'\n"
+    "set key outside right top font ',11'\n"
     "names = 'St C_{L0} C_{D0} C_{Dfl} A_x A_y e_x e_y K'\n"
     "colors = '#9400d3 #009e73 #56b4e9 #e69f00 #f0e442 #0072b2 #e51e10 #000000 #a0522d'\n"
     "do for [k = 0:1] {\n"

@@ -4,9 +4,13 @@
 
 #define UR 6.4
 
+/* The noisy data fill each panel: the ranges fit the data with room on top for the key. */
 static const char plot[] = "set terminal pngcairo size 1800,600 font ',14' linewidth 2\n"
                            "set multiplot layout 1,3 title 'Synthetic data at U_r = 6.4: true "
-                           "model + noise (sigma = 0.05)'\n"
+                           "model + noise (sigma = " VIV_STUDY_STR(VIV_STUDY_SIGMA) ")'\n"
+                           "set key top right horizontal\n"
+                           "set autoscale fix\n"
+                           "set offsets 0, 0, graph 0.25, graph 0.05\n"
                            "set xlabel 't [s]'\n"
                            "set ylabel 'x/D [-]'\n"
                            "plot csv using 1:2 with points pt 7 ps 0.4 title 'data', '' using 1:4 "
@@ -15,6 +19,7 @@ static const char plot[] = "set terminal pngcairo size 1800,600 font ',14' linew
                            "plot csv using 1:3 with points pt 7 ps 0.4 title 'data', '' using 1:5 "
                            "with lines title 'true'\n"
                            "set xlabel 'x/D [-]'\n"
+                           "set offsets graph 0.03, graph 0.03, graph 0.25, graph 0.05\n"
                            "plot csv using 2:3 with points pt 7 ps 0.4 title 'data', '' using 4:5 "
                            "with lines title 'true'\n"
                            "unset multiplot\n";
@@ -22,7 +27,7 @@ static const char plot[] = "set terminal pngcairo size 1800,600 font ',14' linew
 static int run(const viv_study *st, const viv_study_part *part)
 {
     viv_study_series data, clean;
-    int rc = viv_study_data(UR, 0.05, &data);
+    int rc = viv_study_data(UR, VIV_STUDY_SIGMA, &data);
     if (rc != VIV_CLI_OK)
         return rc;
     if ((rc = viv_study_data(UR, 0.0, &clean)) != VIV_CLI_OK) {
@@ -48,5 +53,5 @@ static int run(const viv_study *st, const viv_study_part *part)
 const viv_study_part viv_study_fig5 = {
     "5", "fig5_data",
     "synthetic data at U_r = 6.4: x/D, y/D at 50 Hz on [0, 10] s from the true CD0, CL0 plus "
-    "Gaussian noise (sigma = 0.05), with the noise-free response",
+    "Gaussian noise (sigma = " VIV_STUDY_STR(VIV_STUDY_SIGMA) "), with the noise-free response",
     run};

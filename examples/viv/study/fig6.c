@@ -30,13 +30,18 @@ static const char plot6[] =
     "NaN with lines lc rgb 'red' dt 2 title 'truth'\n"
     "unset multiplot\n";
 
+/* Upright x tic labels, about four per panel (a step from the data's range: nice()), and
+ * the scatter's ranges fitted to the samples and the truth with a margin, the top one
+ * wide enough for the key.  The key's sample of the scatter is a larger dot than the
+ * data's (a NaN plot), so that it shows. */
 static const char plot7[] =
     "set terminal pngcairo size 1800,650 font ',14' linewidth 2\n"
     "set multiplot layout 1,3 title 'Chains at U_r = 6.4: running relative error of the mean, "
     "and the samples'\n"
+    "stats csv using 2 nooutput\n"
+    "set xtics nice(STATS_max / 4)\n"
     "set logscale y\n"
     "set format y '10^{%%L}'\n"
-    "set xtics rotate by -30\n"
     "set xlabel 'iteration k'\n"
     "set ylabel '|mean_k - truth| / truth'\n"
     "set key top right\n"
@@ -46,11 +51,15 @@ static const char plot7[] =
     "chain %%d', c)\n"
     "unset logscale y\n"
     "set format y '%%g'\n"
-    "set xtics norotate\n"
+    "burn = %ld\n"
+    "stats csv using ($2 >= burn ? $4 : 1/0) nooutput\n"
+    "set xtics nice((STATS_max - STATS_min) / 4)\n"
     "set xlabel 'C_{D0} [-]'\n"
     "set ylabel 'C_{L0} [-]'\n"
-    "plot csv using ($2 >= %ld ? $4 : 1/0):5 every 5 with points pt 7 ps 0.3 title 'samples after "
-    "burn-in', "
+    "set autoscale fix\n"
+    "set offsets graph 0.05, graph 0.05, graph 0.3, graph 0.05\n"
+    "plot csv using ($2 >= burn ? $4 : 1/0):5 every 5 with points pt 7 ps 0.3 lc 1 notitle, "
+    "NaN with points pt 7 ps 1 lc 1 title 'samples after burn-in', "
     "'+' using (%.17g):(%.17g) every ::0::0 with points pt 3 ps 4 lc rgb 'red' title 'truth'\n"
     "unset multiplot\n";
 

@@ -10,6 +10,9 @@
 #define RHAT_MAX 1.01
 #define RHAT_MAX_QUICK 1.1
 
+/* The report has two rows per point, CD0 then CL0 (`every 2::0`, `every 2::1`: a filter
+ * by name would break the nominal line at every other row).  The nominal line equals the
+ * truth away from the lock-in bump, so it is drawn first (behind), wide and dashed. */
 static const char plot[] =
     "set terminal pngcairo size 1600,650 font ',14' linewidth 2\n"
     "set multiplot layout 1,2 title 'Calibrated coefficients vs U_r (DRAM, 4 x 10000; "
@@ -21,14 +24,14 @@ static const char plot[] =
     "set key top right\n"
     "set ylabel 'C_{D0} [-]'\n"
     "set yrange [0.06:0.24]\n"
-    "plot csv using 1:(strcol(2) eq 'CD0' ? $3 : 1/0) with lines lw 3 lc rgb 'gray' "
+    "plot csv every 2::0 using 1:3 with lines lw 4 dt (5, 3) lc rgb '#a8a8a8' "
     "title 'nominal', \\\n"
     "     0.12 * (1 + 0.3 * g(x)) with lines dt 2 lc rgb 'red' title 'truth', \\\n"
     "     csv using 1:(strcol(2) eq 'CD0' ? $5 : 1/0):7:8 with yerrorbars pt 7 "
     "title 'posterior mean, 95 %'\n"
     "set ylabel 'C_{L0} [-]'\n"
     "set yrange [0.15:0.60]\n"
-    "plot csv using 1:(strcol(2) eq 'CL0' ? $3 : 1/0) with lines lw 3 lc rgb 'gray' "
+    "plot csv every 2::1 using 1:3 with lines lw 4 dt (5, 3) lc rgb '#a8a8a8' "
     "title 'nominal', \\\n"
     "     0.3 * (1 + 0.6 * g(x)) with lines dt 2 lc rgb 'red' title 'truth', \\\n"
     "     csv using 1:(strcol(2) eq 'CL0' ? $5 : 1/0):7:8 with yerrorbars pt 7 "

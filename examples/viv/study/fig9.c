@@ -11,7 +11,11 @@
 
 static const int measures[2] = {VIV_AX_D, VIV_AY_D};
 
-/* Columns: 1 ur, then per measure nominal, truth, calibrated, q025, q975. */
+/* Columns: 1 ur, then per measure nominal, truth, calibrated, q025, q975.
+ * Each panel's y range is fitted to the calibration points (truth, mean, band) with room
+ * above them for the key (data below 1 / HEADROOM of the height, the key in the top
+ * right); figure 2's nominal sweep can peak far above (the in-line resonance near
+ * U_r = 2.7): it is clipped then, and its key entry gives the peak. */
 static const char plot[] =
     "set terminal pngcairo size 1600,650 font ',14' linewidth 2\n"
     "set multiplot layout 1,2 title 'Calibrated model vs the synthetic experiment (200 s runs, "
@@ -20,16 +24,22 @@ static const char plot[] =
     "set xrange [0:12.5]\n"
     "set key top right\n"
     "nominal = dir . 'fig2_amplitude.csv'\n"
+    "mx(a, b) = a > b ? a : b\n"
+    "HEADROOM = 1.4\n"
     "do for [m = 0:1] {\n"
     "    c = 2 + 5 * m\n"
-    "    set ylabel (m == 0 ? 'in-line a_x/D [-]' : 'cross-flow a_y/D [-]')\n"
-    "    if (m == 0) { set yrange [0:0.3]; set label 1 'clipped at 0.3: the nominal in-line resonance near U_r = "
-    "2.7 peaks above' at graph 0.98, graph 0.72 right } else { set yrange [*:*]; "
-    "unset label 1 }\n"
+    "    stats [*:*] [*:*] csv using (mx(mx(column(c + 1), column(c + 2)), column(c + 4))) "
+    "nooutput\n"
+    "    top = HEADROOM * STATS_max\n"
+    "    stats [*:*] [*:*] nominal using 1:(column(2 + m)) nooutput\n"
+    "    peak = STATS_max_y\n"
+        "    set ylabel (m == 0 ? 'in-line a_x/D [-]' : 'cross-flow a_y/D [-]')\n"
+    "    set yrange [0:top]\n"
     "    plot csv using 1:c+3:c+4 with filledcurves fc rgb '#9fbfef' fs transparent solid 0.6 "
     "title '95 % posterior predictive', \\\n"
-    "         nominal using 1:(column(2 + m)) with lines lc rgb 'gray' title 'nominal (figure 2)', "
-    "\\\n"
+    "         nominal using 1:(column(2 + m)) with lines lc rgb 'gray' title (peak > top ? "
+    "sprintf('nominal (figure 2; peak %.3g off scale)', peak) : "
+    "'nominal (figure 2)'), \\\n"
     "         csv using 1:c+1 with points pt 6 ps 2 lc rgb 'red' title 'synthetic experiment', \\\n"
     "         csv using 1:c+2 with linespoints pt 7 lc rgb 'blue' title 'calibrated (posterior "
     "mean)', \\\n"

@@ -152,6 +152,10 @@ int viv_study_plot(const viv_study *st, const char *file, const char *script)
     snprintf(dir, sizeof dir, "%s/", st->dir);
     gnuplot_string(gp, dir);
     fputs("\nset datafile separator ','\nset key autotitle columnhead\nset grid\n", gp);
+    /* nice(r): 1, 2 or 5 times a power of ten, near r -- a tic step from a data range. */
+    fputs("nice(r) = (e = 10**floor(log10(r)), f = r / e, "
+          "(f < 1.5 ? 1 : f < 3 ? 2 : f < 7 ? 5 : 10) * e)\n",
+          gp);
     fputs(script, gp);
     fputs("\nunset output\n", gp);
     int status = pclose(gp);

@@ -69,7 +69,9 @@ int viv_study_write(const viv_study *st, const viv_study_part *part, const char 
  * nothing and return VIV_CLI_OK).  `script` is gnuplot code that plots
  * from the variable `csv` (the CSV's path; `dir` is the output directory
  * with a trailing slash, for the CSVs of other figures); the terminal, the
- * output, the CSV separator and the header line are already set.
+ * output, the CSV separator and the header line are already set, and the
+ * function nice(r) gives a tic step near r (1, 2 or 5 times a power of ten:
+ * `set xtics nice((STATS_max - STATS_min) / 4)` for about four tics).
  */
 int viv_study_plot(const viv_study *st, const char *file, const char *script);
 
@@ -82,8 +84,18 @@ int viv_study_model(viv_model **model, viv_response **response);
 /* ------------------------------------------- calibration (calib.c) */
 
 /**
+ * The noise of the synthetic data: Gaussian, standard deviation 0.05 (in D)
+ * on x/D and y/D.  The data (figure 5), every calibration's likelihood and
+ * the surrogate of the delayed acceptance (da.c) all use this one value.
+ */
+#define VIV_STUDY_SIGMA 0.05
+/** A macro's value as a string literal: VIV_STUDY_STR(VIV_STUDY_SIGMA) is "0.05". */
+#define VIV_STUDY_STR(x) VIV_STUDY_STR_(x)
+#define VIV_STUDY_STR_(x) #x
+
+/**
  * Integration tolerances inside the likelihood, chosen against sigma =
- * 0.05: against a 1e-12 reference no predicted x/D, y/D is off by more
+ * VIV_STUDY_SIGMA = 0.05: against a 1e-12 reference no predicted x/D, y/D is off by more
  * than 3.0e-4 = sigma / 166 over U_r = 1, 2, ..., 12, 6.4 at the corners
  * of the prior box (worst at U_r = 3).  rtol 1e-5 would give sigma / 568
  * for 1.2 times the cost, 5e-5 sigma / 125, 1e-4 only sigma / 50.  bench_mcmc prints the table;
