@@ -15,16 +15,20 @@
 #define NGRID 200
 static const char *const names[2] = {"CD0", "CL0"};
 
-/* Gnuplot for figure 6, with the true values filled in. */
+/* Gnuplot for figure 6, with the true values filled in; about four x tics per panel. */
 static const char plot6[] =
     "set terminal pngcairo size 1600,650 font ',14' linewidth 2\n"
     "set multiplot layout 1,2 title 'Posterior densities at U_r = 6.4 (DRAM, pooled chains)'\n"
     "set ylabel 'density'\n"
     "set xlabel 'C_{D0} [-]'\n"
+    "stats csv using ($1 == 0 ? $2 : 1/0) nooutput\n"
+    "set xtics nice((STATS_max - STATS_min) / 4)\n"
     "set arrow 1 from %.17g, graph 0 to %.17g, graph 1 nohead lc rgb 'red' dt 2\n"
     "plot csv using ($1 == 0 ? $2 : 1/0):3 with lines title 'posterior', "
     "NaN with lines lc rgb 'red' dt 2 title 'truth'\n"
     "set xlabel 'C_{L0} [-]'\n"
+    "stats csv using ($1 == 1 ? $2 : 1/0) nooutput\n"
+    "set xtics nice((STATS_max - STATS_min) / 4)\n"
     "set arrow 1 from %.17g, graph 0 to %.17g, graph 1 nohead lc rgb 'red' dt 2\n"
     "plot csv using ($1 == 1 ? $2 : 1/0):3 with lines title 'posterior', "
     "NaN with lines lc rgb 'red' dt 2 title 'truth'\n"
