@@ -84,7 +84,7 @@ int viv_study_model(viv_model **model, viv_response **response);
 /* ------------------------------------------- calibration (calib.c) */
 
 /**
- * The noise of the synthetic data: Gaussian, standard deviation 0.05 (in D)
+ * The noise of the synthetic data: Gaussian, standard deviation 0.05
  * on x/D and y/D.  The data (figure 5), every calibration's likelihood and
  * the surrogate of the delayed acceptance (da.c) all use this one value.
  */
