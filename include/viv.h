@@ -13,5 +13,6 @@
 #include "viv/integrate.h"
 #include "viv/sgc.h"
 #include "viv/mcmc.h"
+#include "viv/strips.h"
 
 #endif /* VIV_H */

@@ -2,6 +2,7 @@
 #include <math.h>
 
 #include "model_impl.h"
+#include "model_kernels.h"
 
 double vivp_model_natural_frequency(const viv_model *m)
 {
@@ -40,26 +41,15 @@ void vivp_model_coeffs_init(const viv_model *m, viv_model_coeffs *c)
 static inline void fluid_force(const viv_model_coeffs *c, double xd, double yd, double w,
                                double q, double out[4])
 {
-    double ux = c->U - xd;
-    double ur = sqrt(ux * ux + yd * yd);
-    double cl = c->cl0_half * q;
-    double cd = c->cd0 * (1.0 + c->k * q * q) + c->cdfl_half * w;
-    double a = c->half_rho_d * ur;
-    out[0] = cl;
-    out[1] = cd;
-    out[2] = a * (cd * ux + cl * yd);
-    out[3] = a * (cl * ux - cd * yd);
+    model_fluid_force(c->half_rho_d, c->cl0_half, c->cd0, c->k, c->cdfl_half, c->U, xd, yd, w, q,
+                      out);
 }
 
 /* Wake oscillators (3)-(4) driven by the coupling terms cx, cy. */
 static inline void wake_rhs(const viv_model_coeffs *c, const double wake[4], double cx,
                             double cy, double dwake[4])
 {
-    double w = wake[0], wd = wake[1], q = wake[2], qd = wake[3];
-    dwake[0] = wd;
-    dwake[1] = -c->ex2w * (w * w - 1.0) * wd - c->four_w2 * w + c->ax_d * cx;
-    dwake[2] = qd;
-    dwake[3] = -c->eyw * (q * q - 1.0) * qd - c->omega2 * q + c->ay_d * cy;
+    model_wake_rhs(c->ex2w, c->four_w2, c->eyw, c->omega2, c->ax_d, c->ay_d, wake, cx, cy, dwake);
 }
 
 /* The coupling terms from the motion (x, x', x'', y, y', y''). */

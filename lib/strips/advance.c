@@ -1,0 +1,334 @@
+/* One host step of every strip: input checks, the interpolated motion,
+ * RK4 sub-steps of the wakes, the forces at the end; trial and commit. */
+#include <float.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "frame.h"
+#include "strips_impl.h"
+
+static const char *const field_names[5] = {"axis", "flow", "displacement", "velocity",
+                                           "acceleration"};
+
+/* The first bad field of strip i (axis zero or a non-finite value) into
+ * msg; 0 when the strip is fine. */
+static int strip_bad(const double *const in[5], size_t i, char *msg, size_t len)
+{
+    for (int f = 0; f < 5; f++) {
+        if (!in[f])
+            continue;
+        for (int c = 0; c < 3; c++) {
+            double v = in[f][3 * i + c];
+            if (!vivp_finite(v)) {
+                snprintf(msg, len, "strip %zu: %s[%d] = %g is not finite", i, field_names[f], c,
+                         v);
+                return VIV_ENONFINITE;
+            }
+        }
+    }
+    double a2 = dot3(in[0] + 3 * i, in[0] + 3 * i);
+    snprintf(msg, len, "strip %zu: axis (%g, %g, %g) is zero or cannot be normalised", i,
+             in[0][3 * i], in[0][3 * i + 1], in[0][3 * i + 2]);
+    return a2 >= DBL_MIN && a2 <= DBL_MAX ? VIV_OK : VIV_EINVAL;
+}
+
+int vivp_strips_check_motion(viv_strips *s, const char *fn, size_t n, const double *axis,
+                             const double *flow, const double *x, const double *v,
+                             const double *a)
+{
+    if (n != s->n)
+        return vivp_fail(s->err, VIV_EINVAL, "%s: n = %zu, but the handle has %zu strips", fn, n,
+                         s->n);
+    const double *const in[5] = {axis, flow, x, v, a};
+    for (int f = 0; f < 4; f++)
+        if (!in[f])
+            return vivp_fail(s->err, VIV_EINVAL, "%s: %s is NULL", fn, field_names[f]);
+    /* x * 0 is 0 for every finite x and NaN otherwise: one sum per strip
+     * tells whether all its values are finite, without a branch each. */
+    size_t bad = n;
+    int nt = vivp_strips_threads(s);
+#pragma omp parallel for num_threads(nt) schedule(static) reduction(min : bad) if (nt > 1)
+    for (size_t i = 0; i < n; i++) {
+        const double *p[5] = {axis + 3 * i, flow + 3 * i, x + 3 * i, v + 3 * i,
+                              a ? a + 3 * i : axis + 3 * i};
+        double z = 0;
+        for (int f = 0; f < 5; f++)
+            z += p[f][0] * 0.0 + p[f][1] * 0.0 + p[f][2] * 0.0;
+        double a2 = dot3(p[0], p[0]);
+        if (!(z == 0 && a2 >= DBL_MIN && a2 <= DBL_MAX) && i < bad)
+            bad = i;
+    }
+    if (bad == n)
+        return VIV_OK;
+    char msg[VIV_ERRMSG_SIZE];
+    int rc = strip_bad(in, bad, msg, sizeof msg);
+    return vivp_fail(s->err, rc, "%s: %s", fn, msg);
+}
+
+/* The step's quantities of one strip in flow: local motion at both ends
+ * (in each end's frame), W at both ends, the parameters of its wake. */
+typedef struct {
+    double d0[2], d1[2], v0[2], v1[2], a0[2], a1[2];
+    double om0, dom;       /* W(theta) = om0 + theta dom, theta in [0, 1] */
+    double ex, ey, axd, ayd;
+    double dt;
+} strip_step;
+
+/* Cubic Hermite on [0, 1] from values p0, p1 and slopes m0, m1 (per unit theta). */
+static inline double hermite(double p0, double m0, double p1, double m1, double th)
+{
+    double t2 = th * th, t3 = t2 * th;
+    return (2 * t3 - 3 * t2 + 1) * p0 + (t3 - 2 * t2 + th) * m0 + (3 * t2 - 2 * t3) * p1 +
+           (t3 - t2) * m1;
+}
+
+/* d/dt of the wake at step fraction th.  `coupling` is a constant at each
+ * call site (the loop is instantiated per coupling), so the switch folds. */
+static inline void stage(const strip_step *k, double th, const double wake[4], double dw[4],
+                         int coupling)
+{
+    double om = k->om0 + th * k->dom;
+    double cx, cy;
+    switch (coupling) {
+    case VIV_COUPLING_VELOCITY:
+        cx = om * hermite(k->v0[0], k->a0[0] * k->dt, k->v1[0], k->a1[0] * k->dt, th);
+        cy = om * hermite(k->v0[1], k->a0[1] * k->dt, k->v1[1], k->a1[1] * k->dt, th);
+        break;
+    case VIV_COUPLING_DISPLACEMENT:
+        cx = om * om * hermite(k->d0[0], k->v0[0] * k->dt, k->d1[0], k->v1[0] * k->dt, th);
+        cy = om * om * hermite(k->d0[1], k->v0[1] * k->dt, k->d1[1], k->v1[1] * k->dt, th);
+        break;
+    default:
+        cx = k->a0[0] + th * (k->a1[0] - k->a0[0]);
+        cy = k->a0[1] + th * (k->a1[1] - k->a0[1]);
+        break;
+    }
+    double om2 = om * om;
+    model_wake_rhs(2.0 * k->ex * om, 4.0 * om2, k->ey * om, om2, k->axd, k->ayd, wake, cx, cy,
+                   dw);
+}
+
+/* m classical RK4 sub-steps of the wake over the host step. */
+static inline void integrate_wake(const strip_step *k, long m, double wake[4], int coupling)
+{
+    double h = k->dt / (double)m, dth = 1.0 / (double)m;
+    double k1[4], k2[4], k3[4], k4[4], y[4];
+    for (long j = 0; j < m; j++) {
+        double th = (double)j * dth;
+        stage(k, th, wake, k1, coupling);
+        for (int c = 0; c < 4; c++)
+            y[c] = wake[c] + 0.5 * h * k1[c];
+        stage(k, th + 0.5 * dth, y, k2, coupling);
+        for (int c = 0; c < 4; c++)
+            y[c] = wake[c] + 0.5 * h * k2[c];
+        stage(k, th + 0.5 * dth, y, k3, coupling);
+        for (int c = 0; c < 4; c++)
+            y[c] = wake[c] + h * k3[c];
+        stage(k, th + dth, y, k4, coupling);
+        for (int c = 0; c < 4; c++)
+            wake[c] += h / 6.0 * (k1[c] + 2.0 * k2[c] + 2.0 * k3[c] + k4[c]);
+    }
+}
+
+/* What one trial needs besides the handle. */
+typedef struct {
+    const double *axis, *flow, *x, *v, *a;
+    double *force;
+    double dt, ramp, per_rad; /* per_rad = sub-steps per radian of shedding phase */
+} trial_args;
+
+/* Advance strip i from the committed state into the trial state; returns
+ * its sub-steps (0 in still water) and its end W in *om_end. */
+static inline long advance_strip(viv_strips *s, const trial_args *g, size_t i, int coupling,
+                                 double *om_end)
+{
+    double *const *cur = s->cur, *const *tri = s->tri;
+    strip_frame f;
+    strip_frame_make(g->axis + 3 * i, g->flow + 3 * i, s->still_speed, &f);
+    double wake[4] = {cur[F_W][i], cur[F_WD][i], cur[F_Q][i], cur[F_QD][i]};
+    long m = 0;
+    tri[F_UN][i] = f.un;
+    if (!f.active) {
+        /* Still water: the wake is held, the frame undefined. */
+        tri[F_D1][i] = tri[F_D2][i] = tri[F_V1][i] = tri[F_V2][i] = 0;
+        tri[F_A1][i] = tri[F_A2][i] = 0;
+        strip_force_still(s, i, &f, g->v + 3 * i, g->force + 3 * i);
+        *om_end = 0;
+    } else {
+        strip_step k;
+        strip_project(&f, g->x + 3 * i, k.d1);
+        strip_project(&f, g->v + 3 * i, k.v1);
+        double un0 = cur[F_UN][i];
+        int active0 = un0 > 0 && un0 >= s->still_speed;
+        if (active0) {
+            k.d0[0] = cur[F_D1][i];
+            k.d0[1] = cur[F_D2][i];
+            k.v0[0] = cur[F_V1][i];
+            k.v0[1] = cur[F_V2][i];
+        } else { /* flow starts: hold the end's motion over the step */
+            memcpy(k.d0, k.d1, sizeof k.d0);
+            memcpy(k.v0, k.v1, sizeof k.v0);
+            un0 = f.un;
+        }
+        if (g->a) {
+            strip_project(&f, g->a + 3 * i, k.a1);
+            if (active0) {
+                k.a0[0] = cur[F_A1][i];
+                k.a0[1] = cur[F_A2][i];
+            } else {
+                memcpy(k.a0, k.a1, sizeof k.a0);
+            }
+        } else { /* explicit host: the acceleration it applied over the step */
+            k.a1[0] = (k.v1[0] - k.v0[0]) / g->dt;
+            k.a1[1] = (k.v1[1] - k.v0[1]) / g->dt;
+            memcpy(k.a0, k.a1, sizeof k.a0);
+        }
+        double wpu = s->der[SD_WPU][i];
+        k.om0 = wpu * un0;
+        double om1 = wpu * f.un;
+        k.dom = om1 - k.om0;
+        k.ex = s->par[SP_EX][i];
+        k.ey = s->par[SP_EY][i];
+        k.axd = s->der[SD_AXD][i];
+        k.ayd = s->der[SD_AYD][i];
+        k.dt = g->dt;
+        double need = ceil(g->dt * fmax(k.om0, om1) * g->per_rad);
+        m = need < 1 ? 1 : need > 1e9 ? 1000000000L : (long)need;
+        integrate_wake(&k, m, wake, coupling);
+        tri[F_D1][i] = k.d1[0];
+        tri[F_D2][i] = k.d1[1];
+        tri[F_V1][i] = k.v1[0];
+        tri[F_V2][i] = k.v1[1];
+        tri[F_A1][i] = k.a1[0];
+        tri[F_A2][i] = k.a1[1];
+        strip_force_flow(s, i, &f, wake[0], wake[2], k.v1, g->ramp, g->force + 3 * i);
+        *om_end = om1;
+    }
+    tri[F_W][i] = wake[0];
+    tri[F_WD][i] = wake[1];
+    tri[F_Q][i] = wake[2];
+    tri[F_QD][i] = wake[3];
+    return m;
+}
+
+/* The loop over the strips, once per coupling so that each copy has its
+ * coupling as a constant. */
+#define ADVANCE_LOOP(COUPLING)                                                                     \
+    _Pragma("omp parallel for num_threads(nt) schedule(static) if (nt > 1) \
+             reduction(max : mx, ommax) reduction(+ : total)")                                     \
+    for (size_t i = 0; i < s->n; i++) {                                                            \
+        double om;                                                                                 \
+        long m = advance_strip(s, g, i, COUPLING, &om);                                            \
+        total += m;                                                                                \
+        mx = m > mx ? m : mx;                                                                      \
+        ommax = om > ommax ? om : ommax;                                                           \
+    }
+
+/* The warning "host step too coarse for the wake": fewer than this many
+ * host steps per shedding period. */
+#define COARSE_STEPS_PER_PERIOD 20
+
+/* Called when the host step is longer than 1/COARSE_STEPS_PER_PERIOD of the
+ * shortest shedding period of the strips in flow: the wake is still
+ * integrated accurately (sub-steps), but the motion between the host's
+ * steps is only interpolated, so the force is only as good as that.
+ * TODO(log): silent for now; at the merge with the log callback
+ * (viv_strips_set_log / vivp_log of lib/common) this becomes a
+ * VIV_LOG_WARNING "host step %g s too coarse for the wake: the shortest
+ * shedding period is %g s (%d host steps per period, want >= 20)", once
+ * per handle. */
+static void warn_coarse_step(viv_strips *s, double dt, double period)
+{
+    (void)s;
+    (void)dt;
+    (void)period;
+}
+
+int viv_strips_trial(viv_strips *s, double dt, size_t n, const double *axis,
+                     const double *flow, const double *x, const double *v, const double *a,
+                     double *force)
+{
+    if (!s)
+        return VIV_EINVAL;
+    const char *fn = "viv_strips_trial";
+    s->trial_ok = 0;
+    if (!s->started)
+        return vivp_fail(s->err, VIV_ESTATE, "%s: no state: call viv_strips_start first", fn);
+    if (!(vivp_finite(dt) && dt > 0))
+        return vivp_fail(s->err, VIV_EINVAL, "%s: dt = %g is invalid: must be finite and > 0",
+                         fn, dt);
+    if (!force)
+        return vivp_fail(s->err, VIV_EINVAL, "%s: force is NULL", fn);
+    int rc = vivp_strips_check_motion(s, fn, n, axis, flow, x, v, a);
+    if (rc)
+        return rc;
+    double t1 = s->t + dt;
+    trial_args args = {axis, flow, x, v, a, force, dt, strip_ramp(s, t1),
+                       (double)s->substeps / (2.0 * VIV_PI)};
+    const trial_args *g = &args;
+    long mx = 0, total = 0;
+    double ommax = 0;
+    int nt = vivp_strips_threads(s);
+    switch (s->coupling) {
+    case VIV_COUPLING_VELOCITY:
+        ADVANCE_LOOP(VIV_COUPLING_VELOCITY)
+        break;
+    case VIV_COUPLING_DISPLACEMENT:
+        ADVANCE_LOOP(VIV_COUPLING_DISPLACEMENT)
+        break;
+    default:
+        ADVANCE_LOOP(VIV_COUPLING_ACCELERATION)
+        break;
+    }
+    if (ommax > 0 && dt * ommax > 2.0 * VIV_PI / COARSE_STEPS_PER_PERIOD)
+        warn_coarse_step(s, dt, 2.0 * VIV_PI / ommax);
+    s->sub_max = mx;
+    s->sub_total = total;
+    s->trial_t = t1;
+    s->trial_ok = 1;
+    return VIV_OK;
+}
+
+int viv_strips_commit(viv_strips *s)
+{
+    if (!s)
+        return VIV_EINVAL;
+    if (!s->trial_ok)
+        return vivp_fail(s->err, VIV_ESTATE,
+                         "viv_strips_commit: no successful trial since the last commit");
+    for (int k = 0; k < F_COUNT; k++) {
+        double *p = s->cur[k];
+        s->cur[k] = s->tri[k];
+        s->tri[k] = p;
+    }
+    s->t = s->trial_t;
+    s->trial_ok = 0;
+    return VIV_OK;
+}
+
+int viv_strips_step(viv_strips *s, double dt, size_t n, const double *axis, const double *flow,
+                    const double *x, const double *v, const double *a, double *force)
+{
+    int rc = viv_strips_trial(s, dt, n, axis, flow, x, v, a, force);
+    return rc ? rc : viv_strips_commit(s);
+}
+
+int viv_strips_get_time(const viv_strips *s, double *t)
+{
+    if (!s || !t)
+        return VIV_EINVAL;
+    *t = s->t;
+    return VIV_OK;
+}
+
+int viv_strips_get_substeps(const viv_strips *s, long *max_substeps, long *total_substeps)
+{
+    if (!s)
+        return VIV_EINVAL;
+    if (max_substeps)
+        *max_substeps = s->sub_max;
+    if (total_substeps)
+        *total_substeps = s->sub_total;
+    return VIV_OK;
+}

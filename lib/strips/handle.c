@@ -1,0 +1,312 @@
+/* The strips handle: creation, parameters per strip, options. */
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "model/model_impl.h"
+#include "strips_impl.h"
+
+/* Public names of the per-strip parameters, in SP_ order. */
+static const char *const param_names[SP_COUNT] = {
+    "D", "L", "rho", "St", "CL0", "CD0", "CDfl", "Ax", "Ay", "ex", "ey", "K", "CDsw",
+};
+
+/* The model's parameter index behind each SP_ (-1: the strips' own). */
+static const int model_index[SP_COUNT] = {
+    P_D, -1, P_RHO, P_ST, P_CL0, P_CD0, P_CDFL, P_AX, P_AY, P_EX, P_EY, P_K, -1,
+};
+
+/* Below this many strips a step runs on one thread: the fork costs more. */
+enum { PARALLEL_MIN = 256 };
+
+static int param_index(const char *name)
+{
+    for (int k = 0; name && k < SP_COUNT; k++)
+        if (strcmp(name, param_names[k]) == 0)
+            return k;
+    return -1;
+}
+
+void vivp_strips_derive(viv_strips *s, size_t lo, size_t hi)
+{
+    double *const *p = s->par;
+    for (size_t i = lo; i < hi; i++) {
+        double d = p[SP_D][i];
+        s->der[SD_WPU][i] = 2.0 * VIV_PI * p[SP_ST][i] / d;
+        s->der[SD_AXD][i] = p[SP_AX][i] / d;
+        s->der[SD_AYD][i] = p[SP_AY][i] / d;
+        s->der[SD_HRD][i] = 0.5 * p[SP_RHO][i] * d;
+        s->der[SD_CL0H][i] = 0.5 * p[SP_CL0][i];
+        s->der[SD_CDFLH][i] = 0.5 * p[SP_CDFL][i];
+        s->der[SD_SWD][i] = 0.5 * p[SP_RHO][i] * d * p[SP_CDSW][i];
+    }
+}
+
+int vivp_strips_threads(const viv_strips *s)
+{
+    if (s->n < PARALLEL_MIN)
+        return 1;
+#ifdef _OPENMP
+    return s->threads > 0 ? s->threads : omp_get_max_threads();
+#else
+    return 1;
+#endif
+}
+
+/* Copy the model's wake parameters, density and coupling into every strip. */
+static void take_model(viv_strips *s, const viv_model *m)
+{
+    for (int k = 0; k < SP_COUNT; k++) {
+        if (model_index[k] < 0 || k == SP_D)
+            continue;
+        double v = m->p[model_index[k]];
+        for (size_t i = 0; i < s->n; i++)
+            s->par[k][i] = v;
+    }
+    s->coupling = m->coupling;
+    memcpy(s->wake0, m->s0 + 4, sizeof s->wake0);
+    vivp_strips_derive(s, 0, s->n);
+}
+
+int viv_strips_new(viv_strips **out, size_t n, const viv_model *model)
+{
+    if (!out || n == 0)
+        return VIV_EINVAL;
+    *out = NULL;
+    enum { PER_STRIP = SP_COUNT + SD_COUNT + 2 * F_COUNT };
+    if (n > SIZE_MAX / sizeof(double) / PER_STRIP)
+        return VIV_ENOMEM;
+    viv_strips *s = calloc(1, sizeof *s);
+    if (!s)
+        return VIV_ENOMEM;
+    s->mem = malloc(n * PER_STRIP * sizeof(double));
+    viv_model *def = NULL;
+    if (!s->mem || (!model && viv_model_new(&def) != VIV_OK)) {
+        free(s->mem);
+        free(s);
+        return VIV_ENOMEM;
+    }
+    const viv_model *m = model ? model : def;
+    s->n = n;
+    double *p = s->mem;
+    for (int k = 0; k < SP_COUNT; k++, p += n)
+        s->par[k] = p;
+    for (int k = 0; k < SD_COUNT; k++, p += n)
+        s->der[k] = p;
+    for (int k = 0; k < F_COUNT; k++, p += n)
+        s->cur[k] = p;
+    for (int k = 0; k < F_COUNT; k++, p += n)
+        s->tri[k] = p;
+    memset(s->cur[0], 0, 2 * F_COUNT * n * sizeof(double));
+    for (size_t i = 0; i < n; i++) {
+        s->par[SP_D][i] = m->p[P_D];
+        s->par[SP_L][i] = 1.0;
+        s->par[SP_CDSW][i] = VIV_STRIPS_CD_STILL;
+    }
+    take_model(s, m);
+    viv_model_free(def);
+    s->still_speed = VIV_STRIPS_STILL_SPEED;
+    s->substeps = VIV_STRIPS_SUBSTEPS;
+    s->phase_mode = VIV_STRIPS_PHASE_ZERO;
+    *out = s;
+    return VIV_OK;
+}
+
+void viv_strips_free(viv_strips *s)
+{
+    if (!s)
+        return;
+    free(s->mem);
+    free(s);
+}
+
+const char *viv_strips_errmsg(const viv_strips *s) { return s ? s->err : "strips handle is NULL"; }
+
+size_t viv_strips_count(const viv_strips *s) { return s ? s->n : 0; }
+
+int viv_strips_set_model(viv_strips *s, const viv_model *model)
+{
+    if (!s)
+        return VIV_EINVAL;
+    if (!model)
+        return vivp_fail(s->err, VIV_EINVAL, "viv_strips_set_model: model is NULL");
+    take_model(s, model);
+    return VIV_OK;
+}
+
+/* 0 when value is valid for parameter k, else VIV_EINVAL with the reason
+ * in msg (VIV_ERRMSG_SIZE). */
+static int check_value(int k, double value, char *msg)
+{
+    if (model_index[k] >= 0) {
+        int idx;
+        return vivp_model_check_param(param_names[k], value, &idx, msg);
+    }
+    if (k == SP_L && !(vivp_finite(value) && value > 0))
+        return vivp_fail(msg, VIV_EINVAL, "L = %g is invalid: must be finite and > 0", value);
+    if (k == SP_CDSW && !(vivp_finite(value) && value >= 0))
+        return vivp_fail(msg, VIV_EINVAL, "CDsw = %g is invalid: must be finite and >= 0", value);
+    return VIV_OK;
+}
+
+/* Check n values for parameter `name` (k into *index): 0 or an error
+ * naming the function and the first bad strip. */
+static int check_values(viv_strips *s, const char *fn, const char *name, size_t n,
+                        const double *values, int *index)
+{
+    int k = param_index(name);
+    if (k < 0)
+        return vivp_fail(s->err, VIV_EINVAL, "%s: unknown strip parameter '%s'", fn,
+                         name ? name : "(null)");
+    if (n != s->n)
+        return vivp_fail(s->err, VIV_EINVAL, "%s: n = %zu, but the handle has %zu strips", fn, n,
+                         s->n);
+    if (!values)
+        return vivp_fail(s->err, VIV_EINVAL, "%s: values is NULL", fn);
+    char msg[VIV_ERRMSG_SIZE];
+    for (size_t i = 0; i < n; i++)
+        if (check_value(k, values[i], msg))
+            return vivp_fail(s->err, VIV_EINVAL, "%s: strip %zu: %s", fn, i, msg);
+    *index = k;
+    return VIV_OK;
+}
+
+int viv_strips_set_param(viv_strips *s, const char *name, size_t n, const double *values)
+{
+    if (!s)
+        return VIV_EINVAL;
+    int k, rc = check_values(s, "viv_strips_set_param", name, n, values, &k);
+    if (rc)
+        return rc;
+    memcpy(s->par[k], values, n * sizeof *values);
+    vivp_strips_derive(s, 0, n);
+    return VIV_OK;
+}
+
+int viv_strips_fill_param(viv_strips *s, const char *name, double value)
+{
+    if (!s)
+        return VIV_EINVAL;
+    int k = param_index(name);
+    if (k < 0)
+        return vivp_fail(s->err, VIV_EINVAL, "viv_strips_fill_param: unknown strip parameter '%s'",
+                         name ? name : "(null)");
+    char msg[VIV_ERRMSG_SIZE];
+    if (check_value(k, value, msg))
+        return vivp_fail(s->err, VIV_EINVAL, "viv_strips_fill_param: %s", msg);
+    for (size_t i = 0; i < s->n; i++)
+        s->par[k][i] = value;
+    vivp_strips_derive(s, 0, s->n);
+    return VIV_OK;
+}
+
+int viv_strips_get_param(const viv_strips *s, const char *name, size_t n, double *values)
+{
+    /* A const handle is never written: errors here are the return code
+     * only (the thread-local last error of the errors branch goes here). */
+    if (!s || !values || n != s->n)
+        return VIV_EINVAL;
+    int k = param_index(name);
+    if (k < 0)
+        return VIV_EINVAL;
+    memcpy(values, s->par[k], n * sizeof *values);
+    return VIV_OK;
+}
+
+int viv_strips_set_geometry(viv_strips *s, size_t n, const double *diameter,
+                            const double *length)
+{
+    if (!s)
+        return VIV_EINVAL;
+    const char *fn = "viv_strips_set_geometry";
+    int k;
+    if ((diameter && check_values(s, fn, "D", n, diameter, &k)) ||
+        (length && check_values(s, fn, "L", n, length, &k)))
+        return VIV_EINVAL;
+    if (n != s->n)
+        return vivp_fail(s->err, VIV_EINVAL, "%s: n = %zu, but the handle has %zu strips", fn, n,
+                         s->n);
+    if (diameter)
+        memcpy(s->par[SP_D], diameter, n * sizeof *diameter);
+    if (length)
+        memcpy(s->par[SP_L], length, n * sizeof *length);
+    vivp_strips_derive(s, 0, n);
+    return VIV_OK;
+}
+
+int viv_strips_set_coupling(viv_strips *s, int coupling)
+{
+    if (!s)
+        return VIV_EINVAL;
+    if (!viv_coupling_name(coupling))
+        return vivp_fail(s->err, VIV_EINVAL, "viv_strips_set_coupling: %d is not a coupling",
+                         coupling);
+    s->coupling = coupling;
+    return VIV_OK;
+}
+
+int viv_strips_get_coupling(const viv_strips *s) { return s ? s->coupling : VIV_EINVAL; }
+
+int viv_strips_set_still_speed(viv_strips *s, double u_min)
+{
+    if (!s)
+        return VIV_EINVAL;
+    if (!(vivp_finite(u_min) && u_min >= 0))
+        return vivp_fail(s->err, VIV_EINVAL,
+                         "viv_strips_set_still_speed: %g is invalid: must be finite and >= 0",
+                         u_min);
+    s->still_speed = u_min;
+    return VIV_OK;
+}
+
+int viv_strips_set_substeps(viv_strips *s, int per_period)
+{
+    if (!s)
+        return VIV_EINVAL;
+    if (per_period < 4)
+        return vivp_fail(s->err, VIV_EINVAL,
+                         "viv_strips_set_substeps: %d per period is invalid: must be >= 4",
+                         per_period);
+    s->substeps = per_period;
+    return VIV_OK;
+}
+
+int viv_strips_set_ramp(viv_strips *s, double duration)
+{
+    if (!s)
+        return VIV_EINVAL;
+    if (!(vivp_finite(duration) && duration >= 0))
+        return vivp_fail(s->err, VIV_EINVAL,
+                         "viv_strips_set_ramp: %g s is invalid: must be finite and >= 0",
+                         duration);
+    s->ramp = duration;
+    return VIV_OK;
+}
+
+int viv_strips_set_phases(viv_strips *s, int mode, unsigned long long seed)
+{
+    if (!s)
+        return VIV_EINVAL;
+    if (mode != VIV_STRIPS_PHASE_ZERO && mode != VIV_STRIPS_PHASE_SPREAD)
+        return vivp_fail(s->err, VIV_EINVAL, "viv_strips_set_phases: %d is not a phase mode",
+                         mode);
+    s->phase_mode = mode;
+    s->seed = seed;
+    return VIV_OK;
+}
+
+int viv_strips_set_threads(viv_strips *s, int threads)
+{
+    if (!s)
+        return VIV_EINVAL;
+    if (threads < 0)
+        return vivp_fail(s->err, VIV_EINVAL,
+                         "viv_strips_set_threads: %d is invalid: must be >= 0", threads);
+    s->threads = threads;
+    return VIV_OK;
+}
