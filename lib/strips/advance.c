@@ -33,6 +33,21 @@ static int strip_bad(const double *const in[5], size_t i, char *msg, size_t len)
     return a2 >= DBL_MIN && a2 <= DBL_MAX ? VIV_OK : VIV_EINVAL;
 }
 
+/* 1 when every input value of strip i is finite and its axis can be
+ * normalised.  x * 0 is 0 for every finite x and NaN otherwise: one sum
+ * tells whether all values are finite, without a branch each. */
+static inline int strip_finite(const double *axis, const double *flow, const double *x,
+                               const double *v, const double *a, size_t i)
+{
+    const double *p[5] = {axis + 3 * i, flow + 3 * i, x + 3 * i, v + 3 * i,
+                          a ? a + 3 * i : axis + 3 * i};
+    double z = 0;
+    for (int f = 0; f < 5; f++)
+        z += p[f][0] * 0.0 + p[f][1] * 0.0 + p[f][2] * 0.0;
+    double a2 = dot3(p[0], p[0]);
+    return z == 0 && a2 >= DBL_MIN && a2 <= DBL_MAX;
+}
+
 int vivp_strips_check_motion(viv_strips *s, const char *fn, size_t n, const double *axis,
                              const double *flow, const double *x, const double *v,
                              const double *a)
@@ -44,20 +59,17 @@ int vivp_strips_check_motion(viv_strips *s, const char *fn, size_t n, const doub
     for (int f = 0; f < 4; f++)
         if (!in[f])
             return vivp_fail(s->err, VIV_EINVAL, "%s: %s is NULL", fn, field_names[f]);
-    /* x * 0 is 0 for every finite x and NaN otherwise: one sum per strip
-     * tells whether all its values are finite, without a branch each. */
     size_t bad = n;
     int nt = vivp_strips_threads(s);
-#pragma omp parallel for num_threads(nt) schedule(static) reduction(min : bad) if (nt > 1)
-    for (size_t i = 0; i < n; i++) {
-        const double *p[5] = {axis + 3 * i, flow + 3 * i, x + 3 * i, v + 3 * i,
-                              a ? a + 3 * i : axis + 3 * i};
-        double z = 0;
-        for (int f = 0; f < 5; f++)
-            z += p[f][0] * 0.0 + p[f][1] * 0.0 + p[f][2] * 0.0;
-        double a2 = dot3(p[0], p[0]);
-        if (!(z == 0 && a2 >= DBL_MIN && a2 <= DBL_MAX) && i < bad)
-            bad = i;
+    if (nt > 1) {
+#pragma omp parallel for num_threads(nt) schedule(static) reduction(min : bad)
+        for (size_t i = 0; i < n; i++)
+            if (!strip_finite(axis, flow, x, v, a, i) && i < bad)
+                bad = i;
+    } else {
+        for (size_t i = 0; i < n && bad == n; i++)
+            if (!strip_finite(axis, flow, x, v, a, i))
+                bad = i;
     }
     if (bad == n)
         return VIV_OK;
@@ -214,15 +226,27 @@ static inline long advance_strip(viv_strips *s, const trial_args *g, size_t i, i
 
 /* The loop over the strips, once per coupling so that each copy has its
  * coupling as a constant. */
-#define ADVANCE_LOOP(COUPLING)                                                                     \
-    _Pragma("omp parallel for num_threads(nt) schedule(static) if (nt > 1) \
-             reduction(max : mx, ommax) reduction(+ : total)")                                     \
-    for (size_t i = 0; i < s->n; i++) {                                                            \
+#define ADVANCE_BODY(COUPLING)                                                                     \
+    {                                                                                              \
         double om;                                                                                 \
         long m = advance_strip(s, g, i, COUPLING, &om);                                            \
         total += m;                                                                                \
         mx = m > mx ? m : mx;                                                                      \
         ommax = om > ommax ? om : ommax;                                                           \
+    }
+
+/* The loop over the strips, once per coupling so that each copy has its
+ * coupling as a constant.  One thread runs it without OpenMP: even an
+ * inactive parallel region costs microseconds, the price of ten strips. */
+#define ADVANCE_LOOP(COUPLING)                                                                     \
+    if (nt > 1) {                                                                                  \
+        _Pragma("omp parallel for num_threads(nt) schedule(static) \
+                 reduction(max : mx, ommax) reduction(+ : total)")                                 \
+        for (size_t i = 0; i < s->n; i++)                                                          \
+            ADVANCE_BODY(COUPLING)                                                                 \
+    } else {                                                                                       \
+        for (size_t i = 0; i < s->n; i++)                                                          \
+            ADVANCE_BODY(COUPLING)                                                                 \
     }
 
 /* The warning "host step too coarse for the wake": fewer than this many

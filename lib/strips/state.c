@@ -59,7 +59,7 @@ int viv_strips_start(viv_strips *s, double t0, size_t n, const double *axis,
     double *const *cur = s->cur;
     int nt = vivp_strips_threads(s);
 #pragma omp parallel for num_threads(nt) schedule(static) if (nt > 1)
-    for (size_t i = 0; i < n; i++) {
+    for (size_t i = 0; i < n; i++) { /* once per run: the fork's cost does not matter */
         strip_frame f;
         strip_frame_make(axis + 3 * i, flow + 3 * i, s->still_speed, &f);
         double dl[2] = {0, 0}, vl[2] = {0, 0}, al[2] = {0, 0}, wake[4];
