@@ -424,6 +424,25 @@ static void explicit_mode_uses_the_applied_acceleration(void **state)
         for (int c = 0; c < 3; c++)
             assert_true(fabs(F[c] - Fr[c]) <= 1e-10 * fmax(1.0, fabs(Fr[c])));
     }
+    /* A varying acceleration (a symplectic-Euler host in a spring): the
+     * step's local acceleration is the local velocity change over dt. */
+    size_t size;
+    double *prev = state_of(s, &size), *now;
+    for (int k = 0; k < 50; k++) {
+        for (int c = 0; c < 3; c++) {
+            v[c] += dt * (-400.0 * x[c]);
+            x[c] += dt * v[c];
+        }
+        assert_int_equal(viv_strips_step(s, dt, 1, axis, flow, x, v, NULL, F), 0);
+        now = state_of(s, &size);
+        for (int c = 0; c < 2; c++) { /* fields v1, v2 = 7, 8; a1, a2 = 9, 10 */
+            double want = (now[2 + 7 + c] - prev[2 + 7 + c]) / dt;
+            assert_true(fabs(now[2 + 9 + c] - want) <= 1e-12 * fabs(want) + 1e-15);
+        }
+        free(prev);
+        prev = now;
+    }
+    free(prev);
     viv_strips_free(s);
     viv_strips_free(ref);
 }

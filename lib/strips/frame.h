@@ -36,8 +36,11 @@ static inline void strip_frame_make(const double *axis, const double *flow, doub
                    flow[2] - along * f->t[2]};
     f->un = sqrt(dot3(u, u));
     f->active = f->un > 0 && f->un >= still_speed;
-    if (!f->active)
+    if (!f->active) { /* no in-line direction: still water */
+        for (int k = 0; k < 3; k++)
+            f->e1[k] = f->e2[k] = 0;
         return;
+    }
     double iu = 1.0 / f->un;
     f->e1[0] = u[0] * iu;
     f->e1[1] = u[1] * iu;
