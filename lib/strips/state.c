@@ -58,6 +58,7 @@ int viv_strips_start(viv_strips *s, double t0, size_t n, const double *axis,
     double r = strip_ramp(s, t0);
     double *const *cur = s->cur;
     int nt = vivp_strips_threads(s);
+    (void)nt; /* only the pragma reads it */
 #pragma omp parallel for num_threads(nt) schedule(static) if (nt > 1)
     for (size_t i = 0; i < n; i++) { /* once per run: the fork's cost does not matter */
         strip_frame f;
