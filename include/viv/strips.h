@@ -113,8 +113,8 @@
  * initial wake `(w0, w0', q0, q0')` (default `(2, 0, 2, 0)`, the Van der
  * Pol limit cycle at phase zero); #VIV_STRIPS_PHASE_SPREAD gives strip `i`
  * a phase `phi_i` uniform in `[0, 2 pi)` from a counter-based generator
- * (SplitMix64 of the seed and `i`; the same seed gives the same phases on
- * every platform and thread count):
+ * (SplitMix64 of the seed and `i`: the same seed gives the same phases
+ * for any thread count, and strip `i` the same phase whatever `n`):
  * `q = q0 cos(phi)`, `q' = -q0 W sin(phi)`, `w = w0 cos(2 phi)`,
  * `w' = -2 w0 W sin(2 phi)`.
  *
@@ -198,7 +198,8 @@ VIV_API int viv_strips_set_model(viv_strips *s, const viv_model *model);
 /**
  * Set one parameter per strip by name, `values[i]` for strip `i` (`n`
  * values, checked against the handle's count).  Names: `D` diameter [m],
- * `L` length [m] (`> 0`), `CDsw` (`>= 0`), and the model's `rho`, `St`,
+ * `L` length [m] (`> 0`; kept for the host: every force is per unit
+ * length), `CDsw` (`>= 0`), and the model's `rho`, `St`,
  * `CL0`, `CD0`, `CDfl`, `Ax`, `Ay`, `ex`, `ey`, `K` with the model's valid
  * ranges (viv_model_param_info()).  On error (naming the strip) nothing
  * changes.  Takes effect at the next step; the committed state is kept.
