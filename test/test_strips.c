@@ -79,7 +79,7 @@ static viv_strips *strips_new(size_t n)
 
 static double *state_of(const viv_strips *s, size_t *size)
 {
-    assert_int_equal(viv_strips_state_size(s, size), VIV_OK);
+    assert_int_equal(viv_strips_get_state_size(s, size), VIV_OK);
     double *st = malloc(*size * sizeof *st);
     assert_non_null(st);
     assert_int_equal(viv_strips_get_state(s, *size, st), VIV_OK);
@@ -742,6 +742,62 @@ static void substeps_follow_the_shedding_period(void **state)
     viv_strips_free(s);
 }
 
+/* The log: one warning, once per handle, when the host step is longer than
+ * 1/20 of the shedding period (28 mm at 0.95 m/s: period 0.155 s, so
+ * 1 ms is fine and 10 ms is not); silent without a callback. */
+typedef struct {
+    int count, level;
+    char first[256];
+} log_seen;
+
+static void log_record(int level, const char *message, void *user)
+{
+    log_seen *seen = user;
+    if (seen->count++ == 0) {
+        seen->level = level;
+        snprintf(seen->first, sizeof seen->first, "%s", message);
+    }
+}
+
+static void coarse_host_step_is_warned_once(void **state)
+{
+    (void)state;
+    viv_strips *s = strips_new(1);
+    log_seen seen = {0, -1, ""};
+    assert_int_equal(viv_strips_set_log(s, log_record, &seen), VIV_OK);
+    assert_int_equal(viv_strips_fill_param(s, "D", 0.028), VIV_OK);
+    double axis[3] = {0, 0, 1}, flow[3] = {0.95, 0, 0}, z[3] = {0, 0, 0}, F[3];
+    assert_int_equal(viv_strips_start(s, 0, 1, axis, flow, z, z, z, F), VIV_OK);
+    assert_int_equal(viv_strips_step(s, 1e-3, 1, axis, flow, z, z, z, F), VIV_OK);
+    assert_int_equal(seen.count, 0);
+    for (int k = 0; k < 3; k++)
+        assert_int_equal(viv_strips_trial(s, 1e-2, 1, axis, flow, z, z, z, F), VIV_OK);
+    assert_int_equal(seen.count, 1);
+    assert_int_equal(seen.level, VIV_LOG_WARNING);
+    assert_non_null(strstr(seen.first, "too coarse"));
+    viv_strips_free(s);
+}
+
+/* Getters have the one form of docs/conventions.md: output pointer and status. */
+static void getters_take_an_output_pointer(void **state)
+{
+    (void)state;
+    viv_strips *s = strips_new(5);
+    size_t n = 0, size = 0;
+    int coupling = -1;
+    assert_int_equal(viv_strips_get_count(s, &n), VIV_OK);
+    assert_int_equal(n, 5);
+    assert_int_equal(viv_strips_get_coupling(s, &coupling), VIV_OK);
+    assert_int_equal(coupling, VIV_COUPLING_ACCELERATION);
+    assert_int_equal(viv_strips_get_state_size(s, &size), VIV_OK);
+    assert_int_equal(size, 2 + VIV_STRIPS_NFIELDS * 5);
+    assert_int_equal(viv_strips_get_count(NULL, &n), VIV_EINVAL);
+    assert_int_equal(viv_strips_get_coupling(s, NULL), VIV_EINVAL);
+    assert_non_null(strstr(viv_last_errmsg(), "viv_strips_get_coupling"));
+    assert_int_equal(n, 5);
+    viv_strips_free(s);
+}
+
 static void threads_give_identical_results(void **state)
 {
     (void)state;
@@ -787,6 +843,8 @@ int main(void)
         cmocka_unit_test(state_round_trip_and_restart),
         cmocka_unit_test(spread_phases_lie_on_the_limit_cycle),
         cmocka_unit_test(substeps_follow_the_shedding_period),
+        cmocka_unit_test(coarse_host_step_is_warned_once),
+        cmocka_unit_test(getters_take_an_output_pointer),
         cmocka_unit_test(threads_give_identical_results),
         cmocka_unit_test(newmark_host_reproduces_the_model),
     };

@@ -128,7 +128,7 @@
  * @par Restart and rollback
  * viv_strips_get_state() and viv_strips_set_state() copy the committed
  * state (time, wakes, the local motion at the committed time) to and from
- * a flat array of viv_strips_state_size() doubles.  The parameters are
+ * a flat array of viv_strips_get_state_size() doubles.  The parameters are
  * not part of it: restore them on the handle first.
  *
  * @par Threads
@@ -180,8 +180,15 @@ VIV_API int viv_strips_new(viv_strips **out, size_t n, const viv_model *model);
 VIV_API void viv_strips_free(viv_strips *s);
 /** The message of the last error on this handle ("" if none); names the strip.  Never NULL. */
 VIV_API const char *viv_strips_errmsg(const viv_strips *s);
-/** Number of strips (0 for NULL). */
-VIV_API size_t viv_strips_count(const viv_strips *s);
+/** Number of strips into `*n`. */
+VIV_API int viv_strips_get_count(const viv_strips *s, size_t *n);
+/**
+ * Log callback (NULL, the default: silent).  The strips warn, once per
+ * handle, when a host step is longer than 1/20 of the shortest shedding
+ * period: the wake is still integrated accurately, but the motion between
+ * the host's steps is only interpolated.  Called in the calling thread.
+ */
+VIV_API int viv_strips_set_log(viv_strips *s, viv_log_fn fn, void *user);
 /**@}*/
 
 /** @name Parameters */
@@ -219,8 +226,8 @@ VIV_API int viv_strips_set_geometry(viv_strips *s, size_t n, const double *diame
                                     const double *length);
 /** The coupling (a #viv_coupling value), shared by all strips. */
 VIV_API int viv_strips_set_coupling(viv_strips *s, int coupling);
-/** The coupling in use, or VIV_EINVAL for NULL. */
-VIV_API int viv_strips_get_coupling(const viv_strips *s);
+/** The coupling in use (a #viv_coupling value) into `*coupling`. */
+VIV_API int viv_strips_get_coupling(const viv_strips *s, int *coupling);
 /**@}*/
 
 /** @name Options */
@@ -302,10 +309,10 @@ VIV_API int viv_strips_get_substeps(const viv_strips *s, long *max_substeps,
  * (the wake, the flow's normal speed and the local in-line/cross-flow
  * displacement, velocity and acceleration at the committed time).
  */
-VIV_API int viv_strips_state_size(const viv_strips *s, size_t *size);
+VIV_API int viv_strips_get_state_size(const viv_strips *s, size_t *size);
 /** Number of per-strip fields of the state array. */
 #define VIV_STRIPS_NFIELDS 11
-/** Copy the committed state into `state` (`size` doubles, as viv_strips_state_size()). */
+/** Copy the committed state into `state` (`size` doubles, as viv_strips_get_state_size()). */
 VIV_API int viv_strips_get_state(const viv_strips *s, size_t size, double *state);
 /**
  * Set the committed state from `state` (`size` doubles, all finite,

@@ -256,17 +256,18 @@ static inline long advance_strip(viv_strips *s, const trial_args *g, size_t i, i
 /* Called when the host step is longer than 1/COARSE_STEPS_PER_PERIOD of the
  * shortest shedding period of the strips in flow: the wake is still
  * integrated accurately (sub-steps), but the motion between the host's
- * steps is only interpolated, so the force is only as good as that.
- * TODO(log): silent for now; at the merge with the log callback
- * (viv_strips_set_log / vivp_log of lib/common) this becomes a
- * VIV_LOG_WARNING "host step %g s too coarse for the wake: the shortest
- * shedding period is %g s (%d host steps per period, want >= 20)", once
- * per handle. */
+ * steps is only interpolated, so the force is only as good as that.  Once
+ * per handle: an implicit host calls the trial several times per step. */
 static void warn_coarse_step(viv_strips *s, double dt, double period)
 {
-    (void)s;
-    (void)dt;
-    (void)period;
+    if (s->warned_coarse)
+        return;
+    s->warned_coarse = 1;
+    vivp_log(&s->log, VIV_LOG_WARNING,
+             "viv_strips: host step %g s too coarse for the wake: the shortest shedding period "
+             "is %g s (%.1f host steps per period, want >= %d); the motion between host steps "
+             "is only interpolated",
+             dt, period, period / dt, COARSE_STEPS_PER_PERIOD);
 }
 
 int viv_strips_trial(viv_strips *s, double dt, size_t n, const double *axis,

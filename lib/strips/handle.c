@@ -127,7 +127,21 @@ void viv_strips_free(viv_strips *s)
 
 const char *viv_strips_errmsg(const viv_strips *s) { return s ? s->err : "strips handle is NULL"; }
 
-size_t viv_strips_count(const viv_strips *s) { return s ? s->n : 0; }
+int viv_strips_get_count(const viv_strips *s, size_t *n)
+{
+    if (!s || !n)
+        return vivp_fail(NULL, VIV_EINVAL, "viv_strips_get_count: %s is NULL", s ? "n" : "s");
+    *n = s->n;
+    return VIV_OK;
+}
+
+int viv_strips_set_log(viv_strips *s, viv_log_fn fn, void *user)
+{
+    if (!s)
+        return vivp_fail(NULL, VIV_EINVAL, "viv_strips_set_log: s is NULL");
+    s->log = (vivp_logger){fn, fn ? user : NULL};
+    return VIV_OK;
+}
 
 int viv_strips_set_model(viv_strips *s, const viv_model *model)
 {
@@ -250,7 +264,14 @@ int viv_strips_set_coupling(viv_strips *s, int coupling)
     return VIV_OK;
 }
 
-int viv_strips_get_coupling(const viv_strips *s) { return s ? s->coupling : VIV_EINVAL; }
+int viv_strips_get_coupling(const viv_strips *s, int *coupling)
+{
+    if (!s || !coupling)
+        return vivp_fail(NULL, VIV_EINVAL, "viv_strips_get_coupling: %s is NULL",
+                         s ? "coupling" : "s");
+    *coupling = s->coupling;
+    return VIV_OK;
+}
 
 int viv_strips_set_still_speed(viv_strips *s, double u_min)
 {

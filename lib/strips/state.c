@@ -95,7 +95,7 @@ int viv_strips_start(viv_strips *s, double t0, size_t n, const double *axis,
     return VIV_OK;
 }
 
-int viv_strips_state_size(const viv_strips *s, size_t *size)
+int viv_strips_get_state_size(const viv_strips *s, size_t *size)
 {
     if (!s || !size)
         return VIV_EINVAL;

@@ -49,6 +49,8 @@ struct viv_strips {
     double t, t_ramp0;      /* committed time, ramp start */
     double trial_t;         /* end time of the last trial */
     long sub_max, sub_total;/* sub-steps of the last trial */
+    vivp_logger log;        /* silent until viv_strips_set_log */
+    int warned_coarse;      /* the coarse-step warning was given */
     char err[VIV_ERRMSG_SIZE];
 };
 
