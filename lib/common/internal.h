@@ -22,6 +22,12 @@
 int vivp_fail(char *buf, int code, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
 
+/* vivp_fail for the commonest bad argument, a required pointer that is
+ * NULL (a handle included): records "<fn>: <what> is NULL" and returns
+ * VIV_EINVAL.  fn is the public function's name (__func__ in it), what
+ * the argument's name in its header. */
+int vivp_fail_null(char *buf, const char *fn, const char *what);
+
 /* Empty the calling thread's last error, before a callback whose failure
  * may or may not leave a message there. */
 void vivp_clear_errmsg(void);

@@ -71,6 +71,11 @@ int vivp_fail(char *buf, int code, const char *fmt, ...)
     return code;
 }
 
+int vivp_fail_null(char *buf, const char *fn, const char *what)
+{
+    return vivp_fail(buf, VIV_EINVAL, "%s: %s is NULL", fn, what);
+}
+
 int vivp_all_finite(const double *x, size_t n)
 {
     for (size_t i = 0; i < n; i++)

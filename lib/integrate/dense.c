@@ -28,7 +28,7 @@ void vivp_dense_build(viv_integrator *ig, double h)
 int viv_integrator_dense(const viv_integrator *ig, double t, double *y)
 {
     if (!ig)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "ig");
     char *err = NULL; /* const handle: viv_last_errmsg() only */
     if (!y)
         return vivp_fail(err, VIV_EINVAL, "viv_integrator_dense: output is NULL");

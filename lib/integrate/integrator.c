@@ -7,15 +7,17 @@
 
 int viv_integrator_new(viv_integrator **out, int n)
 {
-    if (!out || n < 1 || n > 1000000)
-        return VIV_EINVAL;
+    if (!out)
+        return vivp_fail_null(NULL, __func__, "out");
+    if (n < 1 || n > 1000000)
+        return vivp_fail(NULL, VIV_EINVAL, "%s: n = %d outside 1..1000000", __func__, n);
     viv_integrator *ig = calloc(1, sizeof *ig);
     /* y, dydt, k2..k7 (k[1..6]), y_new, y_stage, rcont (5n) */
     double *block = calloc((size_t)n * 15, sizeof *block);
     if (!ig || !block) {
         free(ig);
         free(block);
-        return VIV_ENOMEM;
+        return vivp_fail(NULL, VIV_ENOMEM, "%s: out of memory", __func__);
     }
     ig->n = n;
     ig->block = block;
@@ -51,7 +53,7 @@ const char *viv_integrator_errmsg(const viv_integrator *ig) { return ig ? ig->er
 int viv_integrator_set_rhs(viv_integrator *ig, viv_rhs_fn f, void *user)
 {
     if (!ig)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "ig");
     if (!f)
         return vivp_fail(ig->err, VIV_EINVAL, "right-hand side function is NULL");
     ig->f = f;
@@ -73,7 +75,7 @@ int vivp_check_tolerances(char *err, double rtol, double atol)
 int viv_integrator_set_tolerances(viv_integrator *ig, double rtol, double atol)
 {
     if (!ig)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "ig");
     int rc = vivp_check_tolerances(ig->err, rtol, atol);
     if (rc)
         return rc;
@@ -87,7 +89,7 @@ int viv_integrator_set_tolerances(viv_integrator *ig, double rtol, double atol)
 int viv_integrator_set_atol_vector(viv_integrator *ig, const double *atol)
 {
     if (!ig)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "ig");
     if (!atol)
         return vivp_fail(ig->err, VIV_EINVAL, "atol vector is NULL");
     for (int i = 0; i < ig->n; i++)
@@ -103,7 +105,7 @@ int viv_integrator_set_atol_vector(viv_integrator *ig, const double *atol)
 int viv_integrator_set_step_bounds(viv_integrator *ig, double hmin, double hmax)
 {
     if (!ig)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "ig");
     if (!vivp_finite(hmin) || hmin < 0 || isnan(hmax) || hmax <= hmin)
         return vivp_fail(ig->err, VIV_EINVAL,
                         "step bounds hmin = %g, hmax = %g are invalid: need 0 <= hmin < hmax",
@@ -116,7 +118,7 @@ int viv_integrator_set_step_bounds(viv_integrator *ig, double hmin, double hmax)
 int viv_integrator_set_initial_step(viv_integrator *ig, double h0)
 {
     if (!ig)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "ig");
     if (!vivp_finite(h0) || h0 < 0)
         return vivp_fail(ig->err, VIV_EINVAL, "initial step %g is invalid: must be > 0, or 0", h0);
     ig->h_initial = h0;
@@ -126,7 +128,7 @@ int viv_integrator_set_initial_step(viv_integrator *ig, double h0)
 int viv_integrator_set_max_steps(viv_integrator *ig, long max_steps)
 {
     if (!ig)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "ig");
     if (max_steps < 1)
         return vivp_fail(ig->err, VIV_EINVAL, "max_steps = %ld is invalid: must be >= 1",
                         max_steps);
@@ -137,7 +139,7 @@ int viv_integrator_set_max_steps(viv_integrator *ig, long max_steps)
 int viv_integrator_set_fixed_step(viv_integrator *ig, double h)
 {
     if (!ig)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "ig");
     if (!vivp_finite(h) || h < 0)
         return vivp_fail(ig->err, VIV_EINVAL, "fixed step %g is invalid: must be > 0, or 0", h);
     ig->h_fixed = h;
@@ -147,7 +149,7 @@ int viv_integrator_set_fixed_step(viv_integrator *ig, double h)
 int viv_integrator_add_event(viv_integrator *ig, viv_event_fn g, int direction, void *user)
 {
     if (!ig)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "ig");
     if (!g || direction < -1 || direction > 1)
         return vivp_fail(ig->err, VIV_EINVAL,
                         "event function is NULL or direction %d is not -1, 0 or 1", direction);
@@ -171,7 +173,7 @@ int viv_integrator_add_event(viv_integrator *ig, viv_event_fn g, int direction, 
 int viv_integrator_set_event_handler(viv_integrator *ig, viv_event_handler_fn handler, void *user)
 {
     if (!ig)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "ig");
     ig->handler = handler;
     ig->handler_user = user;
     return VIV_OK;
@@ -180,7 +182,7 @@ int viv_integrator_set_event_handler(viv_integrator *ig, viv_event_handler_fn ha
 int viv_integrator_clear_events(viv_integrator *ig)
 {
     if (!ig)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "ig");
     ig->nevents = 0;
     return VIV_OK;
 }
@@ -188,7 +190,7 @@ int viv_integrator_clear_events(viv_integrator *ig)
 int viv_integrator_reset(viv_integrator *ig, double t0, const double *y0)
 {
     if (!ig)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "ig");
     ig->started = 0;
     if (!ig->f)
         return vivp_fail(ig->err, VIV_ESTATE, "no right-hand side set");
@@ -246,7 +248,7 @@ static int step_once(viv_integrator *ig, double t_end)
 int viv_integrator_step(viv_integrator *ig, double t_end)
 {
     if (!ig)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "ig");
     int rc = check_run(ig, t_end);
     if (rc || t_end == ig->t)
         return rc;
@@ -257,7 +259,7 @@ int viv_integrator_step(viv_integrator *ig, double t_end)
 int viv_integrator_evolve(viv_integrator *ig, double t_end)
 {
     if (!ig)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "ig");
     int rc = check_run(ig, t_end);
     ig->steps_end = ig->naccept + ig->nreject + ig->max_steps;
     while (rc == 0 && ig->t != t_end)
@@ -268,7 +270,7 @@ int viv_integrator_evolve(viv_integrator *ig, double t_end)
 int viv_integrator_get_state(const viv_integrator *ig, double *t, double *y)
 {
     if (!ig)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "ig");
     if (t)
         *t = ig->t;
     if (y)
@@ -279,7 +281,7 @@ int viv_integrator_get_state(const viv_integrator *ig, double *t, double *y)
 int viv_integrator_last_step(const viv_integrator *ig, double *t0, double *t1)
 {
     if (!ig)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "ig");
     if (t0)
         *t0 = ig->dense_t0;
     if (t1)
@@ -291,7 +293,7 @@ int viv_integrator_get_stats(const viv_integrator *ig, long *nfev, long *naccept
                              long *nevents)
 {
     if (!ig)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "ig");
     if (nfev)
         *nfev = ig->nfev;
     if (naccept)

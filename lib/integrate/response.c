@@ -21,13 +21,13 @@ const char *viv_measure_name(int measure)
 int viv_response_new(viv_response **out)
 {
     if (!out)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "out");
     viv_response *r = calloc(1, sizeof *r);
     if (!r)
-        return VIV_ENOMEM;
+        return vivp_fail(NULL, VIV_ENOMEM, "%s: out of memory", __func__);
     if (vivp_worker_init(&r->main)) {
         free(r);
-        return VIV_ENOMEM;
+        return vivp_fail(NULL, VIV_ENOMEM, "%s: out of memory", __func__);
     }
     r->rtol = VIV_RESPONSE_RTOL_DEFAULT;
     r->atol = VIV_RESPONSE_ATOL_DEFAULT;
@@ -50,7 +50,7 @@ const char *viv_response_errmsg(const viv_response *r) { return r ? r->err : "";
 int viv_response_set_log(viv_response *r, viv_log_fn fn, void *user)
 {
     if (!r)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "r");
     r->log = (vivp_logger){fn, fn ? user : NULL};
     return VIV_OK;
 }
@@ -58,7 +58,7 @@ int viv_response_set_log(viv_response *r, viv_log_fn fn, void *user)
 int viv_response_set_tolerances(viv_response *r, double rtol, double atol)
 {
     if (!r)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "r");
     int rc = vivp_check_tolerances(r->err, rtol, atol);
     if (rc)
         return rc;
@@ -70,7 +70,7 @@ int viv_response_set_tolerances(viv_response *r, double rtol, double atol)
 int viv_response_set_times(viv_response *r, double t_end, double window)
 {
     if (!r)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "r");
     if (!vivp_finite(t_end) || !vivp_finite(window) || window <= 0 || window > t_end)
         return vivp_fail(r->err, VIV_EINVAL,
                         "times t_end = %g, window = %g are invalid: need 0 < window <= t_end",
@@ -83,7 +83,7 @@ int viv_response_set_times(viv_response *r, double t_end, double window)
 int viv_response_set_threads(viv_response *r, int threads)
 {
     if (!r)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "r");
     if (threads < 0)
         return vivp_fail(r->err, VIV_EINVAL, "threads = %d is invalid: must be >= 0", threads);
     r->threads = threads;
@@ -93,7 +93,7 @@ int viv_response_set_threads(viv_response *r, int threads)
 int viv_response_get_nfev(const viv_response *r, long *nfev)
 {
     if (!r || !nfev)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, r ? "nfev" : "r");
     *nfev = r->nfev;
     return VIV_OK;
 }
@@ -109,7 +109,7 @@ int viv_response_compute(viv_response *r, const viv_model *model, double out[VIV
                          double final_state[VIV_MODEL_NSTATE])
 {
     if (!r)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "r");
     int rc = check_args(r, model, out, out);
     if (rc)
         return rc;
@@ -153,7 +153,7 @@ int viv_response_sweep(viv_response *r, const viv_model *model, const double *ur
                        double *out)
 {
     if (!r)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "r");
     int rc = check_args(r, model, ur, out);
     if (rc || (rc = check_ur(r, ur, n)) || n == 0)
         return rc;
@@ -212,7 +212,7 @@ int viv_response_continuation(viv_response *r, const viv_model *model, const dou
                               size_t n, double *out)
 {
     if (!r)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "r");
     int rc = check_args(r, model, ur, out);
     if (rc || (rc = check_ur(r, ur, n)))
         return rc;
@@ -239,7 +239,7 @@ int viv_response_sample(viv_response *r, const viv_model *model, const double *t
                         double *states)
 {
     if (!r)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "r");
     int rc = check_args(r, model, times, states);
     if (rc)
         return rc;

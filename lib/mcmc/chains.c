@@ -155,7 +155,7 @@ static int init_chains(viv_mcmc *m, viv_chain **out)
     if (!c || !cov) {
         vivp_chains_destroy(c, m->nchains);
         free(cov);
-        return VIV_ENOMEM;
+        return vivp_fail(m->err, VIV_ENOMEM, "out of memory for %d chains", m->nchains);
     }
     vivp_mcmc_cov0(m, cov);
     int regularised = vivp_cholesky(cov, d, 0.0, cov + d * d) != 0; /* the factor is redone */
@@ -289,7 +289,7 @@ static int prepare_target(viv_mcmc *m)
 int viv_mcmc_run(viv_mcmc *m)
 {
     if (!m)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "m");
     viv_chain *c = NULL;
     int rc = check_config(m);
     if (rc == 0)

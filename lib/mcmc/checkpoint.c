@@ -134,7 +134,7 @@ static int read_file(char *err, const char *path, unsigned char **buf, size_t *l
     int bad = ferror(f);
     fclose(f);
     if (!b)
-        return VIV_ENOMEM;
+        return vivp_fail(err, VIV_ENOMEM, "out of memory reading checkpoint %s", path);
     if (bad) {
         free(b);
         return vivp_fail(err, VIV_EIO, "cannot read checkpoint %s", path);
@@ -193,7 +193,8 @@ int vivp_checkpoint_read(viv_mcmc *m, const char *path)
         return rc;
     viv_chain *c = vivp_chains_alloc(m);
     long done = 0;
-    rc = c ? parse(m, path, buf, len, c, &done) : VIV_ENOMEM;
+    rc = c ? parse(m, path, buf, len, c, &done)
+           : vivp_fail(m->err, VIV_ENOMEM, "out of memory for %d chains", m->nchains);
     free(buf);
     if (rc != 0) {
         vivp_chains_destroy(c, m->nchains);

@@ -74,8 +74,8 @@ static int read_rows(char *err, const char *path, FILE *f, const char *header, i
             have_header = 1;
         } else if (*buf) {
             rc = parse_row(err, path, line, buf, ncol, row);
-            if (rc == 0)
-                rc = push(rows, nrows, &cap, row, ncol);
+            if (rc == 0 && push(rows, nrows, &cap, row, ncol))
+                rc = vivp_fail(err, VIV_ENOMEM, "%s:%ld: out of memory", path, line);
         }
     }
     if (rc == 0 && ferror(f))

@@ -86,27 +86,41 @@ double vivp_diag_geweke(const double *x, size_t n, size_t stride)
 
 int viv_mcmc_iact(const double *x, size_t n, double *tau)
 {
-    if (!x || !tau || n < 4 || !vivp_all_finite(x, n))
-        return VIV_EINVAL;
+    if (!x || !tau)
+        return vivp_fail_null(NULL, __func__, x ? "tau" : "x");
+    if (n < 4)
+        return vivp_fail(NULL, VIV_EINVAL, "%s: n = %zu below 4", __func__, n);
+    if (!vivp_all_finite(x, n))
+        return vivp_fail(NULL, VIV_EINVAL, "%s: x is not finite", __func__);
     *tau = vivp_diag_iact(x, n, 1);
     return VIV_OK;
 }
 
 int viv_mcmc_split_rhat(const double *const *chains, int nchains, size_t n, double *rhat)
 {
-    if (!chains || !rhat || nchains < 1 || n < 4)
-        return VIV_EINVAL;
-    for (int k = 0; k < nchains; k++)
-        if (!chains[k] || !vivp_all_finite(chains[k], n))
-            return VIV_EINVAL;
+    if (!chains || !rhat)
+        return vivp_fail_null(NULL, __func__, chains ? "rhat" : "chains");
+    if (nchains < 1 || n < 4)
+        return vivp_fail(NULL, VIV_EINVAL, "%s: nchains = %d below 1 or n = %zu below 4",
+                         __func__, nchains, n);
+    for (int k = 0; k < nchains; k++) {
+        if (!chains[k])
+            return vivp_fail(NULL, VIV_EINVAL, "%s: chains[%d] is NULL", __func__, k);
+        if (!vivp_all_finite(chains[k], n))
+            return vivp_fail(NULL, VIV_EINVAL, "%s: chains[%d] is not finite", __func__, k);
+    }
     *rhat = vivp_diag_split_rhat(chains, nchains, n, 1);
     return VIV_OK;
 }
 
 int viv_mcmc_geweke(const double *x, size_t n, double *z)
 {
-    if (!x || !z || n < 20 || !vivp_all_finite(x, n))
-        return VIV_EINVAL;
+    if (!x || !z)
+        return vivp_fail_null(NULL, __func__, x ? "z" : "x");
+    if (n < 20)
+        return vivp_fail(NULL, VIV_EINVAL, "%s: n = %zu below 20", __func__, n);
+    if (!vivp_all_finite(x, n))
+        return vivp_fail(NULL, VIV_EINVAL, "%s: x is not finite", __func__);
     *z = vivp_diag_geweke(x, n, 1);
     return VIV_OK;
 }

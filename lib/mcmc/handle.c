@@ -8,23 +8,25 @@
 #define CHECK_HANDLE(m)                                                                            \
     do {                                                                                           \
         if (!(m))                                                                                  \
-            return VIV_EINVAL;                                                                     \
+            return vivp_fail_null(NULL, __func__, "m");                                            \
     } while (0)
 
 int viv_mcmc_new(viv_mcmc **out, int d)
 {
-    if (!out || d < 1 || d > 1000)
-        return VIV_EINVAL;
+    if (!out)
+        return vivp_fail_null(NULL, __func__, "out");
+    if (d < 1 || d > 1000)
+        return vivp_fail(NULL, VIV_EINVAL, "%s: d = %d outside 1..1000", __func__, d);
     *out = NULL;
     viv_mcmc *m = calloc(1, sizeof *m);
     if (!m)
-        return VIV_ENOMEM;
+        return vivp_fail(NULL, VIV_ENOMEM, "%s: out of memory", __func__);
     m->d = d;
     m->names = calloc((size_t)d, sizeof *m->names);
     m->prior = calloc((size_t)d, sizeof *m->prior);
     if (!m->names || !m->prior) {
         viv_mcmc_free(m);
-        return VIV_ENOMEM;
+        return vivp_fail(NULL, VIV_ENOMEM, "%s: out of memory", __func__);
     }
     for (int i = 0; i < d; i++)
         snprintf(m->names[i], VIV_MCMC_NAME_SIZE, "p%d", i);
@@ -38,7 +40,7 @@ int viv_mcmc_new(viv_mcmc **out, int d)
     m->seed = 1;
     if (viv_mcmc_set_chains(m, 4) != 0) {
         viv_mcmc_free(m);
-        return VIV_ENOMEM;
+        return vivp_fail(NULL, VIV_ENOMEM, "%s: out of memory", __func__);
     }
     *out = m;
     return VIV_OK;
@@ -62,16 +64,26 @@ void viv_mcmc_free(viv_mcmc *m)
 
 const char *viv_mcmc_errmsg(const viv_mcmc *m) { return m ? m->err : ""; }
 
-int viv_mcmc_dim(const viv_mcmc *m) { return m ? m->d : VIV_EINVAL; }
+int viv_mcmc_dim(const viv_mcmc *m)
+{
+    if (!m)
+        return vivp_fail_null(NULL, __func__, "m");
+    return m->d;
+}
 
-int viv_mcmc_chains(const viv_mcmc *m) { return m ? m->nchains : VIV_EINVAL; }
+int viv_mcmc_chains(const viv_mcmc *m)
+{
+    if (!m)
+        return vivp_fail_null(NULL, __func__, "m");
+    return m->nchains;
+}
 
 long viv_mcmc_iterations(const viv_mcmc *m) { return m ? m->done : 0; }
 
 int viv_mcmc_get_dim(const viv_mcmc *m, int *dim)
 {
     if (!m || !dim)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, m ? "dim" : "m");
     *dim = m->d;
     return VIV_OK;
 }
@@ -79,7 +91,7 @@ int viv_mcmc_get_dim(const viv_mcmc *m, int *dim)
 int viv_mcmc_get_chains(const viv_mcmc *m, int *chains)
 {
     if (!m || !chains)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, m ? "chains" : "m");
     *chains = m->nchains;
     return VIV_OK;
 }
@@ -87,7 +99,7 @@ int viv_mcmc_get_chains(const viv_mcmc *m, int *chains)
 int viv_mcmc_get_iterations(const viv_mcmc *m, long *iterations)
 {
     if (!m || !iterations)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, m ? "iterations" : "m");
     *iterations = m->done;
     return VIV_OK;
 }
@@ -117,8 +129,10 @@ const char *viv_mcmc_param_name(const viv_mcmc *m, int i)
 
 int viv_mcmc_get_param_name(const viv_mcmc *m, int i, const char **name)
 {
-    if (!m || !name || i < 0 || i >= m->d)
-        return VIV_EINVAL;
+    if (!m || !name)
+        return vivp_fail_null(NULL, __func__, m ? "name" : "m");
+    if (i < 0 || i >= m->d)
+        return vivp_fail(NULL, VIV_EINVAL, "%s: index %d outside 0..%d", __func__, i, m->d - 1);
     *name = m->names[i];
     return VIV_OK;
 }
@@ -126,7 +140,6 @@ int viv_mcmc_get_param_name(const viv_mcmc *m, int i, const char **name)
 /* Shared checks of the three prior setters. */
 static int set_prior(viv_mcmc *m, int i, int kind, double a, double b, const char *what)
 {
-    CHECK_HANDLE(m);
     if (i < 0 || i >= m->d)
         return bad_index(m, i);
     if (!vivp_finite(a) || !vivp_finite(b))
@@ -144,16 +157,19 @@ static int set_prior(viv_mcmc *m, int i, int kind, double a, double b, const cha
 
 int viv_mcmc_set_prior_uniform(viv_mcmc *m, int i, double lo, double hi)
 {
+    CHECK_HANDLE(m);
     return set_prior(m, i, PRIOR_UNIFORM, lo, hi, "uniform");
 }
 
 int viv_mcmc_set_prior_normal(viv_mcmc *m, int i, double mean, double sd)
 {
+    CHECK_HANDLE(m);
     return set_prior(m, i, PRIOR_NORMAL, mean, sd, "normal");
 }
 
 int viv_mcmc_set_prior_lognormal(viv_mcmc *m, int i, double mu, double sigma)
 {
+    CHECK_HANDLE(m);
     return set_prior(m, i, PRIOR_LOGNORMAL, mu, sigma, "log-normal");
 }
 
@@ -184,13 +200,14 @@ int viv_mcmc_set_sampler(viv_mcmc *m, int sampler)
 int viv_mcmc_sampler_from_name(const char *name, int *sampler)
 {
     if (!name || !sampler)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, name ? "sampler" : "name");
     for (int i = 0; i < NSAMPLERS; i++)
         if (strcmp(name, sampler_names[i]) == 0) {
             *sampler = i;
             return VIV_OK;
         }
-    return VIV_EINVAL;
+    return vivp_fail(NULL, VIV_EINVAL, "%s: unknown sampler '%s' (rwm, am, dr or dram)", __func__,
+                     name);
 }
 
 const char *viv_mcmc_sampler_name(int sampler)
@@ -208,7 +225,7 @@ int viv_mcmc_set_proposal_cov(viv_mcmc *m, const double *cov)
     if (!copy || !L) {
         free(copy);
         free(L);
-        return VIV_ENOMEM;
+        return vivp_fail(m->err, VIV_ENOMEM, "%s: out of memory", __func__);
     }
     int rc = VIV_OK;
     for (int i = 0; i < d && rc == 0; i++)
@@ -263,7 +280,7 @@ int viv_mcmc_set_chains(viv_mcmc *m, int chains)
     if (!starts || !set) {
         free(starts);
         free(set);
-        return VIV_ENOMEM;
+        return vivp_fail(m->err, VIV_ENOMEM, "%s: out of memory", __func__);
     }
     vivp_chains_free(m);
     free(m->starts);
@@ -347,7 +364,7 @@ static int set_path(viv_mcmc *m, char **dst, const char *path)
         if (!*path)
             return vivp_fail(m->err, VIV_EINVAL, "empty file name");
         if (!(copy = malloc(strlen(path) + 1)))
-            return VIV_ENOMEM;
+            return vivp_fail(m->err, VIV_ENOMEM, "out of memory for the file name %s", path);
         strcpy(copy, path);
     }
     free(*dst);

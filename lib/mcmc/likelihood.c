@@ -19,7 +19,7 @@ int viv_mcmc_set_gaussian(viv_mcmc *m, viv_mcmc_predict_fn f, void *user, size_t
                           const double *obs, const int *group, int ngroups, const double *sigma)
 {
     if (!m)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "m");
     if (!f || !obs || !sigma || n < 1 || ngroups < 1)
         return vivp_fail(m->err, VIV_EINVAL,
                         "Gaussian likelihood: callback, data (n = %zu >= 1) and sigma "
@@ -49,7 +49,7 @@ int viv_mcmc_set_gaussian(viv_mcmc *m, viv_mcmc_predict_fn f, void *user, size_t
                    NULL};
     if (!g.obs || !g.group || !g.inv2s2) {
         vivp_gauss_clear(&g);
-        return VIV_ENOMEM;
+        return vivp_fail(m->err, VIV_ENOMEM, "%s: out of memory", __func__);
     }
     memcpy(g.obs, obs, sizeof *obs * n);
     for (int k = 0; k < ngroups; k++)
@@ -119,7 +119,7 @@ void vivp_mcmc_logpost(const viv_mcmc *m, viv_chain *c, int chain, const double 
 int viv_mcmc_set_screening(viv_mcmc *m, viv_mcmc_loglik_fn f, void *user)
 {
     if (!m)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "m");
     m->screen = f;
     m->screen_user = f ? user : NULL;
     return VIV_OK;

@@ -90,11 +90,11 @@ static void free_chain_ws(viv_mcmc_obs *o)
 int viv_mcmc_obs_new(viv_mcmc_obs **out, const viv_model *model)
 {
     if (!out || !model)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, out ? "model" : "out");
     *out = NULL;
     viv_mcmc_obs *o = calloc(1, sizeof *o);
     if (!o)
-        return VIV_ENOMEM;
+        return vivp_fail(NULL, VIV_ENOMEM, "%s: out of memory", __func__);
     vivp_run_settings_of(NULL, &o->run);
     o->observe = -1;
     int rc = viv_model_copy(&o->base, model);
@@ -127,7 +127,7 @@ const char *viv_mcmc_obs_errmsg(const viv_mcmc_obs *o) { return o ? o->err : "";
 int viv_mcmc_obs_set_params(viv_mcmc_obs *o, const char *const *names, int n)
 {
     if (!o)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "obs");
     if (!names || n < 1)
         return vivp_fail(o->err, VIV_EINVAL, "at least one parameter name is required");
     for (int i = 0; i < n; i++) {
@@ -142,7 +142,7 @@ int viv_mcmc_obs_set_params(viv_mcmc_obs *o, const char *const *names, int n)
     if (!p || !pv) {
         free(p);
         free(pv);
-        return VIV_ENOMEM;
+        return vivp_fail(o->err, VIV_ENOMEM, "%s: out of memory", __func__);
     }
     for (int i = 0; i < n; i++)
         pv[i] = strcpy(p[i], names[i]);
@@ -178,7 +178,7 @@ static int reconfigure(viv_mcmc_obs *o, const vivp_run_settings *old)
 int viv_mcmc_obs_set_tolerances(viv_mcmc_obs *o, double rtol, double atol)
 {
     if (!o)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "obs");
     if (!(rtol > 0) || !(atol >= 0) || !vivp_finite(rtol) || !vivp_finite(atol))
         return vivp_fail(o->err, VIV_EINVAL, "tolerances rtol = %g > 0, atol = %g >= 0 required",
                         rtol, atol);
@@ -191,7 +191,7 @@ int viv_mcmc_obs_set_tolerances(viv_mcmc_obs *o, double rtol, double atol)
 int viv_mcmc_obs_set_times(viv_mcmc_obs *o, double t_end, double window)
 {
     if (!o)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "obs");
     if (!(window > 0 && window <= t_end) || !vivp_finite(t_end))
         return vivp_fail(o->err, VIV_EINVAL, "times: 0 < window = %g <= t_end = %g required", window,
                         t_end);
@@ -211,7 +211,7 @@ static int set_data(viv_mcmc_obs *o, int observe, const double *x, const double 
     if (rc != 0) {
         free(xs);
         free(data);
-        return rc;
+        return vivp_fail(o->err, rc, "out of memory for %zu data rows", n);
     }
     memcpy(xs, x, sizeof *xs * n);
     for (size_t i = 0; i < n; i++)
@@ -252,7 +252,7 @@ int viv_mcmc_obs_set_series(viv_mcmc_obs *o, const double *t, const double *x_d,
                             size_t n)
 {
     if (!o)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "obs");
     const double *cols[2] = {x_d, y_d};
     int rc = check_data(o, "t", t, cols, 2, n, 1);
     return rc ? rc : set_data(o, VIV_MCMC_OBS_SERIES, t, cols, n);
@@ -262,7 +262,7 @@ int viv_mcmc_obs_set_measures(viv_mcmc_obs *o, const double *ur, const double *a
                               const double *ay_d, const double *fy_fn, size_t n)
 {
     if (!o)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "obs");
     const double *cols[3] = {ax_d, ay_d, fy_fn};
     int rc = check_data(o, "ur", ur, cols, 3, n, 0);
     return rc ? rc : set_data(o, VIV_MCMC_OBS_MEASURES, ur, cols, n);
@@ -271,7 +271,7 @@ int viv_mcmc_obs_set_measures(viv_mcmc_obs *o, const double *ur, const double *a
 int viv_mcmc_obs_read(viv_mcmc_obs *o, const char *path, int observe)
 {
     if (!o)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "obs");
     if (!path || (observe != VIV_MCMC_OBS_SERIES && observe != VIV_MCMC_OBS_MEASURES))
         return vivp_fail(o->err, VIV_EINVAL, "read: a path and an observation model are required");
     int nc = data_cols[observe] + 1;
@@ -283,7 +283,7 @@ int viv_mcmc_obs_read(viv_mcmc_obs *o, const char *path, int observe)
     double *cols = malloc(sizeof *cols * n * nc);
     if (!cols) {
         free(rows);
-        return VIV_ENOMEM;
+        return vivp_fail(o->err, VIV_ENOMEM, "%s: out of memory", __func__);
     }
     for (size_t i = 0; i < n; i++)
         for (int j = 0; j < nc; j++)
@@ -298,7 +298,11 @@ int viv_mcmc_obs_read(viv_mcmc_obs *o, const char *path, int observe)
 
 int viv_mcmc_obs_observe(const viv_mcmc_obs *o)
 {
-    return !o ? VIV_EINVAL : (o->observe < 0 ? VIV_ESTATE : o->observe);
+    if (!o)
+        return vivp_fail_null(NULL, __func__, "obs");
+    if (o->observe < 0)
+        return vivp_fail(NULL, VIV_ESTATE, "%s: no data yet", __func__);
+    return o->observe;
 }
 
 size_t viv_mcmc_obs_size(const viv_mcmc_obs *o) { return o ? o->n : 0; }
@@ -306,9 +310,9 @@ size_t viv_mcmc_obs_size(const viv_mcmc_obs *o) { return o ? o->n : 0; }
 int viv_mcmc_obs_get_observe(const viv_mcmc_obs *o, int *observe)
 {
     if (!o || !observe)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, o ? "observe" : "obs");
     if (o->observe < 0)
-        return VIV_ESTATE;
+        return vivp_fail(NULL, VIV_ESTATE, "%s: no data yet", __func__);
     *observe = o->observe;
     return VIV_OK;
 }
@@ -316,7 +320,7 @@ int viv_mcmc_obs_get_observe(const viv_mcmc_obs *o, int *observe)
 int viv_mcmc_obs_get_size(const viv_mcmc_obs *o, size_t *n)
 {
     if (!o || !n)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, o ? "n" : "obs");
     *n = o->n;
     return VIV_OK;
 }
@@ -360,7 +364,7 @@ static int predict(const viv_mcmc_obs *o, obs_ws *w, const double *theta, double
 int viv_mcmc_obs_predict(viv_mcmc_obs *o, const double *theta, double *pred)
 {
     if (!o)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "obs");
     if (!theta || !pred || o->observe < 0 || o->nparam < 1)
         return vivp_fail(o->err, VIV_EINVAL, "predict needs theta, pred, data and parameters");
     int rc = predict(o, &o->main, theta, pred);
@@ -376,7 +380,7 @@ int viv_mcmc_obs_synth(viv_mcmc_obs *o, const double *t, size_t n, double sigma,
                        double *x_d, double *y_d)
 {
     if (!o)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "obs");
     if (!t || !x_d || !y_d || n < 1 || !(sigma >= 0) || !vivp_finite(sigma))
         return vivp_fail(o->err, VIV_EINVAL, "synth: n = %zu >= 1 times and sigma = %g >= 0", n,
                         sigma);
@@ -442,7 +446,7 @@ static int prepare_cb(viv_mcmc *m, void *user)
 int viv_mcmc_obs_attach(viv_mcmc_obs *o, viv_mcmc *m, const double *sigma)
 {
     if (!o || !m)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, o ? "m" : "obs");
     if (o->observe < 0 || o->nparam < 1)
         return vivp_fail(o->err, VIV_ESTATE, "attach needs data and calibrated parameters first");
     if (viv_mcmc_dim(m) != o->nparam)

@@ -73,7 +73,7 @@ static int chains_writer(FILE *f, const void *ctx)
 int viv_mcmc_write_chains(const viv_mcmc *m, const char *path)
 {
     if (!m || !path)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, m ? "path" : "m");
     if (!m->chains)
         return vivp_fail(NULL, VIV_ESTATE, "no samples: run the sampler first");
     return vivp_write_atomic(NULL, path, chains_writer, m); /* const: viv_last_errmsg() only */

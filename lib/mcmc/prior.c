@@ -68,7 +68,7 @@ int vivp_prior_check(const viv_mcmc *m, const double *theta)
 int viv_mcmc_prior_logpdf(const viv_mcmc *m, const double *theta, double *logp)
 {
     if (!m || !theta || !logp)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, !m ? "m" : !theta ? "theta" : "logp");
     double s = 0;
     for (int i = 0; i < m->d; i++) {
         if (m->prior[i].kind == PRIOR_NONE)

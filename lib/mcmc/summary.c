@@ -63,7 +63,7 @@ static int pooled(const viv_mcmc *m, int k0, int k1, long burn, int param, doubl
     size_t n = (size_t)(m->done - burn), stride = (size_t)m->d + 1, total = n * (k1 - k0);
     double *v = malloc(sizeof *v * total);
     if (!v)
-        return VIV_ENOMEM;
+        return vivp_fail(NULL, VIV_ENOMEM, "out of memory for %zu samples", total);
     double s = 0, ss = 0;
     for (int k = k0; k < k1; k++) {
         const double *x = column(m, k, burn, param);
@@ -84,7 +84,7 @@ int viv_mcmc_summary(const viv_mcmc *m, long burn, int chain, int param,
                      double out[VIV_MCMC_NSTATS])
 {
     if (!m || !out)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, m ? "out" : "m");
     int rc = check_results(m, burn, param, 4);
     if (rc != 0)
         return rc;
@@ -94,7 +94,8 @@ int viv_mcmc_summary(const viv_mcmc *m, long burn, int chain, int param,
     size_t n = (size_t)(m->done - burn), stride = (size_t)m->d + 1, total;
     const double **cols = malloc(sizeof *cols * (k1 - k0));
     double *v = NULL, mean, sd;
-    rc = cols ? pooled(m, k0, k1, burn, param, &v, &total, &mean, &sd) : VIV_ENOMEM;
+    rc = cols ? pooled(m, k0, k1, burn, param, &v, &total, &mean, &sd)
+              : vivp_fail(NULL, VIV_ENOMEM, "%s: out of memory", __func__);
     if (rc != 0) {
         free(cols);
         return rc;
@@ -125,7 +126,7 @@ int viv_mcmc_summary(const viv_mcmc *m, long burn, int chain, int param,
 int viv_mcmc_correlation(const viv_mcmc *m, long burn, double *corr)
 {
     if (!m || !corr)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, m ? "corr" : "m");
     int rc = check_results(m, burn, 0, 2), d = m->d;
     if (rc != 0)
         return rc;
@@ -133,7 +134,7 @@ int viv_mcmc_correlation(const viv_mcmc *m, long burn, double *corr)
     if (!mean || !c) {
         free(mean);
         free(c);
-        return VIV_ENOMEM;
+        return vivp_fail(NULL, VIV_ENOMEM, "%s: out of memory", __func__);
     }
     size_t n = (size_t)(m->done - burn), stride = (size_t)d + 1;
     for (int k = 0; k < m->nchains; k++)
@@ -163,7 +164,7 @@ int viv_mcmc_kde(const viv_mcmc *m, long burn, int param, const double *x, size_
                  double *density)
 {
     if (!m || (!x && n) || (!density && n))
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, !m ? "m" : !x ? "x" : "density");
     int rc = check_results(m, burn, param, 4);
     if (rc != 0)
         return rc;
@@ -195,7 +196,7 @@ int viv_mcmc_kde(const viv_mcmc *m, long burn, int param, const double *x, size_
 int viv_mcmc_running_mean(const viv_mcmc *m, int chain, int param, double *out)
 {
     if (!m || !out)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, m ? "out" : "m");
     int rc = check_results(m, 0, param, 1);
     if (rc != 0)
         return rc;
@@ -214,7 +215,7 @@ int viv_mcmc_running_mean(const viv_mcmc *m, int chain, int param, double *out)
 int viv_mcmc_get_chain(const viv_mcmc *m, int chain, double *theta, double *logpost)
 {
     if (!m || !theta)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, m ? "theta" : "m");
     int rc = check_results(m, 0, 0, 1);
     if (rc != 0)
         return rc;
@@ -232,8 +233,6 @@ int viv_mcmc_get_chain(const viv_mcmc *m, int chain, double *theta, double *logp
 /* The counters of a chain after a run: `screen` picks the delayed-acceptance ones. */
 static int chain_counters(const viv_mcmc *m, int chain, int screen, long *counts)
 {
-    if (!m || !counts)
-        return VIV_EINVAL;
     int rc = check_results(m, 0, 0, 1);
     if (rc == 0)
         rc = check_chain(m, chain, 0);
@@ -249,10 +248,14 @@ static int chain_counters(const viv_mcmc *m, int chain, int screen, long *counts
 
 int viv_mcmc_get_counts(const viv_mcmc *m, int chain, long counts[VIV_MCMC_NCOUNTS])
 {
+    if (!m || !counts)
+        return vivp_fail_null(NULL, __func__, m ? "counts" : "m");
     return chain_counters(m, chain, 0, counts);
 }
 
 int viv_mcmc_get_screen_counts(const viv_mcmc *m, int chain, long counts[VIV_MCMC_NSCREEN])
 {
+    if (!m || !counts)
+        return vivp_fail_null(NULL, __func__, m ? "counts" : "m");
     return chain_counters(m, chain, 1, counts);
 }

@@ -45,7 +45,7 @@ static int parse_line(char *line, const char **name, double *value, char *why)
 int viv_model_read_params(viv_model *model, const char *path)
 {
     if (!model)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "model");
     if (!path)
         return vivp_fail(model->err, VIV_EINVAL, "parameter file path is NULL");
     FILE *f = fopen(path, "r");
@@ -87,7 +87,7 @@ int viv_model_read_params(viv_model *model, const char *path)
 int viv_model_write_params(const viv_model *model, const char *path)
 {
     if (!model)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "model");
     char *err = NULL; /* a const handle: the message goes to viv_last_errmsg() only */
     if (!path)
         return vivp_fail(err, VIV_EINVAL, "parameter file path is NULL");

@@ -30,10 +30,10 @@ static const char *const coupling_names[] = {"acceleration", "velocity", "displa
 int viv_model_new(viv_model **out)
 {
     if (!out)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "out");
     viv_model *m = calloc(1, sizeof *m);
     if (!m)
-        return VIV_ENOMEM;
+        return vivp_fail(NULL, VIV_ENOMEM, "%s: out of memory", __func__);
     for (int i = 0; i < P_COUNT; i++)
         m->p[i] = params[i].def;
     m->coupling = VIV_COUPLING_ACCELERATION;
@@ -45,10 +45,10 @@ int viv_model_new(viv_model **out)
 int viv_model_copy(viv_model **out, const viv_model *src)
 {
     if (!out || !src)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, out ? "src" : "out");
     viv_model *m = malloc(sizeof *m);
     if (!m)
-        return VIV_ENOMEM;
+        return vivp_fail(NULL, VIV_ENOMEM, "%s: out of memory", __func__);
     *m = *src;
     m->err[0] = '\0';
     *out = m;
@@ -65,7 +65,8 @@ int viv_model_param_info(int index, const char **name, const char **unit, double
                          double *min, int *min_open, double *max)
 {
     if (index < 0 || index >= P_COUNT)
-        return VIV_EINVAL;
+        return vivp_fail(NULL, VIV_EINVAL, "%s: index %d outside 0..%d", __func__, index,
+                         P_COUNT - 1);
     const param_desc *d = &params[index];
     if (name)
         *name = d->name;
@@ -111,7 +112,7 @@ int vivp_model_check_param(const char *name, double value, int *index, char *err
 int viv_model_set(viv_model *model, const char *name, double value)
 {
     if (!model)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "model");
     int i, rc = vivp_model_check_param(name, value, &i, model->err);
     if (rc)
         return rc;
@@ -122,7 +123,7 @@ int viv_model_set(viv_model *model, const char *name, double value)
 int viv_model_get(const viv_model *model, const char *name, double *value)
 {
     if (!model)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "model");
     char *err = NULL; /* const handle: viv_last_errmsg() only */
     if (!name || !value)
         return vivp_fail(err, VIV_EINVAL, "viv_model_get: name or output is NULL");
@@ -136,7 +137,7 @@ int viv_model_get(const viv_model *model, const char *name, double *value)
 int viv_model_set_coupling(viv_model *model, int coupling)
 {
     if (!model)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "model");
     if (!viv_coupling_name(coupling))
         return vivp_fail(model->err, VIV_EINVAL,
                         "coupling %d is invalid: use acceleration (0), velocity (1) or "
@@ -148,13 +149,15 @@ int viv_model_set_coupling(viv_model *model, int coupling)
 
 int viv_model_get_coupling(const viv_model *model)
 {
-    return model ? model->coupling : VIV_EINVAL;
+    if (!model)
+        return vivp_fail_null(NULL, __func__, "model");
+    return model->coupling;
 }
 
 int viv_model_get_coupling_mode(const viv_model *model, int *coupling)
 {
     if (!model || !coupling)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, model ? "coupling" : "model");
     *coupling = model->coupling;
     return VIV_OK;
 }
@@ -169,19 +172,21 @@ const char *viv_coupling_name(int coupling)
 int viv_coupling_from_name(const char *name, int *coupling)
 {
     if (!name || !coupling)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, name ? "coupling" : "name");
     for (int i = 0; i <= VIV_COUPLING_DISPLACEMENT; i++)
         if (strcmp(name, coupling_names[i]) == 0) {
             *coupling = i;
             return VIV_OK;
         }
-    return VIV_EINVAL;
+    return vivp_fail(NULL, VIV_EINVAL,
+                     "%s: unknown coupling '%s' (acceleration, velocity or displacement)",
+                     __func__, name);
 }
 
 int viv_model_set_ur(viv_model *model, double ur)
 {
     if (!model)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "model");
     if (!vivp_finite(ur) || ur < 0)
         return vivp_fail(model->err, VIV_EINVAL, "reduced velocity U_r = %g is invalid: must be "
                         "finite and >= 0", ur);
@@ -192,7 +197,7 @@ int viv_model_set_ur(viv_model *model, double ur)
 int viv_model_set_flow_speed(viv_model *model, double speed)
 {
     if (!model)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "model");
     if (!vivp_finite(speed) || speed < 0)
         return vivp_fail(model->err, VIV_EINVAL,
                         "flow speed U = %g is invalid: must be finite and >= 0", speed);
@@ -203,7 +208,7 @@ int viv_model_set_flow_speed(viv_model *model, double speed)
 int viv_model_get_ur(const viv_model *model, double *ur)
 {
     if (!model || !ur)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, model ? "ur" : "model");
     *ur = model->ur;
     return VIV_OK;
 }
@@ -211,7 +216,7 @@ int viv_model_get_ur(const viv_model *model, double *ur)
 int viv_model_set_initial_state(viv_model *model, const double state[VIV_MODEL_NSTATE])
 {
     if (!model)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "model");
     if (!state)
         return vivp_fail(model->err, VIV_EINVAL, "initial state is NULL");
     for (int i = 0; i < VIV_MODEL_NSTATE; i++)
@@ -225,7 +230,7 @@ int viv_model_set_initial_state(viv_model *model, const double state[VIV_MODEL_N
 int viv_model_get_initial_state(const viv_model *model, double state[VIV_MODEL_NSTATE])
 {
     if (!model || !state)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, model ? "state" : "model");
     memcpy(state, model->s0, sizeof model->s0);
     return VIV_OK;
 }
@@ -233,7 +238,7 @@ int viv_model_get_initial_state(const viv_model *model, double state[VIV_MODEL_N
 int viv_model_derived(const viv_model *model, const char *name, double *value)
 {
     if (!model)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "model");
     char *err = NULL; /* const handle: viv_last_errmsg() only */
     if (!name || !value)
         return vivp_fail(err, VIV_EINVAL, "viv_model_derived: name or output is NULL");

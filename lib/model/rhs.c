@@ -98,14 +98,12 @@ void vivp_model_coeffs_rhs(const viv_model_coeffs *c, const double *s, double *d
     wake_rhs(c, s + 4, cx, cy, ds + 4);
 }
 
-static int check_model(const viv_model *m) { return m ? VIV_OK : VIV_EINVAL; }
-
 int viv_model_rhs(const viv_model *model, double t, const double s[VIV_MODEL_NSTATE],
                   double ds[VIV_MODEL_NSTATE])
 {
     (void)t;
-    if (check_model(model))
-        return VIV_EINVAL;
+    if (!model)
+        return vivp_fail_null(NULL, __func__, "model");
     /* A const handle: the messages go to viv_last_errmsg() only. */
     if (!s || !ds)
         return vivp_fail(NULL, VIV_EINVAL, "viv_model_rhs: state or output is NULL");
@@ -130,8 +128,8 @@ int viv_model_rhs_callback(double t, const double *s, double *ds, void *user)
 
 int viv_model_forces(const viv_model *model, const double s[VIV_MODEL_NSTATE], double out[4])
 {
-    if (check_model(model))
-        return VIV_EINVAL;
+    if (!model)
+        return vivp_fail_null(NULL, __func__, "model");
     if (!s)
         return vivp_fail(NULL, VIV_EINVAL, "viv_model_forces: state is NULL");
     return viv_model_fluid_force(model, s[1], s[3], s[4], s[6], out);
@@ -140,8 +138,8 @@ int viv_model_forces(const viv_model *model, const double s[VIV_MODEL_NSTATE], d
 int viv_model_fluid_force(const viv_model *model, double xdot, double ydot, double w, double q,
                           double out[4])
 {
-    if (check_model(model))
-        return VIV_EINVAL;
+    if (!model)
+        return vivp_fail_null(NULL, __func__, "model");
     if (!out) /* a const handle: viv_last_errmsg() only */
         return vivp_fail(NULL, VIV_EINVAL, "viv_model_forces: output is NULL");
     double in[4] = {xdot, ydot, w, q};
@@ -156,8 +154,8 @@ int viv_model_fluid_force(const viv_model *model, double xdot, double ydot, doub
 int viv_model_wake_rhs(const viv_model *model, const double wake[4], const double motion[6],
                        double dwake[4])
 {
-    if (check_model(model))
-        return VIV_EINVAL;
+    if (!model)
+        return vivp_fail_null(NULL, __func__, "model");
     if (!wake || !motion || !dwake) /* a const handle: viv_last_errmsg() only */
         return vivp_fail(NULL, VIV_EINVAL, "viv_model_wake_rhs: an argument is NULL");
     if (!vivp_all_finite(wake, 4) || !vivp_all_finite(motion, 6))

@@ -12,7 +12,7 @@
 int viv_sgc_grid_adapt_dimension(viv_sgc *s, double tol, int max_level)
 {
     if (!s)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "s");
     if (!vivp_finite(tol) || !(tol > 0))
         return vivp_fail(s->err, VIV_EINVAL, "tol = %g is invalid: need finite > 0", tol);
     if (max_level < 1 || max_level > VIV_SGC_MAX_LEVEL_CC)

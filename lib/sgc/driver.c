@@ -76,7 +76,7 @@ done:
 int viv_sgc_run(viv_sgc *s, viv_sgc_fn fn, void *user, int flags)
 {
     if (!s)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "s");
     if (!fn)
         return vivp_fail(s->err, VIV_EINVAL, "the model callback is NULL");
     if (flags & ~VIV_SGC_THREAD_SAFE)
@@ -96,7 +96,7 @@ int viv_sgc_run(viv_sgc *s, viv_sgc_fn fn, void *user, int flags)
 int viv_sgc_get_runs(const viv_sgc *s, size_t *runs)
 {
     if (!s || !runs)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, s ? "runs" : "s");
     *runs = s->runs;
     return VIV_OK;
 }

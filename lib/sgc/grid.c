@@ -137,8 +137,10 @@ int viv_sgc_grid_count(int rule, int dim, int level, const double *weights, size
 {
     char err[VIV_ERRMSG_SIZE];
     int rc = check_fixed(err, rule, dim, level, weights);
-    if (rc || !count)
-        return rc ? rc : VIV_EINVAL;
+    if (rc)
+        return rc;
+    if (!count)
+        return vivp_fail_null(NULL, __func__, "count");
     *count = vivp_sgc_count_levels(dim, level, weights, SIZE_MAX);
     return VIV_OK;
 }
@@ -176,13 +178,15 @@ static int build_fixed(viv_sgc *s, int rule, int level, const double *weights)
 
 int viv_sgc_grid_isotropic(viv_sgc *s, int rule, int level)
 {
-    return s ? build_fixed(s, rule, level, NULL) : VIV_EINVAL;
+    if (!s)
+        return vivp_fail_null(NULL, __func__, "s");
+    return build_fixed(s, rule, level, NULL);
 }
 
 int viv_sgc_grid_anisotropic(viv_sgc *s, int rule, int level, const double *weights)
 {
     if (!s)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "s");
     if (!weights)
         return vivp_fail(s->err, VIV_EINVAL, "weights are NULL");
     return build_fixed(s, rule, level, weights);
@@ -193,7 +197,7 @@ int viv_sgc_grid_anisotropic(viv_sgc *s, int rule, int level, const double *weig
 int viv_sgc_grid_status(const viv_sgc *s, int *status)
 {
     if (!s || !status)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, s ? "status" : "s");
     *status = s->status;
     return VIV_OK;
 }
@@ -201,7 +205,7 @@ int viv_sgc_grid_status(const viv_sgc *s, int *status)
 int viv_sgc_grid_size(const viv_sgc *s, size_t *npoints)
 {
     if (!s || !npoints)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, s ? "npoints" : "s");
     *npoints = s->np;
     return VIV_OK;
 }
@@ -209,7 +213,7 @@ int viv_sgc_grid_size(const viv_sgc *s, size_t *npoints)
 int viv_sgc_grid_needed(const viv_sgc *s, size_t *n)
 {
     if (!s || !n)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, s ? "n" : "s");
     *n = s->np - s->nloaded;
     return VIV_OK;
 }
@@ -240,12 +244,16 @@ static int points_from(viv_sgc *s, size_t first, double *xi, double *param)
 
 int viv_sgc_grid_needed_points(viv_sgc *s, double *xi, double *param)
 {
-    return s ? points_from(s, s->nloaded, xi, param) : VIV_EINVAL;
+    if (!s)
+        return vivp_fail_null(NULL, __func__, "s");
+    return points_from(s, s->nloaded, xi, param);
 }
 
 int viv_sgc_grid_points(viv_sgc *s, double *xi, double *param)
 {
-    return s ? points_from(s, 0, xi, param) : VIV_EINVAL;
+    if (!s)
+        return vivp_fail_null(NULL, __func__, "s");
+    return points_from(s, 0, xi, param);
 }
 
 void vivp_sgc_describe(const double *v, int d, char *buf, size_t size)
@@ -292,7 +300,7 @@ static int process_batch(viv_sgc *s)
 int viv_sgc_grid_load_values(viv_sgc *s, const double *values)
 {
     if (!s)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "s");
     if (s->status != VIV_SGC_NEEDS_VALUES)
         return vivp_fail(s->err, VIV_ESTATE, "no points are waiting for values");
     if (!values)
@@ -318,8 +326,10 @@ int viv_sgc_grid_load_values(viv_sgc *s, const double *values)
 
 int viv_sgc_grid_values(viv_sgc *s, double *values)
 {
-    if (!s || !values)
-        return VIV_EINVAL;
+    if (!s)
+        return vivp_fail_null(NULL, __func__, "s");
+    if (!values)
+        return vivp_fail_null(s->err, __func__, "values");
     if (s->nloaded == 0)
         return vivp_fail(s->err, VIV_ESTATE, "no values are loaded");
     memcpy(values, s->val, s->nloaded * (size_t)s->nout * sizeof *values);
@@ -348,7 +358,7 @@ int vivp_sgc_require_all_values(viv_sgc *s)
 int viv_sgc_grid_weights(viv_sgc *s, double *weights)
 {
     if (!s)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "s");
     if (!weights)
         return vivp_fail(s->err, VIV_EINVAL, "weights are NULL");
     if (s->status == VIV_SGC_EMPTY)

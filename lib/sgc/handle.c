@@ -13,15 +13,21 @@
 
 int viv_sgc_grid_new(viv_sgc **out, int dim, int nout)
 {
-    if (!out || dim < 1 || dim > VIV_SGC_MAX_DIM || nout < 1 || nout > VIV_SGC_MAX_OUTPUTS)
-        return VIV_EINVAL;
+    if (!out)
+        return vivp_fail_null(NULL, __func__, "out");
+    if (dim < 1 || dim > VIV_SGC_MAX_DIM)
+        return vivp_fail(NULL, VIV_EINVAL, "%s: dim = %d outside 1..%d", __func__, dim,
+                         VIV_SGC_MAX_DIM);
+    if (nout < 1 || nout > VIV_SGC_MAX_OUTPUTS)
+        return vivp_fail(NULL, VIV_EINVAL, "%s: nout = %d outside 1..%d", __func__, nout,
+                         VIV_SGC_MAX_OUTPUTS);
     viv_sgc *s = calloc(1, sizeof *s);
     if (!s)
-        return VIV_ENOMEM;
+        return vivp_fail(NULL, VIV_ENOMEM, "%s: out of memory", __func__);
     s->scale = calloc((size_t)nout, sizeof *s->scale);
     if (!s->scale) {
         free(s);
-        return VIV_ENOMEM;
+        return vivp_fail(NULL, VIV_ENOMEM, "%s: out of memory", __func__);
     }
     s->dim = dim;
     s->nout = nout;
@@ -75,7 +81,7 @@ const char *viv_sgc_errmsg(const viv_sgc *s) { return s ? s->err : ""; }
 int viv_sgc_get_size(const viv_sgc *s, int *dim, int *nout)
 {
     if (!s)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "s");
     if (dim)
         *dim = s->dim;
     if (nout)
@@ -96,7 +102,7 @@ static int check_input(viv_sgc *s, int i)
 int viv_sgc_set_input_range(viv_sgc *s, int i, double lo, double hi)
 {
     if (!s)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "s");
     int rc = check_input(s, i);
     if (rc)
         return rc;
@@ -110,7 +116,7 @@ int viv_sgc_set_input_range(viv_sgc *s, int i, double lo, double hi)
 int viv_sgc_set_input_relative(viv_sgc *s, int i, double nominal, double delta)
 {
     if (!s)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "s");
     int rc = check_input(s, i);
     if (rc)
         return rc;
@@ -126,7 +132,7 @@ int viv_sgc_set_input_relative(viv_sgc *s, int i, double nominal, double delta)
 int viv_sgc_set_input_map(viv_sgc *s, int i, viv_sgc_map_fn map, void *user)
 {
     if (!s)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "s");
     int rc = check_input(s, i);
     if (rc)
         return rc;
@@ -157,7 +163,7 @@ int vivp_sgc_map_xi(const viv_sgc *s, const double *xi, double *param, char *err
 int viv_sgc_map_points(viv_sgc *s, size_t n, const double *xi, double *param)
 {
     if (!s)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "s");
     if (!xi || !param)
         return vivp_fail(s->err, VIV_EINVAL, "points are NULL");
     double p[VIV_SGC_MAX_DIM];
@@ -176,7 +182,7 @@ int viv_sgc_map_points(viv_sgc *s, size_t n, const double *xi, double *param)
 int viv_sgc_set_budget(viv_sgc *s, size_t max_points)
 {
     if (!s)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "s");
     if (max_points < 1)
         return vivp_fail(s->err, VIV_EINVAL, "budget = 0 is invalid: need at least 1 point");
     s->budget = max_points;
@@ -186,7 +192,7 @@ int viv_sgc_set_budget(viv_sgc *s, size_t max_points)
 int viv_sgc_set_threads(viv_sgc *s, int threads)
 {
     if (!s)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "s");
     if (threads < 0)
         return vivp_fail(s->err, VIV_EINVAL, "threads = %d is invalid: must be >= 0", threads);
 #ifdef _OPENMP

@@ -185,7 +185,8 @@ static int each_point_below(viv_sgc *s, const uint32_t *lev,
     do {
         size_t b = vivp_sgc_find_block(s, c);
         if (b == SGC_NONE)
-            return VIV_EFORMAT; /* not downward closed: cannot happen by construction */
+            return vivp_fail(s->err, VIV_EFORMAT, /* cannot happen by construction */
+                             "the level set is not downward closed");
         size_t first = s->bfirst[b], n = vivp_sgc_block_size(d, c);
         for (size_t p = first; p < first + n; p++)
             fn(s, p, ctx);
@@ -272,7 +273,7 @@ int vivp_sgc_cc_contribute(viv_sgc *s, size_t block)
         g.ind[o] = sqrt(g.ind[o]);
     free(g.buf);
     free(b);
-    return rc ? vivp_fail(s->err, rc, "the level set is not downward closed") : VIV_OK;
+    return rc;
 }
 
 /* ------------------------------------------------------------ weights */

@@ -4,7 +4,7 @@
 int viv_sgc_set_log(viv_sgc *s, viv_log_fn fn, void *user)
 {
     if (!s)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "s");
     s->log = (vivp_logger){fn, fn ? user : NULL};
     return VIV_OK;
 }

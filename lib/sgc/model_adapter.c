@@ -78,7 +78,7 @@ int viv_sgc_model_point(const double *param, double *out, void *user)
 {
     const viv_sgc_model *c = user;
     if (!c || !param || !out)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, !c ? "user" : !param ? "param" : "out");
     return vivp_model_run(c->model, c->nparam, (const char *const *)c->names, param, &c->run, out,
                           NULL);
 }

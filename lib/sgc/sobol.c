@@ -48,8 +48,6 @@ static int stats(viv_sgc *s, const double **out)
 
 static int copy_stat(viv_sgc *s, size_t offset, size_t n, double *dst)
 {
-    if (!s)
-        return VIV_EINVAL;
     if (!dst)
         return vivp_fail(s->err, VIV_EINVAL, "output array is NULL");
     const double *st = NULL;
@@ -62,7 +60,7 @@ static int copy_stat(viv_sgc *s, size_t offset, size_t n, double *dst)
 int viv_sgc_mean(viv_sgc *s, double *mean)
 {
     if (!s)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "s");
     if (s->rule == VIV_SGC_RULE_CLENSHAW_CURTIS || s->stats)
         return copy_stat(s, 0, (size_t)s->nout, mean);
     int rc = vivp_sgc_require_values(s); /* the local mean alone is O(N), the rest O(N^2) */
@@ -75,13 +73,15 @@ int viv_sgc_mean(viv_sgc *s, double *mean)
 
 int viv_sgc_variance(viv_sgc *s, double *variance)
 {
-    return copy_stat(s, s ? (size_t)s->nout : 0, s ? (size_t)s->nout : 0, variance);
+    if (!s)
+        return vivp_fail_null(NULL, __func__, "s");
+    return copy_stat(s, (size_t)s->nout, (size_t)s->nout, variance);
 }
 
 int viv_sgc_sobol(viv_sgc *s, double *s1, double *st)
 {
     if (!s)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "s");
     size_t m = (size_t)s->nout, n = m * (size_t)s->dim;
     int rc = VIV_OK;
     if (s1)
@@ -96,7 +96,7 @@ int viv_sgc_sobol(viv_sgc *s, double *s1, double *st)
 int viv_sgc_eval(viv_sgc *s, size_t n, const double *xi, double *out)
 {
     if (!s)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "s");
     int rc = vivp_sgc_require_values(s);
     if (rc)
         return rc;

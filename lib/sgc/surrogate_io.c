@@ -99,7 +99,7 @@ static int write_file(viv_sgc *s, const char *path, const text *t)
 int viv_sgc_save(viv_sgc *s, const char *path)
 {
     if (!s)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "s");
     if (!path)
         return vivp_fail(s->err, VIV_EINVAL, "path is NULL");
     int rc = vivp_sgc_require_all_values(s);
