@@ -14,7 +14,10 @@
  *    with the module's `*_errmsg()` call.  A `const` handle is never
  *    written, not even its message, so that many threads may share one
  *    (e.g. a `const viv_model *`) and each still reads its own message.
- *    Only a NULL handle fails with the bare code and no message.
+ *    A call given a NULL handle, a NULL output or an index out of range
+ *    names itself and the argument ("viv_mcmc_get_dim: m is NULL",
+ *    "viv_mcmc_get_param_name: index 7 outside 0..1"); with a NULL handle
+ *    the message is in viv_last_errmsg() only.
  *  - A function that fails leaves its handle and outputs unchanged.
  *  - Logging.  The library never prints, exits or aborts.  Handles with
  *    something to report besides errors (viv_response, viv_sgc, viv_mcmc)
