@@ -275,7 +275,7 @@ int viv_strips_trial(viv_strips *s, double dt, size_t n, const double *axis,
                      double *force)
 {
     if (!s)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "s");
     const char *fn = "viv_strips_trial";
     s->trial_ok = 0;
     if (!s->started)
@@ -318,7 +318,7 @@ int viv_strips_trial(viv_strips *s, double dt, size_t n, const double *axis,
 int viv_strips_commit(viv_strips *s)
 {
     if (!s)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "s");
     if (!s->trial_ok)
         return vivp_fail(s->err, VIV_ESTATE,
                          "viv_strips_commit: no successful trial since the last commit");
@@ -342,7 +342,7 @@ int viv_strips_step(viv_strips *s, double dt, size_t n, const double *axis, cons
 int viv_strips_get_time(const viv_strips *s, double *t)
 {
     if (!s || !t)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, s ? "t" : "s");
     *t = s->t;
     return VIV_OK;
 }
@@ -350,7 +350,7 @@ int viv_strips_get_time(const viv_strips *s, double *t)
 int viv_strips_get_substeps(const viv_strips *s, long *max_substeps, long *total_substeps)
 {
     if (!s)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "s");
     if (max_substeps)
         *max_substeps = s->sub_max;
     if (total_substeps)

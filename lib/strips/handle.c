@@ -75,21 +75,23 @@ static void take_model(viv_strips *s, const viv_model *m)
 
 int viv_strips_new(viv_strips **out, size_t n, const viv_model *model)
 {
-    if (!out || n == 0)
-        return VIV_EINVAL;
+    if (!out)
+        return vivp_fail_null(NULL, __func__, "out");
     *out = NULL;
+    if (n == 0)
+        return vivp_fail(NULL, VIV_EINVAL, "%s: n = 0: at least one strip", __func__);
     enum { PER_STRIP = SP_COUNT + SD_COUNT + 2 * F_COUNT };
     if (n > SIZE_MAX / sizeof(double) / PER_STRIP)
-        return VIV_ENOMEM;
+        return vivp_fail(NULL, VIV_ENOMEM, "%s: n = %zu strips do not fit in memory", __func__, n);
     viv_strips *s = calloc(1, sizeof *s);
     if (!s)
-        return VIV_ENOMEM;
+        return vivp_fail(NULL, VIV_ENOMEM, "%s: out of memory", __func__);
     s->mem = malloc(n * PER_STRIP * sizeof(double));
     viv_model *def = NULL;
     if (!s->mem || (!model && viv_model_new(&def) != VIV_OK)) {
         free(s->mem);
         free(s);
-        return VIV_ENOMEM;
+        return vivp_fail(NULL, VIV_ENOMEM, "%s: out of memory for %zu strips", __func__, n);
     }
     const viv_model *m = model ? model : def;
     s->n = n;
@@ -146,7 +148,7 @@ int viv_strips_set_log(viv_strips *s, viv_log_fn fn, void *user)
 int viv_strips_set_model(viv_strips *s, const viv_model *model)
 {
     if (!s)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "s");
     if (!model)
         return vivp_fail(s->err, VIV_EINVAL, "viv_strips_set_model: model is NULL");
     take_model(s, model);
@@ -193,7 +195,7 @@ static int check_values(viv_strips *s, const char *fn, const char *name, size_t 
 int viv_strips_set_param(viv_strips *s, const char *name, size_t n, const double *values)
 {
     if (!s)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "s");
     int k, rc = check_values(s, "viv_strips_set_param", name, n, values, &k);
     if (rc)
         return rc;
@@ -205,7 +207,7 @@ int viv_strips_set_param(viv_strips *s, const char *name, size_t n, const double
 int viv_strips_fill_param(viv_strips *s, const char *name, double value)
 {
     if (!s)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "s");
     int k = param_index(name);
     if (k < 0)
         return vivp_fail(s->err, VIV_EINVAL, "viv_strips_fill_param: unknown strip parameter '%s'",
@@ -221,13 +223,16 @@ int viv_strips_fill_param(viv_strips *s, const char *name, double value)
 
 int viv_strips_get_param(const viv_strips *s, const char *name, size_t n, double *values)
 {
-    /* A const handle is never written: errors here are the return code
-     * only (the thread-local last error of the errors branch goes here). */
-    if (!s || !values || n != s->n)
-        return VIV_EINVAL;
+    /* A const handle is never written: the message goes to the last error only. */
+    if (!s || !values)
+        return vivp_fail_null(NULL, __func__, s ? "values" : "s");
+    if (n != s->n)
+        return vivp_fail(NULL, VIV_EINVAL, "%s: n = %zu, but the handle has %zu strips", __func__,
+                         n, s->n);
     int k = param_index(name);
     if (k < 0)
-        return VIV_EINVAL;
+        return vivp_fail(NULL, VIV_EINVAL, "%s: unknown strip parameter '%s'", __func__,
+                         name ? name : "(null)");
     memcpy(values, s->par[k], n * sizeof *values);
     return VIV_OK;
 }
@@ -236,7 +241,7 @@ int viv_strips_set_geometry(viv_strips *s, size_t n, const double *diameter,
                             const double *length)
 {
     if (!s)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "s");
     const char *fn = "viv_strips_set_geometry";
     int k;
     if ((diameter && check_values(s, fn, "D", n, diameter, &k)) ||
@@ -256,7 +261,7 @@ int viv_strips_set_geometry(viv_strips *s, size_t n, const double *diameter,
 int viv_strips_set_coupling(viv_strips *s, int coupling)
 {
     if (!s)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "s");
     if (!viv_coupling_name(coupling))
         return vivp_fail(s->err, VIV_EINVAL, "viv_strips_set_coupling: %d is not a coupling",
                          coupling);
@@ -276,7 +281,7 @@ int viv_strips_get_coupling(const viv_strips *s, int *coupling)
 int viv_strips_set_still_speed(viv_strips *s, double u_min)
 {
     if (!s)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "s");
     if (!(vivp_finite(u_min) && u_min >= 0))
         return vivp_fail(s->err, VIV_EINVAL,
                          "viv_strips_set_still_speed: %g is invalid: must be finite and >= 0",
@@ -288,7 +293,7 @@ int viv_strips_set_still_speed(viv_strips *s, double u_min)
 int viv_strips_set_substeps(viv_strips *s, int per_period)
 {
     if (!s)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "s");
     if (per_period < 4)
         return vivp_fail(s->err, VIV_EINVAL,
                          "viv_strips_set_substeps: %d per period is invalid: must be >= 4",
@@ -300,7 +305,7 @@ int viv_strips_set_substeps(viv_strips *s, int per_period)
 int viv_strips_set_ramp(viv_strips *s, double duration)
 {
     if (!s)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "s");
     if (!(vivp_finite(duration) && duration >= 0))
         return vivp_fail(s->err, VIV_EINVAL,
                          "viv_strips_set_ramp: %g s is invalid: must be finite and >= 0",
@@ -312,7 +317,7 @@ int viv_strips_set_ramp(viv_strips *s, double duration)
 int viv_strips_set_phases(viv_strips *s, int mode, unsigned long long seed)
 {
     if (!s)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "s");
     if (mode != VIV_STRIPS_PHASE_ZERO && mode != VIV_STRIPS_PHASE_SPREAD)
         return vivp_fail(s->err, VIV_EINVAL, "viv_strips_set_phases: %d is not a phase mode",
                          mode);
@@ -324,7 +329,7 @@ int viv_strips_set_phases(viv_strips *s, int mode, unsigned long long seed)
 int viv_strips_set_threads(viv_strips *s, int threads)
 {
     if (!s)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "s");
     if (threads < 0)
         return vivp_fail(s->err, VIV_EINVAL,
                          "viv_strips_set_threads: %d is invalid: must be >= 0", threads);

@@ -46,7 +46,7 @@ int viv_strips_start(viv_strips *s, double t0, size_t n, const double *axis,
                      double *force)
 {
     if (!s)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "s");
     const char *fn = "viv_strips_start";
     if (!vivp_finite(t0))
         return vivp_fail(s->err, VIV_EINVAL, "%s: t0 = %g is not finite", fn, t0);
@@ -98,16 +98,21 @@ int viv_strips_start(viv_strips *s, double t0, size_t n, const double *axis,
 int viv_strips_get_state_size(const viv_strips *s, size_t *size)
 {
     if (!s || !size)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, s ? "size" : "s");
     *size = HEADER + (size_t)F_COUNT * s->n;
     return VIV_OK;
 }
 
 int viv_strips_get_state(const viv_strips *s, size_t size, double *state)
 {
-    /* A const handle is never written: the return code is the error. */
-    if (!s || !state || size != HEADER + (size_t)F_COUNT * s->n || !s->started)
-        return s && !s->started && state ? VIV_ESTATE : VIV_EINVAL;
+    /* A const handle is never written: the message goes to the last error only. */
+    if (!s || !state)
+        return vivp_fail_null(NULL, __func__, s ? "state" : "s");
+    if (!s->started)
+        return vivp_fail(NULL, VIV_ESTATE, "%s: no state: call viv_strips_start first", __func__);
+    if (size != HEADER + (size_t)F_COUNT * s->n)
+        return vivp_fail(NULL, VIV_EINVAL, "%s: size = %zu, but the state has %zu doubles",
+                         __func__, size, HEADER + (size_t)F_COUNT * s->n);
     state[0] = s->t;
     state[1] = s->t_ramp0;
     for (int k = 0; k < F_COUNT; k++)
@@ -118,7 +123,7 @@ int viv_strips_get_state(const viv_strips *s, size_t size, double *state)
 int viv_strips_set_state(viv_strips *s, size_t size, const double *state)
 {
     if (!s)
-        return VIV_EINVAL;
+        return vivp_fail_null(NULL, __func__, "s");
     const char *fn = "viv_strips_set_state";
     size_t want = HEADER + (size_t)F_COUNT * s->n;
     if (!state)
