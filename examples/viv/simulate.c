@@ -45,7 +45,7 @@ static int history(const char *cmd, viv_cli_model *m, double dt, viv_cli_output 
     if (rc == VIV_CLI_OK)
         rc = viv_cli_output_open(cmd, o);
     if (rc == VIV_CLI_OK && write_history(o->fp, m->model, times, states, n))
-        rc = viv_cli_fail(cmd, "forces: %s", viv_model_errmsg(m->model));
+        rc = viv_cli_fail(cmd, "forces: %s", viv_last_errmsg()); /* const model */
     free(times);
     free(states);
     return rc;

@@ -81,7 +81,7 @@ static int run_continuation(const char *cmd, viv_cli_model *m, int mode, viv_cli
     }
     double s[VIV_MODEL_NSTATE];
     if (rc == VIV_CLI_OK && viv_model_get_initial_state(m->model, s))
-        rc = viv_cli_fail(cmd, "%s", viv_model_errmsg(m->model));
+        rc = viv_cli_fail(cmd, "%s", viv_last_errmsg()); /* const model */
     if (rc == VIV_CLI_OK && mode != CONT_DOWN)
         rc = run_branch(cmd, m, up, n, "up", s, bar, out);
     if (rc == VIV_CLI_OK && mode != CONT_UP)
