@@ -1,14 +1,25 @@
 # libviv — one plain GNU make file.
 #
 #   make               library (shared + static) and build/bin/viv
-#   make check         every test: unit, CLI, README/tutorial, examples, install, ABI, docs,
-#                      sanitizers, valgrind
+#   make check         the test tier of every change, about 3 minutes on 2 cores (it runs
+#                      its targets in parallel itself, with -Werror): unit, CLI, study --quick,
+#                      README/tutorial, examples, install, ABI, C++, docs, clang, ASan+UBSan,
+#                      and a smoke run of valgrind
+#   make check-slow    the heavy tiers in full: every test program under valgrind, the unit
+#                      tests at VIV_TEST_TIER=slow (.ci/run runs check, check-slow, demo, docs)
 #   make demo          the seed study into out/study/
 #   make bench         benchmarks against GSL
 #   make docs          API reference (Doxygen) into build/docs/; fails on a warning
-#   make install PREFIX=/usr/local DESTDIR=
+#   make install PREFIX=/usr/local DESTDIR= [LIBDIR= BINDIR= INCDIR= MANDIR=]
 #   make uninstall
 #   make OPENMP=0      build without OpenMP
+#
+# The user's CC, CPPFLAGS, CFLAGS, LDFLAGS and LDLIBS are honoured (GNU conventions): the
+# flags the build needs live in VIV_* variables and come first, the user's last, so that
+# `make CFLAGS=-O0` replaces the default -O2 -g and overrides anything before it.  A change of
+# compiler or flags rebuilds everything ($(B)/flags).  Warnings are errors under WERROR=1,
+# which make check and CI set; a plain make leaves them warnings, so that a newer compiler's
+# new warning cannot break a user's build.
 
 VERSION_MAJOR := $(shell sed -n 's/^\#define VIV_VERSION_MAJOR //p' include/viv/common.h)
 VERSION_MINOR := $(shell sed -n 's/^\#define VIV_VERSION_MINOR //p' include/viv/common.h)
@@ -16,15 +27,15 @@ VERSION_PATCH := $(shell sed -n 's/^\#define VIV_VERSION_PATCH //p' include/viv/
 VERSION := $(VERSION_MAJOR).$(VERSION_MINOR).$(VERSION_PATCH)
 
 CC ?= cc
+CFLAGS ?= -O2 -g
 PREFIX ?= /usr/local
 DESTDIR ?=
 OPENMP ?= 1
+WERROR ?= 0
 B ?= build
 
-WARN := -Wall -Wextra -Werror -Wshadow -Wstrict-prototypes -Wmissing-prototypes
-OPT ?= -O2 -g
-CFLAGS_ALL := -std=c99 $(OPT) $(WARN) -D_POSIX_C_SOURCE=200809L -Iinclude $(EXTRA_CFLAGS)
-LDLIBS_LIB := -lgsl -lgslcblas -lm
+VIV_WARN = -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes \
+    $(if $(filter 1,$(WERROR)),-Werror)
 ifeq ($(OPENMP),1)
 OMPFLAGS := -fopenmp
 # The OpenMP runtime a static link needs (pkg-config --static): gcc's or clang's.
@@ -32,10 +43,30 @@ OMPLIB := $(if $(findstring clang,$(shell $(CC) --version 2>/dev/null)),-lomp,-l
 else
 OMPFLAGS := -Wno-unknown-pragmas
 endif
+# Ours first: -Iinclude before a user's -I/usr/local/include, where an older viv.h may be.
+VIV_CPPFLAGS := -D_POSIX_C_SOURCE=200809L -Iinclude
+VIV_CFLAGS = -std=c99 $(VIV_WARN) $(OMPFLAGS)
+# -MMD -MP: each compile writes the headers it read into a .d file beside its output
+# (included at the end), so an object is rebuilt exactly when one of its headers changes.
+DEPFLAGS := -MMD -MP
+COMPILE = $(CC) $(VIV_CPPFLAGS) $(CPPFLAGS) $(VIV_CFLAGS) $(DEPFLAGS)
+# Linking takes CFLAGS too (-flto, -fsanitize=... must reach the link).
+LINK = $(CC) $(OMPFLAGS) $(CFLAGS) $(LDFLAGS)
+LDLIBS_LIB := -lgsl -lgslcblas -lm
+
+# $(B)/flags holds the compiler and the user's flags of the last build; it is rewritten
+# only when they change, and everything built depends on it, so `make CFLAGS=-O0` after a
+# plain make recompiles.  WERROR is not in it: it changes no output.
+BUILD_FLAGS := $(CC) | $(CPPFLAGS) | $(CFLAGS) | $(LDFLAGS) | $(LDLIBS) | OPENMP=$(OPENMP)
+# (Not under make clean, nor make -n, which must change nothing.)
+ifeq ($(filter clean,$(MAKECMDGOALS))$(findstring n,$(firstword -$(MAKEFLAGS))),)
+$(shell mkdir -p $(B) && [ "$$(cat $(B)/flags 2>/dev/null)" = '$(subst ','\'',$(BUILD_FLAGS))' ] || \
+    printf '%s\n' '$(subst ','\'',$(BUILD_FLAGS))' >$(B)/flags)
+endif
+FLAGS_STAMP := $(B)/flags
 
 LIB_SRC := $(sort $(wildcard lib/*/*.c))
 LIB_OBJ := $(LIB_SRC:%.c=$(B)/obj/%.o)
-HEADERS := include/viv.h $(wildcard include/viv/*.h)
 SONAME := libviv.so.$(VERSION_MAJOR)
 SHLIB := $(B)/lib/libviv.so.$(VERSION)
 STLIB := $(B)/lib/libviv.a
@@ -48,21 +79,22 @@ BENCH_BIN := $(BENCH_SRC:test/bench/%.c=$(B)/bench/%)
 EXAMPLE_PROGS := readme_example sweep forward_uq calibrate consumer
 EXAMPLES := $(B)/bin/viv $(addprefix $(B)/bin/,$(EXAMPLE_PROGS))
 
-.PHONY: all tests deps-lib deps-test check check-unit check-fast check-cli check-study check-abi check-install check-cxx \
-        check-readme check-examples check-sanitize check-valgrind check-clang demo bench docs install uninstall \
-        abi-baseline clean deps deps-demo
+.PHONY: all tests deps-lib deps-test check check-slow check-unit check-unit-slow check-fast \
+        check-cli check-study check-abi check-install check-cxx check-readme check-examples \
+        check-sanitize check-valgrind check-valgrind-smoke check-clang demo bench docs install \
+        uninstall abi-baseline clean deps deps-demo
 
 all: deps-lib $(SHLIB) $(STLIB) $(EXAMPLES)
 
 # ---------------------------------------------------------------- library
-$(B)/obj/lib/%.o: lib/%.c $(HEADERS) $(wildcard lib/*/*.h) | deps-lib
+$(B)/obj/lib/%.o: lib/%.c $(FLAGS_STAMP) | deps-lib
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_ALL) $(OMPFLAGS) -fPIC -fvisibility=hidden -DVIV_BUILDING_LIBRARY -Ilib -c $< -o $@
+	$(COMPILE) -fPIC -fvisibility=hidden -DVIV_BUILDING_LIBRARY -Ilib $(CFLAGS) -c $< -o $@
 
 $(SHLIB): $(LIB_OBJ) lib/libviv.map
 	@mkdir -p $(dir $@)
-	$(CC) -shared -Wl,-soname,$(SONAME) -Wl,--version-script=lib/libviv.map -Wl,--no-undefined \
-	    $(OMPFLAGS) $(LDFLAGS_EXTRA) -o $@ $(LIB_OBJ) $(LDLIBS_LIB)
+	$(LINK) -shared -Wl,-soname,$(SONAME) -Wl,--version-script=lib/libviv.map -Wl,--no-undefined \
+	    -o $@ $(LIB_OBJ) $(LDLIBS_LIB) $(LDLIBS)
 	ln -sf libviv.so.$(VERSION) $(B)/lib/$(SONAME)
 	ln -sf $(SONAME) $(B)/lib/libviv.so
 
@@ -70,50 +102,77 @@ $(STLIB): $(LIB_OBJ)
 	@mkdir -p $(dir $@)
 	rm -f $@ && ar rcs $@ $(LIB_OBJ)
 
-# Programs link the shared library with an rpath into build/lib.
+# Examples, tests and benchmarks link the shared library with an absolute rpath into
+# $(B)/lib: they are never installed.
 LINK_VIV := -L$(B)/lib -Wl,-rpath,$(abspath $(B)/lib) -lviv $(OMPFLAGS) $(LDLIBS_LIB)
 
-# The viv tool: examples/viv/ (commands) and examples/viv/study/ (the seed study).
+# The viv tool: examples/viv/ (commands) and examples/viv/study/ (the seed study), one object
+# per source file (a source shared with the library, such as an atomic-write helper, goes
+# into VIV_SRC too: the tool cannot call the library's hidden symbols).
 VIV_SRC := $(sort $(wildcard examples/viv/*.c examples/viv/study/*.c))
 VIV_OBJ := $(VIV_SRC:%.c=$(B)/obj/%.o)
 
-$(B)/obj/examples/viv/%.o: examples/viv/%.c $(HEADERS) $(wildcard examples/viv/*.h examples/viv/study/*.h)
+$(B)/obj/examples/viv/%.o: examples/viv/%.c $(FLAGS_STAMP)
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_ALL) $(OMPFLAGS) -Iexamples/viv -Iexamples/viv/study -c $< -o $@
+	$(COMPILE) -Iexamples/viv -Iexamples/viv/study $(CFLAGS) -c $< -o $@
 
+# viv finds libviv through an rpath relative to itself: $(B)/bin -> $(B)/lib is ../lib, as is
+# the default BINDIR -> LIBDIR ($(PREFIX)/bin -> $(PREFIX)/lib), so the one link serves both
+# and make install copies it (see install for another LIBDIR).
+VIV_RPATH = -Wl,-rpath,'$$ORIGIN/../lib'
 $(B)/bin/viv: $(VIV_OBJ) $(SHLIB)
 	@mkdir -p $(dir $@)
-	$(CC) $(OMPFLAGS) $(LDFLAGS_EXTRA) -o $@ $(VIV_OBJ) $(LINK_VIV)
+	$(LINK) $(VIV_RPATH) -o $@ $(VIV_OBJ) -L$(B)/lib -lviv $(LDLIBS_LIB) $(LDLIBS)
 
 # The examples (the README's among them), each from its one source file.
-$(addprefix $(B)/bin/,$(EXAMPLE_PROGS)): $(B)/bin/%: examples/%.c $(SHLIB)
+$(addprefix $(B)/bin/,$(EXAMPLE_PROGS)): $(B)/bin/%: examples/%.c $(SHLIB) $(FLAGS_STAMP)
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_ALL) -o $@ $< $(LINK_VIV)
+	$(COMPILE) $(CFLAGS) $(LDFLAGS) -o $@ $< $(LINK_VIV) $(LDLIBS)
 
 # ------------------------------------------------------------------ tests
-# Each test/test_<module>.c is one cmocka program.  VIV_TEST_TIER=fast
-# skips the heavy model-in-the-loop cases (used under sanitizers/valgrind).
-$(B)/test/%: test/%.c $(wildcard test/*.h) $(SHLIB) | deps-test
+# Each test/test_<module>.c is one cmocka program, run by test/run.sh in a temporary
+# directory of its own (its cwd and TMPDIR), so that tests writing files never meet under
+# make -j.  VIV_TEST_TIER (test/testutil.h): fast skips the heavy model-in-the-loop cases
+# (under sanitizers and valgrind), unset runs them (make check), slow adds the slow-only
+# sizes (make check-slow).
+$(B)/test/%: test/%.c $(SHLIB) $(FLAGS_STAMP) | deps-test
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_ALL) -Itest -o $@ $< $(LINK_VIV) -lcmocka
+	$(COMPILE) -Itest $(CFLAGS) $(LDFLAGS) -o $@ $< $(LINK_VIV) -lcmocka $(LDLIBS)
 
-$(B)/bench/%: test/bench/%.c $(wildcard test/*.h test/bench/*.h) $(SHLIB)
+$(B)/bench/%: test/bench/%.c $(SHLIB) $(FLAGS_STAMP)
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_ALL) -Itest/bench -o $@ $< $(LINK_VIV)
-
-check: all deps-test check-unit check-cli check-study check-readme check-examples check-abi check-cxx check-install docs \
-       check-clang check-sanitize check-valgrind
-	@echo "make check: all passed"
+	$(COMPILE) -Itest/bench $(CFLAGS) $(LDFLAGS) -o $@ $< $(LINK_VIV) $(LDLIBS)
 
 tests: $(TEST_BIN)
 
-check-unit: $(TEST_BIN)
-	@for t in $(TEST_BIN); do echo "== $$t"; $$t || exit 1; done
+# One make target per test program and tier, so that make -j runs them side by side:
+# unit-test_sgc runs build/test/test_sgc, fast-..., slow-..., valgrind-... likewise.
+TEST_NAMES := $(TEST_BIN:$(B)/test/%=%)
+VALGRIND := valgrind -q --error-exitcode=3 --leak-check=full --errors-for-leak-kinds=definite,indirect
+.PHONY: $(foreach t,unit fast slow valgrind,$(addprefix $(t)-,$(TEST_NAMES)))
+$(addprefix unit-,$(TEST_NAMES)): unit-%: $(B)/test/%
+	@sh test/run.sh $<
+$(addprefix fast-,$(TEST_NAMES)): fast-%: $(B)/test/%
+	@VIV_TEST_TIER=fast sh test/run.sh $<
+$(addprefix slow-,$(TEST_NAMES)): slow-%: $(B)/test/%
+	@VIV_TEST_TIER=slow sh test/run.sh $<
+$(addprefix valgrind-,$(TEST_NAMES)): valgrind-%: $(B)/test/%
+	@VIV_TEST_TIER=fast sh test/run.sh $(VALGRIND) $<
+
+check-unit: $(addprefix unit-,$(TEST_NAMES))
+check-unit-slow: $(addprefix slow-,$(TEST_NAMES))
+check-fast: $(addprefix fast-,$(TEST_NAMES))
+check-valgrind: $(addprefix valgrind-,$(TEST_NAMES))
+# The smoke run of valgrind: two programs that between them run the integrator, the
+# response, the model and the handles' error paths in a few seconds under valgrind.
+VALGRIND_SMOKE := test_integrate test_model
+check-valgrind-smoke: $(addprefix valgrind-,$(VALGRIND_SMOKE))
 
 check-cli: $(B)/bin/viv
 	sh test/cli.sh $(B)/bin/viv
 
-# viv study --quick end to end (the sanitizer build runs it too, in cli.sh).
+# viv study --quick end to end (the sanitizer build runs it too, in cli.sh): the smoke run
+# of make demo.
 check-study: $(B)/bin/viv
 	sh test/study.sh $(B)/bin/viv
 
@@ -139,23 +198,38 @@ check-install: all
 
 # Everything (library, tools, tests) again with clang, warnings as errors.
 check-clang:
-	$(MAKE) --no-print-directory B=$(B)/clang CC=clang all tests
+	+$(MAKE) --no-print-directory B=$(B)/clang CC=clang WERROR=1 all tests
 
-# The fast tier again, built with ASan + UBSan (OPENMP=0: the OpenMP runtime
-# is not instrumented), and the CLI tests on the instrumented viv; then the
-# fast tier under valgrind.
+# The fast tier again, built with ASan + UBSan (OPENMP=0: the OpenMP runtime is not
+# instrumented), and the CLI tests on the instrumented viv.  The user's flags come first,
+# the sanitizer's after them.
+SANITIZE := -fsanitize=address,undefined -fno-sanitize-recover=all
 check-sanitize:
-	$(MAKE) --no-print-directory B=$(B)/asan OPENMP=0 OPT="-O1 -g -fno-omit-frame-pointer" \
-	    EXTRA_CFLAGS="-fsanitize=address,undefined -fno-sanitize-recover=all" \
-	    LDFLAGS_EXTRA="-fsanitize=address,undefined" check-fast check-cli
+	+$(MAKE) --no-print-directory B=$(B)/asan OPENMP=0 \
+	    CFLAGS="$(CFLAGS) -O1 -g -fno-omit-frame-pointer $(SANITIZE)" \
+	    LDFLAGS="$(LDFLAGS) $(SANITIZE)" check-fast check-cli
 
-check-valgrind: $(TEST_BIN)
-	@for t in $(TEST_BIN); do echo "== valgrind $$t"; \
-	    VIV_TEST_TIER=fast valgrind -q --error-exitcode=3 --leak-check=full \
-	        --errors-for-leak-kinds=definite,indirect $$t || exit 1; done
+# --------------------------------------------------------------- test tiers
+# make check: what every change must pass, under about 6 minutes on 2 cores: the unit,
+# CLI, docs and ABI tests, the fast sanitizer tier, and a smoke run of each heavier tier
+# (valgrind on two programs, the study --quick for make demo).  make check-slow: the
+# heavy tiers in full.  A new test target joins one of the two lists; keep make check's
+# budget (docs/conventions.md, "Test tiers", has each tier's measured time).
+CHECK := all tests check-unit check-cli check-study check-readme check-examples check-abi \
+    check-cxx check-install docs check-clang check-sanitize check-valgrind-smoke
+CHECK_SLOW := all tests check-unit-slow check-valgrind
 
-check-fast: $(TEST_BIN)
-	@for t in $(TEST_BIN); do echo "== fast $$t"; VIV_TEST_TIER=fast $$t || exit 1; done
+# Both run their targets in parallel, one job per core (CHECK_JOBS), unless make was
+# started with -j already, with output kept per target (-Otarget), and warnings as errors.
+CHECK_JOBS = $(shell nproc 2>/dev/null || echo 2)
+CHECK_MAKE = +$(MAKE) --no-print-directory $(if $(filter -j%,$(MAKEFLAGS)),,-j$(CHECK_JOBS)) \
+    -Otarget WERROR=1
+check: deps-test
+	$(CHECK_MAKE) $(CHECK)
+	@echo "make check: all passed"
+check-slow: deps-test
+	$(CHECK_MAKE) $(CHECK_SLOW)
+	@echo "make check-slow: all passed"
 
 # ------------------------------------------------------------- demo, bench
 demo: all deps-demo
@@ -171,21 +245,39 @@ docs:
 	@if [ -s build/docs/warnings.log ]; then cat build/docs/warnings.log; exit 1; fi
 
 # ---------------------------------------------------------------- install
-LIBDIR := $(PREFIX)/lib
-INCDIR := $(PREFIX)/include
-BINDIR := $(PREFIX)/bin
-MANDIR := $(PREFIX)/share/man
+LIBDIR ?= $(PREFIX)/lib
+INCDIR ?= $(PREFIX)/include
+BINDIR ?= $(PREFIX)/bin
+MANDIR ?= $(PREFIX)/share/man
 
-# The package files are written at install time, for the PREFIX given then.
-SUBST := sed -e 's|@PREFIX@|$(PREFIX)|g' -e 's|@VERSION@|$(VERSION)|g' \
+# Paths between the installed directories, for the rpath of viv and the relocatable CMake
+# file (lexical: -s resolves no symlink of this machine, the paths are the target's).
+relpath = $(shell realpath -m -s --relative-to='$(1)' '$(2)')
+BIN_TO_LIB = $(call relpath,$(BINDIR),$(LIBDIR))
+LIB_TO_INC = $(call relpath,$(LIBDIR),$(INCDIR))
+# viv.pc names the directories through ${prefix} where they lie under PREFIX.
+pc_dir = $(patsubst $(PREFIX)/%,$${prefix}/%,$(1))
+
+# The package files are written at install time, for the directories given then.
+SUBST = sed -e 's|@PREFIX@|$(PREFIX)|g' -e 's|@LIBDIR@|$(call pc_dir,$(LIBDIR))|g' \
+    -e 's|@INCDIR@|$(call pc_dir,$(INCDIR))|g' -e 's|@LIB_TO_INC@|$(LIB_TO_INC)|g' \
+    -e 's|@VERSION@|$(VERSION)|g' \
     -e 's|@VERSION_MAJOR@|$(VERSION_MAJOR)|g' -e 's|@VERSION_MINOR@|$(VERSION_MINOR)|g' \
     -e 's|@SONAME@|$(SONAME)|g' -e 's|@LIBS_PRIVATE@|$(strip $(OMPLIB) -lm)|g'
-INSTALLED := $(LIBDIR)/libviv.so.$(VERSION) $(LIBDIR)/$(SONAME) $(LIBDIR)/libviv.so \
+INSTALLED = $(LIBDIR)/libviv.so.$(VERSION) $(LIBDIR)/$(SONAME) $(LIBDIR)/libviv.so \
     $(LIBDIR)/libviv.a $(LIBDIR)/pkgconfig/viv.pc $(LIBDIR)/cmake/viv/vivConfig.cmake \
     $(LIBDIR)/cmake/viv/vivConfigVersion.cmake $(INCDIR)/viv.h \
     $(addprefix $(INCDIR)/viv/,$(notdir $(wildcard include/viv/*.h))) $(BINDIR)/viv \
     $(MANDIR)/man1/viv.1 $(MANDIR)/man3/libviv.3
 
+# viv is copied as built when BINDIR -> LIBDIR is ../lib, as in $(B).  Otherwise (say
+# LIBDIR=$(PREFIX)/lib64) the same objects are linked once more, straight into BINDIR, with
+# that path: nothing is recompiled, the build tree is not touched, and neither binary
+# carries a path that is wrong where it lies (two rpaths in one binary would let the
+# installed viv load a stray libviv from $(PREFIX)/lib).
+VIV_COPY = install -m 755 $(B)/bin/viv $(DESTDIR)$(BINDIR)/viv
+VIV_RELINK = $(LINK) -Wl,-rpath,'$$ORIGIN/$(BIN_TO_LIB)' -o $(DESTDIR)$(BINDIR)/viv $(VIV_OBJ) \
+    -L$(B)/lib -lviv $(LDLIBS_LIB) $(LDLIBS)
 install: all
 	install -d $(DESTDIR)$(LIBDIR)/pkgconfig $(DESTDIR)$(LIBDIR)/cmake/viv \
 	    $(DESTDIR)$(INCDIR)/viv $(DESTDIR)$(BINDIR) $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man3
@@ -198,9 +290,7 @@ install: all
 	$(SUBST) pkgconfig/viv.pc.in > $(DESTDIR)$(LIBDIR)/pkgconfig/viv.pc
 	$(SUBST) pkgconfig/vivConfig.cmake.in > $(DESTDIR)$(LIBDIR)/cmake/viv/vivConfig.cmake
 	$(SUBST) pkgconfig/vivConfigVersion.cmake.in > $(DESTDIR)$(LIBDIR)/cmake/viv/vivConfigVersion.cmake
-	@# viv again, with its rpath pointing at the installed library.
-	$(CC) $(OMPFLAGS) -o $(DESTDIR)$(BINDIR)/viv $(VIV_OBJ) \
-	    -L$(B)/lib -Wl,-rpath,$(LIBDIR) -lviv $(LDLIBS_LIB)
+	$(if $(filter ../lib,$(BIN_TO_LIB)),$(VIV_COPY),$(VIV_RELINK))
 	install -m 644 docs/viv.1 $(DESTDIR)$(MANDIR)/man1/
 	install -m 644 docs/libviv.3 $(DESTDIR)$(MANDIR)/man3/
 
@@ -209,7 +299,8 @@ uninstall:
 	-rmdir $(DESTDIR)$(INCDIR)/viv $(DESTDIR)$(LIBDIR)/cmake/viv 2>/dev/null
 
 # ------------------------------------------------------------ dependencies
-# Installs what is missing (apt-get as root or via sudo) or names the command.
+# Installs what is missing (apt-get as root or via sudo) or names the command; the
+# packages are listed in mk/packages.txt, which .ci/run installs too.
 deps-lib:
 	@sh mk/deps.sh lib
 deps-test:
@@ -219,3 +310,7 @@ deps-demo:
 
 clean:
 	rm -rf $(B)
+
+# The header dependencies -MMD wrote (none before the first build).
+-include $(LIB_OBJ:.o=.d) $(VIV_OBJ:.o=.d) $(TEST_BIN:=.d) $(BENCH_BIN:=.d) \
+    $(addsuffix .d,$(addprefix $(B)/bin/,$(EXAMPLE_PROGS)))

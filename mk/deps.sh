@@ -1,40 +1,51 @@
 #!/bin/sh
 # Make sure the Debian packages libviv needs are there: install what is
 # missing with apt-get (as root, or through sudo), or print the one command
-# that would and stop.  Usage: deps.sh lib|test|demo
+# that would and stop.  The packages are those of mk/packages.txt.
+# Usage: deps.sh lib|test|demo      check (and install) one section
+#        deps.sh --list SECTION...  print the packages of the sections (.ci/run)
 #   lib   what the build needs (GSL)
 #   test  what make check needs besides (cmocka, abigail-tools, valgrind, clang, ...)
 #   demo  gnuplot for the study's plots: optional, never fails
 set -u
+LIST=$(dirname "$0")/packages.txt
+packages() { # SECTION...: the packages of those sections, in the file's order
+    for s; do awk -v s="$s" '$1 == s { print $2 }' "$LIST"; done
+}
+if [ "${1:-}" = --list ]; then
+    shift
+    echo $(packages "$@") # one line, one space between
+    exit 0
+fi
 mode=${1:-lib}
-need=""
+[ -n "$(packages "$mode")" ] || { echo "usage: deps.sh lib|test|demo | --list SECTION..." >&2; exit 2; }
+
 have_header() { printf '#include <%s>\n' "$1" | ${CC:-cc} -E -x c - >/dev/null 2>&1; }
-need_cmd() { command -v "$1" >/dev/null 2>&1 || need="$need $2"; }
-case $mode in
-lib)
-    need_cmd "${CC:-cc}" build-essential
-    have_header gsl/gsl_rng.h || need="$need libgsl-dev"
-    ;;
-test)
-    printf '#include <stdarg.h>\n#include <stddef.h>\n#include <setjmp.h>\n#include <stdint.h>\n#include <cmocka.h>\n' |
-        ${CC:-cc} -E -x c - >/dev/null 2>&1 || need="$need libcmocka-dev"
-    need_cmd abidiff abigail-tools
-    need_cmd valgrind valgrind
-    need_cmd clang clang
-    # clang's OpenMP runtime is a separate package.
-    command -v clang >/dev/null 2>&1 && ! printf 'int main(void) { return 0; }\n' |
-        clang -fopenmp -x c - -o /dev/null 2>/dev/null && need="$need libomp-dev"
-    need_cmd g++ g++
-    need_cmd cmake cmake
-    need_cmd pkg-config pkg-config
-    need_cmd groff groff-base
-    need_cmd readelf binutils
-    need_cmd doxygen doxygen
-    ;;
-demo)
-    need_cmd gnuplot gnuplot-nox
-    ;;
-esac
+have() { command -v "$1" >/dev/null 2>&1; }
+# present PACKAGE: what the build uses of it is there (a command, a header, a runtime).
+present() {
+    case $1 in
+    build-essential) have "${CC:-cc}" ;;
+    libgsl-dev) have_header gsl/gsl_rng.h ;;
+    libcmocka-dev)
+        printf '#include <stdarg.h>\n#include <stddef.h>\n#include <setjmp.h>\n#include <stdint.h>\n#include <cmocka.h>\n' |
+            ${CC:-cc} -E -x c - >/dev/null 2>&1 ;;
+    abigail-tools) have abidiff ;;
+    # clang's OpenMP runtime is a separate package (nothing to check without clang).
+    libomp-dev) ! have clang || printf 'int main(void) { return 0; }\n' |
+        clang -fopenmp -x c - -o /dev/null 2>/dev/null ;;
+    groff-base) have groff ;;
+    binutils) have readelf ;;
+    gnuplot-nox) have gnuplot ;;
+    valgrind | clang | g++ | cmake | pkg-config | doxygen) have "$1" ;;
+    *) dpkg-query -W -f='${Status}\n' "$1" 2>/dev/null | grep -q 'ok installed' ;;
+    esac
+}
+
+need=""
+for p in $(packages "$mode"); do
+    present "$p" || need="$need $p"
+done
 [ -z "$need" ] && exit 0
 cmd="apt-get update && apt-get install -y --no-install-recommends$need"
 if [ "$(id -u)" = 0 ]; then

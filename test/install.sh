@@ -19,6 +19,8 @@ for f in lib/libviv.so lib/libviv.a lib/pkgconfig/viv.pc lib/cmake/viv/vivConfig
     [ -e "$P/$f" ] || bad "make install did not install $f"
 done
 [ "$(readlink "$P/lib/libviv.so")" = libviv.so.0 ] || bad "lib/libviv.so does not point to libviv.so.0"
+# bin -> lib is ../lib, as in the build tree: viv is installed as built, not relinked.
+cmp -s "$B/bin/viv" "$P/bin/viv" || bad "bin/viv is not $B/bin/viv as built"
 
 # The consumer of examples/consumer.c: the response at U_r = 6.4 over a short run.
 cp examples/consumer.c "$T/prog.c"
@@ -27,8 +29,8 @@ export PKG_CONFIG_PATH="$P/lib/pkgconfig"
 want=$(LD_LIBRARY_PATH='' "$P/bin/viv" sweep --ur 6.4 --t-end 20 --window 10 | sed -n 2p | cut -d, -f2-)
 [ -n "$want" ] || bad "the installed bin/viv does not run"
 
-check_run() { # NAME PROGRAM
-    got=$(LD_LIBRARY_PATH="$P/lib" "$2") || { bad "$1 consumer exited $?"; return; }
+check_run() { # NAME PROGRAM [LIBDIR]
+    got=$(LD_LIBRARY_PATH="${3:-$P/lib}" "$2") || { bad "$1 consumer exited $?"; return; }
     [ "$got" = "$want" ] || bad "$1 consumer printed '$got', bin/viv '$want'"
     echo "install: $1 consumer ok"
 }
@@ -71,6 +73,7 @@ if quiet cmake -S "$T/cmake/src" -B "$T/cmake/build" -DCMAKE_PREFIX_PATH="$P" &&
 else
     bad "CMake find_package(viv) consumer"
 fi
+cp -r "$T/cmake/src" "$T/cmake/src0"
 # find_package with an incompatible version must not find it.
 sed -i 's/find_package(viv 0.1 REQUIRED)/find_package(viv 1.0 REQUIRED)/' "$T/cmake/src/CMakeLists.txt"
 cmake -S "$T/cmake/src" -B "$T/cmake/build1" -DCMAKE_PREFIX_PATH="$P" >/dev/null 2>&1 &&
@@ -88,6 +91,31 @@ left=$(find "$P" \( -type f -o -type l \) -print)
 for d in include/viv lib/cmake/viv; do
     [ -d "$P/$d" ] && bad "make uninstall left the directory $d"
 done
+
+# Another LIBDIR (lib64), once: viv.pc and the CMake file name it, viv finds its library
+# through $ORIGIN/../lib64, and nothing lands in lib/.
+P2=$T/usr2
+quiet $MAKE --no-print-directory B="$B" install PREFIX="$P2" LIBDIR="$P2/lib64" DESTDIR= ||
+    bad "make install LIBDIR=.../lib64"
+[ ! -e "$P2/lib" ] || bad "make install LIBDIR=.../lib64 wrote into lib/: $(ls "$P2/lib")"
+grep -qx 'libdir=${prefix}/lib64' "$P2/lib64/pkgconfig/viv.pc" || bad "viv.pc libdir is not \${prefix}/lib64"
+[ "$(PKG_CONFIG_PATH="$P2/lib64/pkgconfig" pkg-config --variable=libdir viv)" = "$P2/lib64" ] ||
+    bad "pkg-config --variable=libdir viv is not $P2/lib64"
+readelf -d "$P2/bin/viv" | grep -q 'R.*PATH.*\[\$ORIGIN/\.\./lib64\]' ||
+    bad "bin/viv's rpath is not \$ORIGIN/../lib64: $(readelf -d "$P2/bin/viv" | grep PATH)"
+got=$(LD_LIBRARY_PATH='' "$P2/bin/viv" sweep --ur 6.4 --t-end 20 --window 10 | sed -n 2p | cut -d, -f2-)
+[ "$got" = "$want" ] || bad "bin/viv with LIBDIR=.../lib64 printed '$got', expected '$want'"
+# (viv_DIR: CMake searches <prefix>/lib64 only where the platform uses it, not on Debian.)
+if quiet cmake -S "$T/cmake/src0" -B "$T/cmake/build64" -Dviv_DIR="$P2/lib64/cmake/viv" &&
+    quiet cmake --build "$T/cmake/build64"; then
+    check_run "CMake viv::viv, lib64" "$T/cmake/build64/consumer" "$P2/lib64"
+else
+    bad "CMake find_package(viv) consumer with LIBDIR=.../lib64"
+fi
+quiet $MAKE --no-print-directory B="$B" uninstall PREFIX="$P2" LIBDIR="$P2/lib64" DESTDIR= ||
+    bad "make uninstall LIBDIR=.../lib64"
+left=$(find "$P2" \( -type f -o -type l \) -print)
+[ -z "$left" ] || bad "make uninstall LIBDIR=.../lib64 left: $left"
 
 # Staged: DESTDIR + PREFIX puts files under DESTDIR, paths inside name PREFIX only.
 S=$T/stage

@@ -388,7 +388,8 @@ static void test_nonfinite_state_is_refused(void **state)
 }
 
 /* ---------------------------------------------------------------------- */
-/* Parameter files                                                         */
+/* Parameter files (in the working directory, which test/run.sh makes      */
+/* a private temporary one)                                                */
 
 static void write_file(const char *path, const char *text)
 {
@@ -401,7 +402,7 @@ static void write_file(const char *path, const char *text)
 static void test_param_file_is_read(void **state)
 {
     viv_model *m = *state;
-    char path[] = "/tmp/viv_test_paramsXXXXXX";
+    char path[] = "viv_test_paramsXXXXXX";
     int fd = mkstemp(path);
     assert_true(fd >= 0);
     close(fd);
@@ -420,7 +421,7 @@ static void test_param_file_is_read(void **state)
 static void test_param_file_round_trips_exactly(void **state)
 {
     viv_model *m = *state, *back;
-    char path[] = "/tmp/viv_test_paramsXXXXXX";
+    char path[] = "viv_test_paramsXXXXXX";
     int fd = mkstemp(path);
     assert_true(fd >= 0);
     close(fd);
@@ -458,7 +459,7 @@ static void test_malformed_param_files_name_the_line(void **state)
         {"CL0 = 0.4 0.5\n", ":1: value '0.4 0.5'"},
         {"D = 1e999\n", ":1: value '1e999'"},
     };
-    char path[] = "/tmp/viv_test_paramsXXXXXX";
+    char path[] = "viv_test_paramsXXXXXX";
     int fd = mkstemp(path);
     assert_true(fd >= 0);
     close(fd);

@@ -772,9 +772,10 @@ static void test_results_do_not_depend_on_threads(void **state)
 
 /* ------------------------------------------------------------ files */
 
+/* In the working directory, which test/run.sh makes a private temporary one. */
 static void temp_path(char *buf, size_t size, const char *tag)
 {
-    snprintf(buf, size, "/tmp/viv_test_sgc_%ld_%s.txt", (long)getpid(), tag);
+    snprintf(buf, size, "viv_test_sgc_%s.txt", tag);
 }
 
 static void check_round_trip(viv_sgc *s, const char *tag)
@@ -1071,7 +1072,7 @@ static void test_results_need_all_values(void **state)
     assert_int_equal(viv_sgc_mean(s, &m), VIV_ESTATE);
     assert_non_null(strstr(viv_sgc_errmsg(s), "13 points"));
     assert_int_equal(viv_sgc_eval(s, 1, x, &m), VIV_ESTATE);
-    assert_int_equal(viv_sgc_save(s, "/tmp/never_written"), VIV_ESTATE);
+    assert_int_equal(viv_sgc_save(s, "never_written"), VIV_ESTATE);
     assert_int_equal(viv_sgc_run(s, kink_cb, NULL, 0), VIV_OK);
     assert_int_equal(viv_sgc_grid_load_values(s, x), VIV_ESTATE);
     x[1] = 1.5;

@@ -11,18 +11,38 @@
 
 #include <cmocka.h>
 
-/* VIV_TEST_TIER=fast (sanitizer and valgrind runs) skips the heavy,
- * model-in-the-loop cases; they run in the native tier only. */
-static inline int viv_test_fast(void)
+/* The test tiers (docs/conventions.md, "Test tiers"), from VIV_TEST_TIER:
+ *   fast   (sanitizer and valgrind runs) skips the heavy, model-in-the-loop cases;
+ *   unset  (make check) runs them;
+ *   slow   (make check-slow) runs them and the slow-only cases, such as full-size
+ *          versions of a heavy case whose make check version is cut down. */
+static inline int viv_test_tier_is(const char *name)
 {
     const char *tier = getenv("VIV_TEST_TIER");
-    return tier && strcmp(tier, "fast") == 0;
+    return tier && strcmp(tier, name) == 0;
+}
+
+static inline int viv_test_fast(void)
+{
+    return viv_test_tier_is("fast");
+}
+
+static inline int viv_test_slow(void)
+{
+    return viv_test_tier_is("slow");
 }
 
 /* Put at the top of a heavy test. */
 #define VIV_SKIP_IN_FAST_TIER()                                                                    \
     do {                                                                                           \
         if (viv_test_fast())                                                                       \
+            skip();                                                                                \
+    } while (0)
+
+/* Put at the top of a test that only make check-slow runs. */
+#define VIV_ONLY_IN_SLOW_TIER()                                                                    \
+    do {                                                                                           \
+        if (!viv_test_slow())                                                                      \
             skip();                                                                                \
     } while (0)
 
