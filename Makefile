@@ -5,8 +5,9 @@
 #                      its targets in parallel itself, with -Werror): unit, CLI, study --quick,
 #                      README/tutorial, examples, install, ABI, C++, docs, clang, ASan+UBSan,
 #                      and a smoke run of valgrind
-#   make check-slow    the heavy tiers in full: every test program under valgrind, the unit
-#                      tests at VIV_TEST_TIER=slow (.ci/run runs check, check-slow, demo, docs)
+#   make check-slow    the heavy tiers in full: the unit tests at VIV_TEST_TIER=slow, natively
+#                      and under ASan+UBSan, every test program under valgrind (.ci/run runs
+#                      check, check-slow, demo and docs)
 #   make demo          the seed study into out/study/
 #   make bench         benchmarks against GSL
 #   make docs          API reference (Doxygen) into build/docs/; fails on a warning
@@ -81,8 +82,8 @@ EXAMPLES := $(B)/bin/viv $(addprefix $(B)/bin/,$(EXAMPLE_PROGS))
 
 .PHONY: all tests deps-lib deps-test check check-slow check-unit check-unit-slow check-fast \
         check-cli check-study check-abi check-install check-cxx check-readme check-examples \
-        check-sanitize check-valgrind check-valgrind-smoke check-clang demo bench docs install \
-        uninstall abi-baseline clean deps deps-demo
+        check-sanitize check-sanitize-slow check-valgrind check-valgrind-smoke check-clang demo \
+        bench docs install uninstall abi-baseline clean deps deps-demo
 
 all: deps-lib $(SHLIB) $(STLIB) $(EXAMPLES)
 
@@ -203,11 +204,15 @@ check-clang:
 # The fast tier again, built with ASan + UBSan (OPENMP=0: the OpenMP runtime is not
 # instrumented), and the CLI tests on the instrumented viv.  The user's flags come first,
 # the sanitizer's after them.
+# check-sanitize-slow: the same build, every test program in the slow tier (the heavy
+# model-in-the-loop cases under ASan + UBSan too).
 SANITIZE := -fsanitize=address,undefined -fno-sanitize-recover=all
+MAKE_ASAN = +$(MAKE) --no-print-directory B=$(B)/asan OPENMP=0 \
+    CFLAGS="$(CFLAGS) -O1 -g -fno-omit-frame-pointer $(SANITIZE)" LDFLAGS="$(LDFLAGS) $(SANITIZE)"
 check-sanitize:
-	+$(MAKE) --no-print-directory B=$(B)/asan OPENMP=0 \
-	    CFLAGS="$(CFLAGS) -O1 -g -fno-omit-frame-pointer $(SANITIZE)" \
-	    LDFLAGS="$(LDFLAGS) $(SANITIZE)" check-fast check-cli
+	$(MAKE_ASAN) check-fast check-cli
+check-sanitize-slow:
+	$(MAKE_ASAN) check-unit-slow
 
 # --------------------------------------------------------------- test tiers
 # make check: what every change must pass, under about 6 minutes on 2 cores: the unit,
@@ -215,9 +220,11 @@ check-sanitize:
 # (valgrind on two programs, the study --quick for make demo).  make check-slow: the
 # heavy tiers in full.  A new test target joins one of the two lists; keep make check's
 # budget (docs/conventions.md, "Test tiers", has each tier's measured time).
-CHECK := all tests check-unit check-cli check-study check-readme check-examples check-abi \
-    check-cxx check-install docs check-clang check-sanitize check-valgrind-smoke
-CHECK_SLOW := all tests check-unit-slow check-valgrind
+# The longest first, so that make -j starts them first (check-sanitize and check-clang
+# build on their own, beside the main build).
+CHECK := all tests check-sanitize check-clang check-unit check-cli check-study check-readme \
+    check-install check-examples check-cxx check-abi docs check-valgrind-smoke
+CHECK_SLOW := all tests check-sanitize-slow check-unit-slow check-valgrind
 
 # Both run their targets in parallel, one job per core (CHECK_JOBS), unless make was
 # started with -j already, with output kept per target (-Otarget), and warnings as errors.
