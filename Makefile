@@ -1,10 +1,10 @@
 # libviv — one plain GNU make file.
 #
 #   make               library (shared + static) and build/bin/viv
-#   make check         the test tier of every change, about 3 minutes on 2 cores (it runs
-#                      its targets in parallel itself, with -Werror): unit, CLI, study --quick,
-#                      README/tutorial, examples, install, ABI, C++, docs, clang, ASan+UBSan,
-#                      and a smoke run of valgrind
+#   make check         the tests of every change, about 4 minutes on 2 cores (4 CPU-minutes;
+#                      it runs its targets in parallel itself, with -Werror): unit, CLI,
+#                      study --quick, README/tutorial, examples, install, ABI, C++, docs,
+#                      clang, the fast tier under ASan+UBSan, a smoke run of valgrind
 #   make check-slow    the heavy tiers in full: the unit tests at VIV_TEST_TIER=slow, natively
 #                      and under ASan+UBSan, every test program under valgrind (.ci/run runs
 #                      check, check-slow, demo and docs)
@@ -61,8 +61,9 @@ LDLIBS_LIB := -lgsl -lgslcblas -lm
 BUILD_FLAGS := $(CC) | $(CPPFLAGS) | $(CFLAGS) | $(LDFLAGS) | $(LDLIBS) | OPENMP=$(OPENMP)
 # (Not under make clean, nor make -n, which must change nothing.)
 ifeq ($(filter clean,$(MAKECMDGOALS))$(findstring n,$(firstword -$(MAKEFLAGS))),)
-$(shell mkdir -p $(B) && [ "$$(cat $(B)/flags 2>/dev/null)" = '$(subst ','\'',$(BUILD_FLAGS))' ] || \
-    printf '%s\n' '$(subst ','\'',$(BUILD_FLAGS))' >$(B)/flags)
+QUOTED_FLAGS := '$(subst ','\'',$(BUILD_FLAGS))'
+$(shell mkdir -p $(B) && [ "$$(cat $(B)/flags 2>/dev/null)" = $(QUOTED_FLAGS) ] || \
+    printf '%s\n' $(QUOTED_FLAGS) >$(B)/flags)
 endif
 FLAGS_STAMP := $(B)/flags
 
@@ -149,7 +150,8 @@ tests: $(TEST_BIN)
 # One make target per test program and tier, so that make -j runs them side by side:
 # unit-test_sgc runs build/test/test_sgc, fast-..., slow-..., valgrind-... likewise.
 TEST_NAMES := $(TEST_BIN:$(B)/test/%=%)
-VALGRIND := valgrind -q --error-exitcode=3 --leak-check=full --errors-for-leak-kinds=definite,indirect
+VALGRIND := valgrind -q --error-exitcode=3 --leak-check=full \
+    --errors-for-leak-kinds=definite,indirect
 .PHONY: $(foreach t,unit fast slow valgrind,$(addprefix $(t)-,$(TEST_NAMES)))
 $(addprefix unit-,$(TEST_NAMES)): unit-%: $(B)/test/%
 	@sh test/run.sh $<

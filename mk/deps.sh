@@ -18,7 +18,8 @@ if [ "${1:-}" = --list ]; then
     exit 0
 fi
 mode=${1:-lib}
-[ -n "$(packages "$mode")" ] || { echo "usage: deps.sh lib|test|demo | --list SECTION..." >&2; exit 2; }
+[ -n "$(packages "$mode")" ] ||
+    { echo "usage: deps.sh lib|test|demo | --list SECTION..." >&2; exit 2; }
 
 have_header() { printf '#include <%s>\n' "$1" | ${CC:-cc} -E -x c - >/dev/null 2>&1; }
 have() { command -v "$1" >/dev/null 2>&1; }

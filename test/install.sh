@@ -98,12 +98,14 @@ P2=$T/usr2
 quiet $MAKE --no-print-directory B="$B" install PREFIX="$P2" LIBDIR="$P2/lib64" DESTDIR= ||
     bad "make install LIBDIR=.../lib64"
 [ ! -e "$P2/lib" ] || bad "make install LIBDIR=.../lib64 wrote into lib/: $(ls "$P2/lib")"
-grep -qx 'libdir=${prefix}/lib64' "$P2/lib64/pkgconfig/viv.pc" || bad "viv.pc libdir is not \${prefix}/lib64"
+grep -qx 'libdir=${prefix}/lib64' "$P2/lib64/pkgconfig/viv.pc" ||
+    bad "viv.pc libdir is not \${prefix}/lib64"
 [ "$(PKG_CONFIG_PATH="$P2/lib64/pkgconfig" pkg-config --variable=libdir viv)" = "$P2/lib64" ] ||
     bad "pkg-config --variable=libdir viv is not $P2/lib64"
 readelf -d "$P2/bin/viv" | grep -q 'R.*PATH.*\[\$ORIGIN/\.\./lib64\]' ||
     bad "bin/viv's rpath is not \$ORIGIN/../lib64: $(readelf -d "$P2/bin/viv" | grep PATH)"
-got=$(LD_LIBRARY_PATH='' "$P2/bin/viv" sweep --ur 6.4 --t-end 20 --window 10 | sed -n 2p | cut -d, -f2-)
+got=$(LD_LIBRARY_PATH='' "$P2/bin/viv" sweep --ur 6.4 --t-end 20 --window 10 | sed -n 2p |
+    cut -d, -f2-)
 [ "$got" = "$want" ] || bad "bin/viv with LIBDIR=.../lib64 printed '$got', expected '$want'"
 # (viv_DIR: CMake searches <prefix>/lib64 only where the platform uses it, not on Debian.)
 if quiet cmake -S "$T/cmake/src0" -B "$T/cmake/build64" -Dviv_DIR="$P2/lib64/cmake/viv" &&
