@@ -135,16 +135,23 @@ int viv_study_plot(const viv_study *st, const char *file, const char *script)
 {
     if (!st->gnuplot)
         return VIV_CLI_OK;
-    char csv[4096], png[4096], tmp[4200];
+    char csv[4096], png[4096];
     int rc = path_of(st, file, ".csv", csv, sizeof csv);
     if (rc || (rc = path_of(st, file, ".png", png, sizeof png)))
         return rc;
-    snprintf(tmp, sizeof tmp, "%s.tmp", png);
+    /* gnuplot draws into the one atomic writer's temporary file (its mode,
+     * its random name beside the target), which then replaces the PNG. */
+    vivp_atomic_file png_file;
+    if (vivp_atomic_open(&png_file, png))
+        return viv_cli_fail(CMD, "cannot write '%s': %s", png, strerror(errno));
     FILE *gp = popen("gnuplot", "w");
-    if (!gp)
-        return viv_cli_fail(CMD, "cannot run gnuplot for %s: %s", png, strerror(errno));
+    if (!gp) {
+        int e = errno;
+        vivp_atomic_abort(&png_file);
+        return viv_cli_fail(CMD, "cannot run gnuplot for %s: %s", png, strerror(e));
+    }
     fputs("set terminal pngcairo size 1200,800 font ',14' linewidth 2\nset output ", gp);
-    gnuplot_string(gp, tmp);
+    gnuplot_string(gp, png_file.tmp);
     fputs("\ncsv = ", gp);
     gnuplot_string(gp, csv);
     fputs("\ndir = ", gp);
@@ -160,11 +167,11 @@ int viv_study_plot(const viv_study *st, const char *file, const char *script)
     fputs("\nunset output\n", gp);
     int status = pclose(gp);
     if (status != 0) {
-        unlink(tmp);
+        vivp_atomic_abort(&png_file);
         return viv_cli_fail(CMD, "gnuplot failed drawing %s (status %d)", png, status);
     }
-    if (rename(tmp, png) != 0)
-        return viv_cli_fail(CMD, "cannot rename to '%s': %s", png, strerror(errno));
+    if (vivp_atomic_commit(&png_file))
+        return viv_cli_fail(CMD, "cannot write '%s': %s", png, strerror(errno));
     return VIV_CLI_OK;
 }
 
