@@ -11,11 +11,11 @@
  * U_r (ax_d, ay_d, fy_fn, xmean_d); the figure plots ST of ax_d and ay_d.
  *
  * Tolerances, and why they are enough for a screening:
- *  - the model runs integrate with rtol 1e-5, atol 1e-8 (the study's
+ *  - the model runs integrate with rtol 3e-5, atol 3e-8 (the study's
  *    likelihood tolerances, VIV_STUDY_RTOL / VIV_STUDY_ATOL): the
- *    measures are then good to ~1e-5 relative (study.h), while +-5 %
+ *    measures are then good to a few 1e-5 relative (study.h), while +-5 %
  *    inputs move them by 1e-3 ... 1e-1; an index is a variance ratio, so
- *    its error from the integration is of order (1e-5 / that spread)^2;
+ *    its error from the integration is of order (3e-5 / that spread)^2;
  *  - the adaptive run stops when the remaining hierarchical contributions
  *    are below TOL = 1e-2 of the output's magnitude, or at BUDGET = 400
  *    points per U_r (a run stopped by the budget is reported on stderr).
@@ -125,5 +125,5 @@ const viv_study_part viv_study_fig4b = {
     "screening: total Sobol indices of ax_d and ay_d for all nine empirical parameters (St, CL0, "
     "CD0, CDfl, Ax, Ay, ex, ey, K) at +-5 % vs U_r = 1 ... 12, by dimension-adaptive "
     "Clenshaw-Curtis collocation in 9-D (tolerance 1e-2, at most 400 runs per U_r; model runs at "
-    "rtol 1e-5)",
+    "rtol " VIV_STUDY_STR(VIV_STUDY_RTOL) ")",
     run};
