@@ -77,9 +77,9 @@ int viv_strips_new(viv_strips **out, size_t n, const viv_model *model)
 {
     if (!out)
         return vivp_fail_null(NULL, __func__, "out");
-    *out = NULL;
     if (n == 0)
         return vivp_fail(NULL, VIV_EINVAL, "%s: n = 0: at least one strip", __func__);
+    *out = NULL;
     enum { PER_STRIP = SP_COUNT + SD_COUNT + 2 * F_COUNT };
     if (n > SIZE_MAX / sizeof(double) / PER_STRIP)
         return vivp_fail(NULL, VIV_ENOMEM, "%s: n = %zu strips do not fit in memory", __func__, n);
