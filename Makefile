@@ -213,6 +213,23 @@ uninstall:
 	rm -f $(addprefix $(DESTDIR),$(INSTALLED))
 	-rmdir $(DESTDIR)$(INCDIR)/viv $(DESTDIR)$(LIBDIR)/cmake/viv 2>/dev/null
 
+# ---------------------------------------------------------------- Fortran binding
+# include/viv/viv.f90 is installed as source beside the headers, for the user's compiler
+# (.mod files are compiler-specific); libviv never links a Fortran runtime.  check-fortran
+# (test/fortran.sh, a few seconds) builds it with gfortran against a staged install, checks
+# its interfaces against the C prototypes and by a round trip, and runs the example
+# examples/fortran/taut_string.f90 through pkg-config.  docs/fortran.md.
+INSTALLED += $(INCDIR)/viv/viv.f90
+.PHONY: install-fortran check-fortran
+install: install-fortran
+install-fortran: all
+	install -d $(DESTDIR)$(INCDIR)/viv
+	install -m 644 include/viv/viv.f90 $(DESTDIR)$(INCDIR)/viv/
+check: check-fortran
+check-fortran: all deps-test
+	sh test/fortran.sh $(B)
+# ------------------------------------------------------------ end of the Fortran binding
+
 # ------------------------------------------------------------ dependencies
 # Installs what is missing (apt-get as root or via sudo) or names the command.
 deps-lib:

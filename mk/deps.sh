@@ -3,7 +3,7 @@
 # missing with apt-get (as root, or through sudo), or print the one command
 # that would and stop.  Usage: deps.sh lib|test|demo
 #   lib   what the build needs (GSL)
-#   test  what make check needs besides (cmocka, abigail-tools, valgrind, clang, ...)
+#   test  what make check needs besides (cmocka, abigail-tools, valgrind, clang, gfortran, ...)
 #   demo  gnuplot for the study's plots: optional, never fails
 set -u
 mode=${1:-lib}
@@ -25,6 +25,7 @@ test)
     command -v clang >/dev/null 2>&1 && ! printf 'int main(void) { return 0; }\n' |
         clang -fopenmp -x c - -o /dev/null 2>/dev/null && need="$need libomp-dev"
     need_cmd g++ g++
+    need_cmd gfortran gfortran
     need_cmd cmake cmake
     need_cmd pkg-config pkg-config
     need_cmd groff groff-base

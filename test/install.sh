@@ -15,7 +15,8 @@ quiet() { "$@" >"$T/log" 2>&1 || { cat "$T/log"; return 1; }; }
 
 quiet $MAKE --no-print-directory B="$B" install PREFIX="$P" DESTDIR= || { bad "make install"; exit 1; }
 for f in lib/libviv.so lib/libviv.a lib/pkgconfig/viv.pc lib/cmake/viv/vivConfig.cmake \
-    include/viv.h include/viv/common.h bin/viv share/man/man1/viv.1 share/man/man3/libviv.3; do
+    include/viv.h include/viv/common.h include/viv/viv.f90 bin/viv share/man/man1/viv.1 \
+    share/man/man3/libviv.3; do
     [ -e "$P/$f" ] || bad "make install did not install $f"
 done
 [ "$(readlink "$P/lib/libviv.so")" = libviv.so.0 ] || bad "lib/libviv.so does not point to libviv.so.0"
