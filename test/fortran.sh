@@ -43,6 +43,7 @@ cat include/viv/common.h include/viv/model.h include/viv/strips.h |
     awk -f test/fortran/protos.awk | sort >"$T/c.protos"
 if (cd "$T" && $FC -fc-prototypes -fsyntax-only "$src") >"$T/f.raw" 2>"$T/log"; then
     awk -f test/fortran/protos.awk "$T/f.raw" | sort >"$T/f.protos"
+    [ -s "$T/f.protos" ] || bad "$FC -fc-prototypes gave no prototype of viv.f90"
     # Same name, return and parameter types; a Fortran void * (type(c_ptr)) stands for any
     # C pointer.
     awk 'function same(f, c) { return f == c || (f == "void*" && c ~ /\*$/) }
