@@ -67,7 +67,7 @@ done
 
 # 4. The round trip, Fortran through the installed module against C.
 mkdir -p "$T/rt"
-# shellcheck disable=SC2046 # the flags are meant to be split into words
+# shellcheck disable=SC2046,SC2086 # the flags are meant to be split into words
 if (cd "$T/rt" && $FC $FFLAGS -o roundtrip_f "$src" "$OLDPWD/test/fortran/roundtrip.f90" \
     $(pkg-config --cflags --libs viv)) 2>"$T/log" &&
     cc -std=c99 -Wall -Wextra -Werror -o "$T/rt/roundtrip_c" test/fortran/roundtrip.c \
@@ -88,7 +88,7 @@ fi
 # 5. The example, the user's way.
 mkdir -p "$T/ex"
 cp examples/fortran/taut_string.f90 "$T/ex/"
-# shellcheck disable=SC2046
+# shellcheck disable=SC2046,SC2086
 if (cd "$T/ex" && $FC $FFLAGS $(pkg-config --cflags viv) -o taut_string "$src" taut_string.f90 \
     $(pkg-config --libs viv)) 2>"$T/log"; then
     if LD_LIBRARY_PATH="$P/lib" "$T/ex/taut_string" >"$T/ex/out"; then
