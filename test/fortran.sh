@@ -11,11 +11,12 @@
 #     macros; every call's status, message and outputs agree to the bit);
 #  5. examples/fortran/taut_string.f90 built the user's way, with gfortran through
 #     pkg-config against the installed prefix, and run: it locks in.
-# Usage: fortran.sh [BUILD_DIR]   (run from the source tree; FC names the compiler)
+# Usage: fortran.sh [BUILD_DIR]   (run from the source tree; VIV_FC names a gfortran,
+# default gfortran: -fc-prototypes is gfortran's)
 set -u
 B=${1:-build}
 MAKE=${MAKE:-make}
-FC=${FC:-gfortran}
+FC=${VIV_FC:-gfortran}
 FFLAGS="-std=f2003 -pedantic -Wall -Wextra -Werror"
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
