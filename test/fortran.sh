@@ -32,7 +32,8 @@ ldd "$B/lib/libviv.so" >"$T/ldd" 2>&1 || bad "ldd $B/lib/libviv.so failed"
 grep -qi fortran "$T/ldd" && bad "libviv.so links a Fortran runtime: $(grep -i fortran "$T/ldd")"
 
 # 2. Installed beside the headers.
-quiet $MAKE --no-print-directory B="$B" install PREFIX="$P" DESTDIR= || { bad "make install"; exit 1; }
+quiet $MAKE --no-print-directory B="$B" install PREFIX="$P" DESTDIR= ||
+    { bad "make install"; exit 1; }
 export PKG_CONFIG_PATH="$P/lib/pkgconfig"
 inc=$(pkg-config --variable=includedir viv)
 src=$inc/viv/viv.f90
@@ -76,7 +77,8 @@ if (cd "$T/rt" && $FC $FFLAGS -o roundtrip_f "$src" "$OLDPWD/test/fortran/roundt
     LD_LIBRARY_PATH="$P/lib" "$T/rt/roundtrip_f" >"$T/rt/f.out" || bad "roundtrip.f90 exited $?"
     LD_LIBRARY_PATH="$P/lib" "$T/rt/roundtrip_c" >"$T/rt/c.out" || bad "roundtrip.c exited $?"
     if diff "$T/rt/c.out" "$T/rt/f.out" >"$T/rt/diff"; then
-        echo "fortran: round trip ok ($(wc -l <"$T/rt/c.out" | tr -d ' ') lines the same in C and Fortran)"
+        lines=$(wc -l <"$T/rt/c.out" | tr -d ' ')
+        echo "fortran: round trip ok ($lines lines the same in C and Fortran)"
     else
         head -20 "$T/rt/diff"
         bad "roundtrip.f90 and roundtrip.c differ (< C, > Fortran)"
@@ -102,7 +104,8 @@ if (cd "$T/ex" && $FC $FFLAGS $(pkg-config --cflags viv) -o taut_string "$src" t
              /^forces finite: yes$/ { fin = 1 }
              END { if (!(rms > 0.05 && rms < 1)) print "max cf rms / D = " rms " outside (0.05, 1)"
                    if (!(il > 0)) print "the mean in-line displacement " il " is not downstream"
-                   if (!(fq > 0.9 * fs && fq < 1.1 * fs)) print "lift wake at " fq " Hz, St U / D " fs
+                   if (!(fq > 0.9 * fs && fq < 1.1 * fs))
+                       print "lift wake at " fq " Hz, St U / D " fs
                    if (!fin) print "a force was not finite" }' "$T/ex/out" >"$T/ex/bad"
         [ -s "$T/ex/bad" ] && bad "taut_string: $(cat "$T/ex/bad")"
     else
