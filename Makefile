@@ -81,7 +81,7 @@ BENCH_BIN := $(BENCH_SRC:test/bench/%.c=$(B)/bench/%)
 EXAMPLE_PROGS := readme_example sweep forward_uq calibrate consumer
 EXAMPLES := $(B)/bin/viv $(addprefix $(B)/bin/,$(EXAMPLE_PROGS))
 
-.PHONY: all tests deps-lib deps-test check check-slow check-docrefs check-unit check-unit-slow check-fast \
+.PHONY: all tests deps-lib deps-test check check-slow check-docrefs check-fortran check-unit check-unit-slow check-fast \
         check-cli check-study check-abi check-install check-cxx check-readme check-examples \
         check-sanitize check-sanitize-slow check-valgrind check-valgrind-smoke check-clang demo \
         bench docs install uninstall abi-baseline clean deps deps-demo
@@ -184,6 +184,12 @@ check-study: $(B)/bin/viv
 check-docrefs:
 	sh test/docrefs.sh
 
+# The Fortran binding (include/viv/viv.f90, docs/fortran.md), a few seconds: built with
+# gfortran against a staged install, its interfaces checked against the C prototypes and
+# by a C/Fortran round trip, and examples/fortran/taut_string.f90 run through pkg-config.
+check-fortran: all deps-test
+	sh test/fortran.sh $(B)
+
 check-readme: all
 	sh test/readme.sh README.md examples/readme_example.c $(B)/bin/readme_example docs/tutorial.md $(B)
 
@@ -230,7 +236,8 @@ check-sanitize-slow:
 # The longest first, so that make -j starts them first (check-sanitize and check-clang
 # build on their own, beside the main build).
 CHECK := all tests check-sanitize check-clang check-unit check-cli check-study check-readme \
-    check-install check-examples check-cxx check-abi check-docrefs docs check-valgrind-smoke
+    check-install check-examples check-cxx check-abi check-docrefs check-fortran docs \
+    check-valgrind-smoke
 CHECK_SLOW := all tests check-sanitize-slow check-unit-slow check-valgrind
 
 # Both run their targets in parallel, one job per core (CHECK_JOBS), unless make was
@@ -281,7 +288,8 @@ SUBST = sed -e 's|@PREFIX@|$(PREFIX)|g' -e 's|@LIBDIR@|$(call pc_dir,$(LIBDIR))|
 INSTALLED = $(LIBDIR)/libviv.so.$(VERSION) $(LIBDIR)/$(SONAME) $(LIBDIR)/libviv.so \
     $(LIBDIR)/libviv.a $(LIBDIR)/pkgconfig/viv.pc $(LIBDIR)/cmake/viv/vivConfig.cmake \
     $(LIBDIR)/cmake/viv/vivConfigVersion.cmake $(INCDIR)/viv.h \
-    $(addprefix $(INCDIR)/viv/,$(notdir $(wildcard include/viv/*.h))) $(BINDIR)/viv \
+    $(addprefix $(INCDIR)/viv/,$(notdir $(wildcard include/viv/*.h))) $(INCDIR)/viv/viv.f90 \
+    $(BINDIR)/viv \
     $(MANDIR)/man1/viv.1 $(MANDIR)/man3/libviv.3
 
 # viv is copied as built when BINDIR -> LIBDIR is ../lib, as in $(B).  Otherwise (say
@@ -301,6 +309,8 @@ install: all
 	install -m 644 $(STLIB) $(DESTDIR)$(LIBDIR)/
 	install -m 644 include/viv.h $(DESTDIR)$(INCDIR)/
 	install -m 644 include/viv/*.h $(DESTDIR)$(INCDIR)/viv/
+	@# The Fortran binding as source (docs/fortran.md): .mod files are compiler-specific.
+	install -m 644 include/viv/viv.f90 $(DESTDIR)$(INCDIR)/viv/
 	$(SUBST) pkgconfig/viv.pc.in > $(DESTDIR)$(LIBDIR)/pkgconfig/viv.pc
 	$(SUBST) pkgconfig/vivConfig.cmake.in > $(DESTDIR)$(LIBDIR)/cmake/viv/vivConfig.cmake
 	$(SUBST) pkgconfig/vivConfigVersion.cmake.in > $(DESTDIR)$(LIBDIR)/cmake/viv/vivConfigVersion.cmake
