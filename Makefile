@@ -52,7 +52,7 @@ EXAMPLES := $(B)/bin/viv $(addprefix $(B)/bin/,$(EXAMPLE_PROGS))
         check-readme check-examples check-sanitize check-valgrind check-clang demo bench docs install uninstall \
         abi-baseline clean deps deps-demo
 
-all: deps-lib $(SHLIB) $(STLIB) $(EXAMPLES)
+all: deps-lib $(SHLIB) $(STLIB) $(EXAMPLES) $(B)/bin/riser
 
 # ---------------------------------------------------------------- library
 $(B)/obj/lib/%.o: lib/%.c $(HEADERS) $(wildcard lib/*/*.h) | deps-lib
@@ -102,7 +102,7 @@ $(B)/bench/%: test/bench/%.c $(wildcard test/*.h test/bench/*.h) $(SHLIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_ALL) -Itest/bench -o $@ $< $(LINK_VIV)
 
-check: all deps-test check-docrefs check-unit check-cli check-study check-readme check-examples check-abi check-cxx check-install docs \
+check: all deps-test check-riser check-docrefs check-unit check-cli check-study check-readme check-examples check-abi check-cxx check-install docs \
        check-clang check-sanitize check-valgrind
 	@echo "make check: all passed"
 
@@ -161,6 +161,43 @@ check-valgrind: $(TEST_BIN)
 
 check-fast: $(TEST_BIN)
 	@for t in $(TEST_BIN); do echo "== fast $$t"; VIV_TEST_TIER=fast $$t || exit 1; done
+
+# ================================================= riser (issue 9: the tensioned-riser FE host)
+# examples/riser/ is the Delta Flume riser, an FE host over the public API (docs/riser.md).
+#   build/bin/riser      the host;  make check-riser (in make check): FE eigenfrequencies
+#   against the closed form and Chaplin et al. (2005) Table 2, a short VIV smoke run;
+#   make check-riser-slow: the mesh/dt/run-length convergence of one case;
+#   make demo-riser: the nine cases into out/riser/.
+RISER_SRC := $(sort $(wildcard examples/riser/*.c))
+RISER_OBJ := $(RISER_SRC:%.c=$(B)/obj/%.o)
+
+$(B)/obj/examples/riser/%.o: examples/riser/%.c $(HEADERS) $(wildcard examples/riser/*.h)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_ALL) -Iexamples/riser -c $< -o $@
+
+$(B)/bin/riser: $(RISER_OBJ) $(SHLIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(LDFLAGS_EXTRA) -o $@ $(RISER_OBJ) $(LINK_VIV)
+
+# The FE part alone (fe.c, eigen.c) under cmocka: the eigenfrequency tests.
+$(B)/test/riser_fe: test/riser_fe.c $(B)/obj/examples/riser/fe.o $(B)/obj/examples/riser/eigen.o | deps-test
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_ALL) -Iexamples/riser -Itest -o $@ $^ -lgsl -lgslcblas -lm -lcmocka
+
+check-riser: $(B)/bin/riser $(B)/test/riser_fe
+	$(B)/test/riser_fe
+	sh test/riser.sh $(B)/bin/riser
+
+check-riser-slow: $(B)/bin/riser
+	sh test/riser.sh --slow $(B)/bin/riser
+
+check-slow: check-riser-slow
+
+demo-riser: $(B)/bin/riser deps-demo
+	sh examples/riser/demo.sh $(B)/bin/riser out/riser
+
+.PHONY: check-riser check-riser-slow check-slow demo-riser
+# ============================================================================ end of riser
 
 # ------------------------------------------------------------- demo, bench
 demo: all deps-demo

@@ -1,0 +1,58 @@
+/*
+ * The time march of the riser host: implicit Newmark (average
+ * acceleration) on the beam of fe.h, loaded by one viv_strips strip per
+ * node through viv_strips_trial() in the equilibrium iterations and
+ * viv_strips_commit() at the end of each step (docs/riser.md).
+ */
+#ifndef RISER_MARCH_H
+#define RISER_MARCH_H
+
+#include "fe.h"
+#include "measure.h"
+
+/** A strip parameter set by name on every strip (viv_strips_fill_param()). */
+struct riser_set {
+    const char *name;
+    double value;
+};
+
+/** One VIV run. */
+struct riser_case {
+    double current;    /* uniform current U in x [m/s] */
+    double z_current;  /* current over 0 <= z <= z_current, still water above [m] */
+    int elements;
+    double dt;         /* host step [s] */
+    double t_end;      /* run length [s] */
+    double window;     /* measuring window, the last `window` seconds [s] */
+    double ramp;       /* ramp-in of the VIV force [s] */
+    double zeta;       /* Rayleigh damping ratio at modes 1 and 8 */
+    double tol;        /* equilibrium iterations: displacement change below tol * D */
+    int max_iter;
+    const struct riser_set *sets;
+    int nsets;
+    double space_time;  /* length of the space-time record at the end [s] (0: none) */
+};
+
+/** Numbers about the run itself. */
+struct riser_stats {
+    long steps;
+    double iters_mean;  /* equilibrium iterations per step */
+    int iters_max;
+    long substeps_max;  /* largest wake sub-steps per host step */
+    double alpha, beta; /* Rayleigh coefficients */
+};
+
+/** Status of riser_march beyond 0 (success). */
+enum { RISER_EFAIL = 1, RISER_EUSAGE = 2 };
+
+/**
+ * March the case from rest, the strips at the seed's wake parameters with
+ * the riser's diameter and the case's --set overrides, and measure over
+ * the window into `meas` (created here; free with riser_measure_free()).
+ * Returns 0, RISER_EUSAGE (a --set the strips refuse) or RISER_EFAIL, with
+ * one line in `err`.
+ */
+int riser_march(const struct riser_props *p, const struct riser_case *c,
+                struct riser_measure *meas, struct riser_stats *st, char *err, size_t errsz);
+
+#endif /* RISER_MARCH_H */
