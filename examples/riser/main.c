@@ -18,6 +18,7 @@
 #include <unistd.h>
 
 #include <gsl/gsl_errno.h>
+#include <viv.h>
 
 #include "fe.h"
 #include "march.h"
@@ -297,6 +298,15 @@ int main(int argc, char **argv)
     }
     double run_time = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
     riser_measure_summary(&m, p.diameter, &s);
+    /* The Strouhal frequency of the current, for comparison with f_cf_hz. */
+    double st_number = 0.19;
+    viv_model *model = NULL;
+    if (viv_model_new(&model) == 0)
+        viv_model_get(model, "St", &st_number);
+    viv_model_free(model);
+    for (int k = 0; k < nsets; k++)
+        if (strcmp(sets[k].name, "St") == 0)
+            st_number = sets[k].value;
     struct out o = {&m, p.diameter};
     if (out_path && write_file(out_path, fill_envelopes, &o) != 0) {
         fprintf(stderr, "riser: -o %s: cannot write: %s\n", out_path, strerror(errno));
@@ -314,7 +324,7 @@ int main(int argc, char **argv)
     printf("%.17g,%.17g,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%.17g,%.17g,%.17g,"
            "%.6g,%ld,%.3f\n",
            c.current, t_top, s.dominant_mode, s.max_cf_d, s.max_mean_il_d, s.f_cf_hz,
-           s.z_max_cf, s.z_max_il, s.mode_rms_d, 0.19 * c.current / p.diameter, c.elements,
+           s.z_max_cf, s.z_max_il, s.mode_rms_d, st_number * c.current / p.diameter, c.elements,
            c.dt, c.t_end, c.window, st.iters_mean, st.substeps_max, run_time);
     riser_measure_free(&m);
     return 0;

@@ -127,8 +127,11 @@ static int setup(struct march *w, char *err, size_t errsz)
     const struct riser_props *p = w->p;
     const struct riser_case *c = w->c;
     int n, nd;
-    if (riser_fe_new(&w->fe, p, c->elements, err, errsz) != 0)
+    char msg[256];
+    if (riser_fe_new(&w->fe, p, c->elements, msg, sizeof msg) != 0) {
+        snprintf(err, errsz, "--top-tension: %s", msg);
         return RISER_EUSAGE;
+    }
     n = w->fe.nnode;
     nd = w->fe.ndof;
     double rayl_a, rayl_b;
@@ -163,11 +166,21 @@ static int setup(struct march *w, char *err, size_t errsz)
         snprintf(err, errsz, "the effective stiffness or the mass is not positive definite");
         return RISER_EFAIL;
     }
-    /* One strip per node, its tributary length; current in x below z_current. */
+    /* One strip per node over its tributary length [z - h/2, z + h/2].  A strip whose tributary
+     * reaches into the current is in the current, and loads only the part of its tributary that
+     * is: the length in current is then exactly z_current whatever the mesh (with a strip simply
+     * in or out by its node, the mean drag converged only at first order in h).  The still-water
+     * drag of the rest of that one tributary is left out. */
     for (int i = 0; i < n; i++) {
-        w->z[i] = i * w->fe.h;
-        w->trib[i] = (i == 0 || i == n - 1) ? 0.5 * w->fe.h : w->fe.h;
-        w->flow[3 * i] = w->z[i] <= c->z_current + 1e-9 ? c->current : 0.0;
+        double h = w->fe.h, lo = fmax(i * h - 0.5 * h, 0.0);
+        double hi = fmin(i * h + 0.5 * h, p->length);
+        double wet = fmin(hi, c->z_current) - lo;
+        w->z[i] = i * h;
+        w->trib[i] = hi - lo;
+        if (wet > 1e-12 * h && c->current > 0.0) {
+            w->flow[3 * i] = c->current;
+            w->trib[i] = fmin(wet, hi - lo);
+        }
     }
     if (viv_strips_new(&w->s, (size_t)n, NULL) != 0) {
         snprintf(err, errsz, "viv_strips_new: %s", viv_last_errmsg());

@@ -1,0 +1,86 @@
+#!/bin/sh
+# The riser host end to end (docs/riser.md): the CLI's interface, its errors, and a short VIV
+# run.  Usage: riser.sh [--slow] build/bin/riser
+#   fast (make check-riser):  eigen output, usage errors (exit 2), one short VIV run: the CSV
+#                             shape and sane values (about 2 s)
+#   --slow (check-riser-slow): the convergence of case 9 (U 0.95 m/s, 1002 N) in mesh, dt and
+#                             run length, within the tolerances docs/riser.md states
+set -u
+slow=0
+[ "${1:-}" = --slow ] && { slow=1; shift; }
+R=${1:?usage: riser.sh [--slow] RISER}
+T=$(mktemp -d "${TMPDIR:-/tmp}/riser.XXXXXX") || exit 2
+trap 'rm -rf "$T"' EXIT
+fail=0
+ok() { echo "ok: $1"; }
+bad() { echo "FAIL: $1" >&2; fail=1; }
+
+# column NAME of a header + one row CSV file
+col() { awk -F, -v n="$1" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == n) c = i }
+                           NR == 2 { print $c }' "$2"; }
+# awk test: in RANGE lo hi
+within() { awk -v x="$1" -v lo="$2" -v hi="$3" 'BEGIN { exit !(x + 0 == x && x >= lo && x <= hi) }'; }
+
+if [ $slow = 0 ]; then
+    # --eigen: mode,f_hz, first mode of the 389 N riser within 5 % of the measured 0.405 Hz
+    if "$R" --eigen --top-tension 389 --modes 7 >"$T/eig.csv" &&
+        [ "$(head -1 "$T/eig.csv")" = mode,f_hz ] && [ "$(wc -l <"$T/eig.csv")" -eq 8 ] &&
+        within "$(sed -n 2p "$T/eig.csv" | cut -d, -f2)" 0.385 0.425; then
+        ok "--eigen prints mode,f_hz"
+    else bad "--eigen"; fi
+
+    # usage errors: exit 2 and one line on stderr
+    for args in "--top-tension 400" "--current 0.3" "--current x --top-tension 400" \
+        "--current 0.3 --top-tension 100" "--current 0.3 --top-tension 400 --bogus" \
+        "--current 0.3 --top-tension 400 --elements 2" \
+        "--current 0.3 --top-tension 400 --set St" \
+        "--current 0.3 --top-tension 400 --set nosuch=1 --t-end 1 --window 1" \
+        "--current 0.3 --top-tension 400 --t-end 10 --window 20"; do
+        # shellcheck disable=SC2086
+        "$R" $args >"$T/out" 2>"$T/err"
+        rc=$?
+        if [ $rc -eq 2 ] && [ "$(wc -l <"$T/err")" -eq 1 ] && [ ! -s "$T/out" ]; then
+            ok "usage error: $args ($(cat "$T/err"))"
+        else bad "usage error '$args': exit $rc, $(wc -l <"$T/err") lines"; fi
+    done
+
+    # a short VIV run (case 3, 20 s): one CSV row with the interface columns, sane values
+    if "$R" --current 0.31 --top-tension 457 --t-end 20 --window 10 -o "$T/env.csv" \
+        >"$T/run.csv" 2>"$T/err"; then
+        ok "short run of case 3"
+    else bad "short run: $(cat "$T/err")"; fi
+    [ "$(wc -l <"$T/run.csv")" -eq 2 ] || bad "run: not a header and one row"
+    for c in current top_tension dominant_mode_cf max_cf_d max_mean_il_d f_cf_hz; do
+        [ -n "$(col $c "$T/run.csv")" ] || bad "run: no column $c"
+    done
+    within "$(col current "$T/run.csv")" 0.31 0.31 || bad "run: current"
+    within "$(col top_tension "$T/run.csv")" 457 457 || bad "run: top_tension"
+    within "$(col dominant_mode_cf "$T/run.csv")" 1 20 || bad "run: dominant_mode_cf"
+    within "$(col max_cf_d "$T/run.csv")" 0.01 3 || bad "run: max_cf_d"
+    within "$(col max_mean_il_d "$T/run.csv")" 0.1 30 || bad "run: max_mean_il_d"
+    # the cross-flow frequency is near the Strouhal frequency 0.19 U / D = 2.10 Hz
+    within "$(col f_cf_hz "$T/run.csv")" 1.0 3.2 || bad "run: f_cf_hz"
+    if [ "$(head -1 "$T/env.csv")" = z,cf_rms_d,cf_max_d,il_mean_d,il_rms_d ] &&
+        [ "$(wc -l <"$T/env.csv")" -eq 82 ] &&
+        awk -F, 'NR > 1 && (NF != 5 || $3 < 0 || $1 < 0 || $1 > 13.12 + 1e-9) { e = 1 }
+                 NR == 2 && $3 != 0 { e = 1 } END { exit e }' "$T/env.csv"; then
+        ok "-o writes the envelopes (81 nodes, zero at the joint)"
+    else bad "-o envelopes"; fi
+else
+    # convergence of case 9: the default (80 elements, dt 2 ms, 120 s / window 60 s) against
+    # 160 elements, dt 1 ms, and 240 s / window 120 s
+    run() { "$R" --current 0.95 --top-tension 1002 "$@" | tail -1; }
+    base=$(run) || bad "case 9"
+    for alt in "--elements 160" "--dt 0.001" "--t-end 240 --window 120"; do
+        # shellcheck disable=SC2086
+        row=$(run $alt) || { bad "case 9 $alt"; continue; }
+        if printf '%s\n%s\n' "$base" "$row" | awk -F, '
+            NR == 1 { m = $3; a = $4; i = $5; f = $6 }
+            NR == 2 { exit !($3 == m && (($4 - a) / a)^2 < 0.02^2 && (($5 - i) / i)^2 < 0.01^2 &&
+                            (($6 - f) / f)^2 < 0.01^2) }'; then
+            ok "case 9 converged against $alt: $(echo "$row" | cut -d, -f3-6)"
+        else bad "case 9 not converged against $alt: $base | $row"; fi
+    done
+fi
+[ $fail = 0 ] && echo "riser.sh: all passed"
+exit $fail
