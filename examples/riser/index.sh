@@ -19,7 +19,9 @@ acceleration with dt 2 ms, 120 s from rest (VIV force ramped in over 10 s), meas
 the last 60 s.
 
 Time: the 15 runs (nine cases, six convergence runs) took $2 s on 2 cores (two at a time);
-the whole demo $3 s. Plots made: $4.
+the whole demo $3 s (wall time, on a machine shared with other work: the sum of the runs' own
+wall times is $(awk -F, 'FNR > 1 { s += $NF } END { printf "%.1f", s }' "$OUT/summary.csv" "$OUT/convergence.csv") s,
+one thread each). Plots made: $4.
 
 ## The nine cases (summary.csv)
 
@@ -49,8 +51,8 @@ $(table "$OUT/eigen.csv")
 
 ## Plots
 
-- \`envelopes_cf.png\`: the cross-flow envelope (half peak-to-peak / D) along the riser, the
-  nine cases; the dashed line is the top of the current.
+- \`envelopes_cf.png\`: the cross-flow envelope along the riser, one panel per case: half
+  peak-to-peak / D (solid) and r.m.s. / D (dashed); the dotted line is the top of the current.
 - \`envelopes_il.png\`: the time-mean in-line displacement / D along the riser (solid) and its
   r.m.s. about the mean, times 10 (dotted).
 - \`mode_freq.png\`: the dominant cross-flow mode against current (with the five measured

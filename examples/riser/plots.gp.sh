@@ -19,13 +19,23 @@ set key outside right
 set grid
 
 set output "envelopes_cf.png"
-set title "Cross-flow envelope: half peak-to-peak / D along the riser (current below the dashed line)"
-set xlabel "A_{cf} / D"
-set ylabel "z above the lower joint [m]"
+set terminal pngcairo size 1200,1100 font ",10"
+set multiplot layout 3,3 title "Cross-flow envelope along the riser: half peak-to-peak / D (solid), r.m.s. / D (dashed); current below the dotted line"
+set xrange [0:0.3]
 set yrange [0:13.12]
-set arrow 1 from graph 0, first 5.94 to graph 1, first 5.94 nohead dt 2 lc rgb "gray30"
-plot for [c=1:9] sprintf("envelopes_case%d.csv", c) every ::1 using 3:1 with lines lw 2 \
-     title sprintf("case %d", c)
+set key off
+set arrow 1 from graph 0, first 5.94 to graph 1, first 5.94 nohead dt 3 lc rgb "gray30"
+do for [c=1:9] {
+    set title sprintf("case %d: %s", c, system(sprintf("awk -F, 'NR == %d + 1 { printf \"U %%s m/s, %%s N, mode %%s\", $2, $3, $4 }' summary.csv", c)))
+    set xlabel "A_{cf} / D"
+    set ylabel "z [m]"
+    plot sprintf("envelopes_case%d.csv", c) every ::1 using 3:1 with lines lw 2 lc rgb "#9400d3", \
+         sprintf("envelopes_case%d.csv", c) every ::1 using 2:1 with lines dt 2 lw 1.5 lc rgb "#009e73"
+}
+unset multiplot
+set xrange [*:*]
+set terminal pngcairo size 1100,700 font ",11"
+set key outside right
 
 set output "envelopes_il.png"
 set title "In-line: time-mean displacement / D (solid) and r.m.s. about the mean x 10 (dotted)"
