@@ -81,12 +81,13 @@ BENCH_BIN := $(BENCH_SRC:test/bench/%.c=$(B)/bench/%)
 EXAMPLE_PROGS := readme_example sweep forward_uq calibrate consumer
 EXAMPLES := $(B)/bin/viv $(addprefix $(B)/bin/,$(EXAMPLE_PROGS))
 
-.PHONY: all tests deps-lib deps-test check check-slow check-docrefs check-fortran check-unit check-unit-slow check-fast \
+.PHONY: all tests deps-lib deps-test check check-slow check-docrefs check-fortran check-riser \
+        check-riser-slow demo-riser check-unit check-unit-slow check-fast \
         check-cli check-study check-abi check-install check-cxx check-readme check-examples \
         check-sanitize check-sanitize-slow check-valgrind check-valgrind-smoke check-clang demo \
         bench docs install uninstall abi-baseline clean deps deps-demo
 
-all: deps-lib $(SHLIB) $(STLIB) $(EXAMPLES)
+all: deps-lib $(SHLIB) $(STLIB) $(EXAMPLES) $(B)/bin/riser
 
 # ---------------------------------------------------------------- library
 $(B)/obj/lib/%.o: lib/%.c $(FLAGS_STAMP) | deps-lib
@@ -236,9 +237,9 @@ check-sanitize-slow:
 # The longest first, so that make -j starts them first (check-sanitize and check-clang
 # build on their own, beside the main build).
 CHECK := all tests check-sanitize check-clang check-unit check-cli check-study check-readme \
-    check-install check-examples check-cxx check-abi check-docrefs check-fortran docs \
+    check-install check-examples check-cxx check-abi check-docrefs check-fortran check-riser docs \
     check-valgrind-smoke
-CHECK_SLOW := all tests check-sanitize-slow check-unit-slow check-valgrind
+CHECK_SLOW := all tests check-sanitize-slow check-unit-slow check-valgrind check-riser-slow
 
 # Both run their targets in parallel, one job per core (CHECK_JOBS), unless make was
 # started with -j already, with output kept per target (-Otarget), and warnings as errors.
@@ -251,6 +252,40 @@ check: deps-test
 check-slow: deps-test
 	$(CHECK_MAKE) $(CHECK_SLOW)
 	@echo "make check-slow: all passed"
+
+# ------------------------------------------------------------------ riser
+# examples/riser/: the Delta Flume riser, an FE host over the public API (docs/riser.md).
+# check-riser (in make check, seconds): FE eigenfrequencies against the closed form and
+# Chaplin et al. (2005) Table 2, the CLI, a short VIV run; check-riser-slow (in make
+# check-slow): the mesh, dt and run-length convergence of one case; demo-riser: the nine
+# cases into out/riser/.
+RISER_SRC := $(sort $(wildcard examples/riser/*.c))
+RISER_OBJ := $(RISER_SRC:%.c=$(B)/obj/%.o)
+
+$(B)/obj/examples/riser/%.o: examples/riser/%.c $(FLAGS_STAMP)
+	@mkdir -p $(dir $@)
+	$(COMPILE) -Iexamples/riser $(CFLAGS) -c $< -o $@
+
+$(B)/bin/riser: $(RISER_OBJ) $(SHLIB)
+	@mkdir -p $(dir $@)
+	$(LINK) -o $@ $(RISER_OBJ) $(LINK_VIV) $(LDLIBS)
+
+# The FE part alone (fe.c, eigen.c) under cmocka: the eigenfrequency tests.
+$(B)/test/riser_fe: test/riser_fe.c $(B)/obj/examples/riser/fe.o $(B)/obj/examples/riser/eigen.o \
+    $(FLAGS_STAMP) | deps-test
+	@mkdir -p $(dir $@)
+	$(COMPILE) -Iexamples/riser -Itest $(CFLAGS) $(LDFLAGS) -o $@ $(filter %.c %.o,$^) \
+	    -lgsl -lgslcblas -lm -lcmocka $(LDLIBS)
+
+check-riser: $(B)/bin/riser $(B)/test/riser_fe
+	sh test/run.sh $(B)/test/riser_fe
+	sh test/riser.sh $(B)/bin/riser
+
+check-riser-slow: $(B)/bin/riser
+	sh test/riser.sh --slow $(B)/bin/riser
+
+demo-riser: $(B)/bin/riser deps-demo
+	sh examples/riser/demo.sh $(B)/bin/riser out/riser
 
 # ------------------------------------------------------------- demo, bench
 demo: all deps-demo
@@ -336,5 +371,5 @@ clean:
 	rm -rf $(B)
 
 # The header dependencies -MMD wrote (none before the first build).
--include $(LIB_OBJ:.o=.d) $(VIV_OBJ:.o=.d) $(TEST_BIN:=.d) $(BENCH_BIN:=.d) \
+-include $(LIB_OBJ:.o=.d) $(VIV_OBJ:.o=.d) $(RISER_OBJ:.o=.d) $(TEST_BIN:=.d) $(BENCH_BIN:=.d) \
     $(addsuffix .d,$(addprefix $(B)/bin/,$(EXAMPLE_PROGS)))
