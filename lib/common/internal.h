@@ -44,6 +44,18 @@ typedef struct {
 void vivp_log(const vivp_logger *log, int level, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
 
+/* Every allocation of the library (alloc.c): malloc, calloc and realloc,
+ * except that a test can make them fail from a chosen one on. */
+void *vivp_malloc(size_t size);
+void *vivp_calloc(size_t n, size_t size);
+void *vivp_realloc(void *p, size_t size);
+
+/* Test-only, reached by linking libviv.a (never exported): from now on the
+ * n-th allocation through vivp_malloc/calloc/realloc and every later one
+ * fail (counted over all threads, from 1); n = 0 turns this off.  Returns
+ * how many allocations were counted since the previous call. */
+long vivp_alloc_fail_at(long n);
+
 /* 1 when x is neither NaN nor infinite. */
 static inline int vivp_finite(double x) { return isfinite(x); }
 

@@ -11,9 +11,9 @@ int viv_integrator_new(viv_integrator **out, int n)
         return vivp_fail_null(NULL, __func__, "out");
     if (n < 1 || n > 1000000)
         return vivp_fail(NULL, VIV_EINVAL, "%s: n = %d outside 1..1000000", __func__, n);
-    viv_integrator *ig = calloc(1, sizeof *ig);
+    viv_integrator *ig = vivp_calloc(1, sizeof *ig);
     /* y, dydt, k2..k7 (k[1..6]), y_new, y_stage, rcont (5n) */
-    double *block = calloc((size_t)n * 15, sizeof *block);
+    double *block = vivp_calloc((size_t)n * 15, sizeof *block);
     if (!ig || !block) {
         free(ig);
         free(block);
@@ -96,7 +96,7 @@ int viv_integrator_set_atol_vector(viv_integrator *ig, const double *atol)
         if (!vivp_finite(atol[i]) || atol[i] < 0)
             return vivp_fail(ig->err, VIV_EINVAL,
                             "atol[%d] = %g is invalid: must be finite and >= 0", i, atol[i]);
-    if (!ig->atol_vec && !(ig->atol_vec = malloc((size_t)ig->n * sizeof *atol)))
+    if (!ig->atol_vec && !(ig->atol_vec = vivp_malloc((size_t)ig->n * sizeof *atol)))
         return vivp_fail(ig->err, VIV_ENOMEM, "out of memory");
     memcpy(ig->atol_vec, atol, (size_t)ig->n * sizeof *atol);
     return VIV_OK;
@@ -155,7 +155,7 @@ int viv_integrator_add_event(viv_integrator *ig, viv_event_fn g, int direction, 
                         "event function is NULL or direction %d is not -1, 0 or 1", direction);
     if (ig->nevents == ig->events_cap) {
         int cap = ig->events_cap ? 2 * ig->events_cap : 4;
-        viv_event *ev = realloc(ig->events, (size_t)cap * sizeof *ev);
+        viv_event *ev = vivp_realloc(ig->events, (size_t)cap * sizeof *ev);
         if (!ev)
             return vivp_fail(ig->err, VIV_ENOMEM, "out of memory");
         ig->events = ev;

@@ -22,7 +22,7 @@ int viv_response_new(viv_response **out)
 {
     if (!out)
         return vivp_fail_null(NULL, __func__, "out");
-    viv_response *r = calloc(1, sizeof *r);
+    viv_response *r = vivp_calloc(1, sizeof *r);
     if (!r)
         return vivp_fail(NULL, VIV_ENOMEM, "%s: out of memory", __func__);
     if (vivp_worker_init(&r->main)) {
@@ -158,9 +158,9 @@ int viv_response_sweep(viv_response *r, const viv_model *model, const double *ur
     if (rc || (rc = check_ur(r, ur, n)) || n == 0)
         return rc;
     int nt = thread_count(r, n);
-    viv_worker *w = calloc((size_t)nt, sizeof *w);
-    viv_model **m = calloc((size_t)nt, sizeof *m);
-    int *status = calloc(n, sizeof *status);
+    viv_worker *w = vivp_calloc((size_t)nt, sizeof *w);
+    viv_model **m = vivp_calloc((size_t)nt, sizeof *m);
+    int *status = vivp_calloc(n, sizeof *status);
     int ok = w && m && status;
     for (int k = 0; ok && k < nt; k++)
         ok = vivp_worker_init(&w[k]) == 0 && viv_model_copy(&m[k], model) == 0;

@@ -94,7 +94,7 @@ static int keep_step(viv_worker *w)
 {
     if (w->win_len + WIN_REC > w->win_cap) {
         size_t cap = w->win_cap ? 2 * w->win_cap : 1024 * WIN_REC;
-        double *p = realloc(w->win, cap * sizeof *p);
+        double *p = vivp_realloc(w->win, cap * sizeof *p);
         if (!p)
             return VIV_ENOMEM;
         w->win = p;

@@ -54,17 +54,17 @@ void vivp_chains_install(viv_mcmc *m, viv_chain *c, long done)
 viv_chain *vivp_chains_alloc(const viv_mcmc *m)
 {
     size_t d = (size_t)m->d;
-    viv_chain *c = calloc((size_t)m->nchains, sizeof *c);
+    viv_chain *c = vivp_calloc((size_t)m->nchains, sizeof *c);
     if (!c)
         return NULL;
     for (int k = 0; k < m->nchains; k++) {
         viv_chain *ck = &c[k];
-        ck->x = calloc(d, sizeof(double));
-        ck->mean = calloc(d, sizeof(double));
-        ck->cov = calloc(d * d, sizeof(double));
-        ck->chol = calloc(d * d, sizeof(double));
-        ck->work = calloc(work_size(m), sizeof(double));
-        ck->samples = malloc(sizeof(double) * (d + 1) * (size_t)m->nsamples);
+        ck->x = vivp_calloc(d, sizeof(double));
+        ck->mean = vivp_calloc(d, sizeof(double));
+        ck->cov = vivp_calloc(d * d, sizeof(double));
+        ck->chol = vivp_calloc(d * d, sizeof(double));
+        ck->work = vivp_calloc(work_size(m), sizeof(double));
+        ck->samples = vivp_malloc(sizeof(double) * (d + 1) * (size_t)m->nsamples);
         ck->rng = gsl_rng_alloc(gsl_rng_mt19937);
         if (!ck->x || !ck->mean || !ck->cov || !ck->chol || !ck->work || !ck->samples || !ck->rng) {
             vivp_chains_destroy(c, m->nchains);
@@ -151,7 +151,7 @@ static int init_chains(viv_mcmc *m, viv_chain **out)
     if (rc != 0)
         return rc;
     viv_chain *c = vivp_chains_alloc(m);
-    double *cov = malloc(sizeof *cov * d * d * 2);
+    double *cov = vivp_malloc(sizeof *cov * d * d * 2);
     if (!c || !cov) {
         vivp_chains_destroy(c, m->nchains);
         free(cov);

@@ -121,12 +121,12 @@ static int read_file(char *err, const char *path, unsigned char **buf, size_t *l
     if (!f)
         return vivp_fail(err, VIV_EIO, "cannot open checkpoint %s", path);
     size_t cap = 1 << 16, n = 0;
-    unsigned char *b = malloc(cap);
+    unsigned char *b = vivp_malloc(cap);
     while (b) {
         n += fread(b + n, 1, cap - n, f);
         if (n < cap)
             break;
-        unsigned char *nb = realloc(b, cap *= 2);
+        unsigned char *nb = vivp_realloc(b, cap *= 2);
         if (!nb)
             free(b);
         b = nb;

@@ -43,7 +43,7 @@ static int push(double **rows, size_t *n, size_t *cap, const double *row, int nc
 {
     if (*n == *cap) {
         size_t nc = *cap ? 2 * *cap : 256;
-        double *r = realloc(*rows, sizeof *r * nc * ncol);
+        double *r = vivp_realloc(*rows, sizeof *r * nc * ncol);
         if (!r)
             return VIV_ENOMEM;
         *rows = r;

@@ -18,12 +18,12 @@ int viv_mcmc_new(viv_mcmc **out, int d)
     if (d < 1 || d > 1000)
         return vivp_fail(NULL, VIV_EINVAL, "%s: d = %d outside 1..1000", __func__, d);
     *out = NULL;
-    viv_mcmc *m = calloc(1, sizeof *m);
+    viv_mcmc *m = vivp_calloc(1, sizeof *m);
     if (!m)
         return vivp_fail(NULL, VIV_ENOMEM, "%s: out of memory", __func__);
     m->d = d;
-    m->names = calloc((size_t)d, sizeof *m->names);
-    m->prior = calloc((size_t)d, sizeof *m->prior);
+    m->names = vivp_calloc((size_t)d, sizeof *m->names);
+    m->prior = vivp_calloc((size_t)d, sizeof *m->prior);
     if (!m->names || !m->prior) {
         viv_mcmc_free(m);
         return vivp_fail(NULL, VIV_ENOMEM, "%s: out of memory", __func__);
@@ -221,7 +221,7 @@ int viv_mcmc_set_proposal_cov(viv_mcmc *m, const double *cov)
     int d = m->d;
     if (!cov || !vivp_all_finite(cov, (size_t)d * d))
         return vivp_fail(m->err, VIV_EINVAL, "proposal covariance is NULL or not finite");
-    double *copy = malloc(sizeof *copy * d * d), *L = malloc(sizeof *L * d * d);
+    double *copy = vivp_malloc(sizeof *copy * d * d), *L = vivp_malloc(sizeof *L * d * d);
     if (!copy || !L) {
         free(copy);
         free(L);
@@ -275,8 +275,8 @@ int viv_mcmc_set_chains(viv_mcmc *m, int chains)
     CHECK_HANDLE(m);
     if (chains < 1 || chains > 4096)
         return vivp_fail(m->err, VIV_EINVAL, "chains = %d must be in 1..4096", chains);
-    double *starts = calloc((size_t)chains * m->d, sizeof *starts);
-    char *set = calloc((size_t)chains, 1);
+    double *starts = vivp_calloc((size_t)chains * m->d, sizeof *starts);
+    char *set = vivp_calloc((size_t)chains, 1);
     if (!starts || !set) {
         free(starts);
         free(set);
@@ -363,7 +363,7 @@ static int set_path(viv_mcmc *m, char **dst, const char *path)
     if (path) {
         if (!*path)
             return vivp_fail(m->err, VIV_EINVAL, "empty file name");
-        if (!(copy = malloc(strlen(path) + 1)))
+        if (!(copy = vivp_malloc(strlen(path) + 1)))
             return vivp_fail(m->err, VIV_ENOMEM, "out of memory for the file name %s", path);
         strcpy(copy, path);
     }

@@ -41,10 +41,10 @@ int viv_mcmc_set_gaussian(viv_mcmc *m, viv_mcmc_predict_fn f, void *user, size_t
     viv_gauss g = {f,
                    user,
                    n,
-                   malloc(sizeof(double) * n),
-                   malloc(sizeof(int) * n),
+                   vivp_malloc(sizeof(double) * n),
+                   vivp_malloc(sizeof(int) * n),
                    ngroups,
-                   malloc(sizeof(double) * ngroups),
+                   vivp_malloc(sizeof(double) * ngroups),
                    0.0,
                    NULL};
     if (!g.obs || !g.group || !g.inv2s2) {

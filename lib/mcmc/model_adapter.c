@@ -61,7 +61,7 @@ static int ws_init(const viv_mcmc_obs *o, obs_ws *w, size_t n)
         rc = viv_response_new(&w->resp);
     if (rc == 0)
         rc = ws_configure(o, w);
-    if (rc == 0 && n && !(w->states = malloc(sizeof *w->states * VIV_MODEL_NSTATE * n)))
+    if (rc == 0 && n && !(w->states = vivp_malloc(sizeof *w->states * VIV_MODEL_NSTATE * n)))
         rc = VIV_ENOMEM;
     if (rc != 0)
         ws_free(w);
@@ -71,7 +71,7 @@ static int ws_init(const viv_mcmc_obs *o, obs_ws *w, size_t n)
 /* Resize the main workspace's state buffer for n samples. */
 static int ws_reserve(obs_ws *w, size_t n)
 {
-    double *s = realloc(w->states, sizeof *s * VIV_MODEL_NSTATE * (n ? n : 1));
+    double *s = vivp_realloc(w->states, sizeof *s * VIV_MODEL_NSTATE * (n ? n : 1));
     if (!s)
         return VIV_ENOMEM;
     w->states = s;
@@ -92,7 +92,7 @@ int viv_mcmc_obs_new(viv_mcmc_obs **out, const viv_model *model)
     if (!out || !model)
         return vivp_fail_null(NULL, __func__, out ? "model" : "out");
     *out = NULL;
-    viv_mcmc_obs *o = calloc(1, sizeof *o);
+    viv_mcmc_obs *o = vivp_calloc(1, sizeof *o);
     if (!o)
         return vivp_fail(NULL, VIV_ENOMEM, "%s: out of memory", __func__);
     vivp_run_settings_of(NULL, &o->run);
@@ -137,8 +137,8 @@ int viv_mcmc_obs_set_params(viv_mcmc_obs *o, const char *const *names, int n)
             return vivp_fail(o->err, VIV_EINVAL, "unknown model parameter \"%s\"",
                             names[i] ? names[i] : "(null)");
     }
-    char(*p)[VIV_MCMC_NAME_SIZE] = calloc((size_t)n, sizeof *p);
-    const char **pv = calloc((size_t)n, sizeof *pv);
+    char(*p)[VIV_MCMC_NAME_SIZE] = vivp_calloc((size_t)n, sizeof *p);
+    const char **pv = vivp_calloc((size_t)n, sizeof *pv);
     if (!p || !pv) {
         free(p);
         free(pv);
@@ -206,7 +206,7 @@ static int set_data(viv_mcmc_obs *o, int observe, const double *x, const double 
                     size_t n)
 {
     int nc = data_cols[observe];
-    double *xs = malloc(sizeof *xs * n), *data = malloc(sizeof *data * n * nc);
+    double *xs = vivp_malloc(sizeof *xs * n), *data = vivp_malloc(sizeof *data * n * nc);
     int rc = xs && data ? ws_reserve(&o->main, observe == VIV_MCMC_OBS_SERIES ? n : 0) : VIV_ENOMEM;
     if (rc != 0) {
         free(xs);
@@ -280,7 +280,7 @@ int viv_mcmc_obs_read(viv_mcmc_obs *o, const char *path, int observe)
     int rc = vivp_csv_read(o->err, path, headers[observe], nc, &rows, &n);
     if (rc != 0)
         return rc;
-    double *cols = malloc(sizeof *cols * n * nc);
+    double *cols = vivp_malloc(sizeof *cols * n * nc);
     if (!cols) {
         free(rows);
         return vivp_fail(o->err, VIV_ENOMEM, "%s: out of memory", __func__);
@@ -430,7 +430,7 @@ static int prepare_cb(viv_mcmc *m, void *user)
                         "it again");
     if (o->nws >= m->nchains)
         return VIV_OK;
-    obs_ws *ws = realloc(o->ws, sizeof *ws * (size_t)m->nchains);
+    obs_ws *ws = vivp_realloc(o->ws, sizeof *ws * (size_t)m->nchains);
     if (!ws)
         return vivp_fail(m->err, VIV_ENOMEM, "out of memory for %d chain workspaces", m->nchains);
     o->ws = ws;
@@ -454,9 +454,9 @@ int viv_mcmc_obs_attach(viv_mcmc_obs *o, viv_mcmc *m, const double *sigma)
                         viv_mcmc_dim(m), o->nparam);
     int nc = data_cols[o->observe], nch = viv_mcmc_chains(m);
     size_t nobs = o->n * nc;
-    double *obs = malloc(sizeof *obs * nobs);
-    int *group = malloc(sizeof *group * nobs);
-    obs_ws *ws = calloc((size_t)nch, sizeof *ws);
+    double *obs = vivp_malloc(sizeof *obs * nobs);
+    int *group = vivp_malloc(sizeof *group * nobs);
+    obs_ws *ws = vivp_calloc((size_t)nch, sizeof *ws);
     int rc = obs && group && ws ? VIV_OK : VIV_ENOMEM, made = 0;
     for (; rc == 0 && made < nch; made++)
         if ((rc = ws_init(o, &ws[made], o->observe == VIV_MCMC_OBS_SERIES ? o->n : 0)) != 0)

@@ -61,7 +61,7 @@ static int pooled(const viv_mcmc *m, int k0, int k1, long burn, int param, doubl
                   size_t *nout, double *mean, double *sd)
 {
     size_t n = (size_t)(m->done - burn), stride = (size_t)m->d + 1, total = n * (k1 - k0);
-    double *v = malloc(sizeof *v * total);
+    double *v = vivp_malloc(sizeof *v * total);
     if (!v)
         return vivp_fail(NULL, VIV_ENOMEM, "out of memory for %zu samples", total);
     double s = 0, ss = 0;
@@ -92,7 +92,7 @@ int viv_mcmc_summary(const viv_mcmc *m, long burn, int chain, int param,
         return rc;
     int k0 = chain < 0 ? 0 : chain, k1 = chain < 0 ? m->nchains : chain + 1;
     size_t n = (size_t)(m->done - burn), stride = (size_t)m->d + 1, total;
-    const double **cols = malloc(sizeof *cols * (k1 - k0));
+    const double **cols = vivp_malloc(sizeof *cols * (k1 - k0));
     double *v = NULL, mean, sd;
     rc = cols ? pooled(m, k0, k1, burn, param, &v, &total, &mean, &sd)
               : vivp_fail(NULL, VIV_ENOMEM, "%s: out of memory", __func__);
@@ -130,7 +130,7 @@ int viv_mcmc_correlation(const viv_mcmc *m, long burn, double *corr)
     int rc = check_results(m, burn, 0, 2), d = m->d;
     if (rc != 0)
         return rc;
-    double *mean = calloc((size_t)d, sizeof *mean), *c = calloc((size_t)d * d, sizeof *c);
+    double *mean = vivp_calloc((size_t)d, sizeof *mean), *c = vivp_calloc((size_t)d * d, sizeof *c);
     if (!mean || !c) {
         free(mean);
         free(c);

@@ -31,7 +31,7 @@ int viv_model_new(viv_model **out)
 {
     if (!out)
         return vivp_fail_null(NULL, __func__, "out");
-    viv_model *m = calloc(1, sizeof *m);
+    viv_model *m = vivp_calloc(1, sizeof *m);
     if (!m)
         return vivp_fail(NULL, VIV_ENOMEM, "%s: out of memory", __func__);
     for (int i = 0; i < P_COUNT; i++)
@@ -46,7 +46,7 @@ int viv_model_copy(viv_model **out, const viv_model *src)
 {
     if (!out || !src)
         return vivp_fail_null(NULL, __func__, out ? "src" : "out");
-    viv_model *m = malloc(sizeof *m);
+    viv_model *m = vivp_malloc(sizeof *m);
     if (!m)
         return vivp_fail(NULL, VIV_ENOMEM, "%s: out of memory", __func__);
     *m = *src;

@@ -129,7 +129,7 @@ static int collect(const viv_sgc *s, group *g, const uint32_t *t)
         return VIV_OK;
     if (g->n == g->cap) {
         size_t cap = g->cap ? 2 * g->cap : 16;
-        uint32_t *p = realloc(g->idx, cap * d * sizeof *p);
+        uint32_t *p = vivp_realloc(g->idx, cap * d * sizeof *p);
         if (!p)
             return VIV_ENOMEM;
         g->idx = p;
@@ -190,7 +190,7 @@ static int step(viv_sgc *s)
         return VIV_OK;
     }
     size_t first = s->batch_first, n = s->np - first, nflag = 0;
-    candidate *c = malloc((n ? n : 1) * sizeof *c);
+    candidate *c = vivp_malloc((n ? n : 1) * sizeof *c);
     if (!c)
         return vivp_fail(s->err, VIV_ENOMEM, "out of memory while refining");
     for (size_t p = first; p < s->np; p++) {

@@ -11,8 +11,8 @@
 static int run_batch(viv_sgc *s, viv_sgc_fn fn, void *user, int nt)
 {
     size_t n = s->np - s->nloaded, d = (size_t)s->dim, m = (size_t)s->nout;
-    double *param = malloc(n * d * sizeof *param), *out = malloc(n * m * sizeof *out);
-    int *status = malloc(n * sizeof *status);
+    double *param = vivp_malloc(n * d * sizeof *param), *out = vivp_malloc(n * m * sizeof *out);
+    int *status = vivp_malloc(n * sizeof *status);
     int rc = VIV_OK;
     (void)nt; /* unused without OpenMP */
     if (!param || !out || !status) {

@@ -17,7 +17,7 @@ double vivp_sgc_node(const viv_sgc *s, uint32_t j)
 
 static int grow(void **p, size_t n, size_t size)
 {
-    void *q = realloc(*p, n * size);
+    void *q = vivp_realloc(*p, n * size);
     if (!q)
         return VIV_ENOMEM;
     *p = q;

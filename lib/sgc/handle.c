@@ -21,10 +21,10 @@ int viv_sgc_grid_new(viv_sgc **out, int dim, int nout)
     if (nout < 1 || nout > VIV_SGC_MAX_OUTPUTS)
         return vivp_fail(NULL, VIV_EINVAL, "%s: nout = %d outside 1..%d", __func__, nout,
                          VIV_SGC_MAX_OUTPUTS);
-    viv_sgc *s = calloc(1, sizeof *s);
+    viv_sgc *s = vivp_calloc(1, sizeof *s);
     if (!s)
         return vivp_fail(NULL, VIV_ENOMEM, "%s: out of memory", __func__);
-    s->scale = calloc((size_t)nout, sizeof *s->scale);
+    s->scale = vivp_calloc((size_t)nout, sizeof *s->scale);
     if (!s->scale) {
         free(s);
         return vivp_fail(NULL, VIV_ENOMEM, "%s: out of memory", __func__);

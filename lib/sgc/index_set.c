@@ -155,7 +155,7 @@ int vivp_sgc_hash_insert(sgc_hash *h, const uint32_t *keys, int dim, size_t id)
 {
     if (2 * (h->len + 1) > h->cap) { /* keep the load at most 1/2 */
         size_t cap = h->cap ? 2 * h->cap : 64;
-        size_t *slot = calloc(cap, sizeof *slot);
+        size_t *slot = vivp_calloc(cap, sizeof *slot);
         if (!slot)
             return VIV_ENOMEM;
         for (size_t k = 0; k < h->cap; k++)

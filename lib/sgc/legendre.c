@@ -63,10 +63,10 @@ static void gauss_legendre(int n, double *x, double *w)
 static double *transform(int level)
 {
     int n = (int)vivp_sgc_level_size(level), ng = n + 1;
-    double *t = calloc((size_t)n * n, sizeof *t);
-    double *gx = malloc((size_t)ng * sizeof *gx), *gw = malloc((size_t)ng * sizeof *gw);
-    double *node = malloc((size_t)n * sizeof *node), *bw = malloc((size_t)n * sizeof *bw);
-    double *p = malloc((size_t)n * sizeof *p), *lag = malloc((size_t)n * sizeof *lag);
+    double *t = vivp_calloc((size_t)n * n, sizeof *t);
+    double *gx = vivp_malloc((size_t)ng * sizeof *gx), *gw = vivp_malloc((size_t)ng * sizeof *gw);
+    double *node = vivp_malloc((size_t)n * sizeof *node), *bw = vivp_malloc((size_t)n * sizeof *bw);
+    double *p = vivp_malloc((size_t)n * sizeof *p), *lag = vivp_malloc((size_t)n * sizeof *lag);
     if (!t || !gx || !gw || !node || !bw || !p || !lag) {
         free(t);
         t = NULL;
@@ -245,7 +245,7 @@ int vivp_sgc_cc_contribute(viv_sgc *s, size_t block)
     const uint32_t *lev = s->blev + block * d;
     tensor t;
     tensor_shape(&t, lev, d, m);
-    double *a = calloc(t.total, sizeof *a), *b = malloc(t.total * sizeof *b);
+    double *a = vivp_calloc(t.total, sizeof *a), *b = vivp_malloc(t.total * sizeof *b);
     const double *dm[VIV_SGC_MAX_DIM];
     int ok = a && b;
     for (int i = 0; ok && i < d; i++)
@@ -297,7 +297,7 @@ int vivp_sgc_cc_grid_weights(viv_sgc *s, double *w)
     for (size_t k = 0; k < s->nb * (size_t)s->dim; k++)
         lmax = (int)s->blev[k] > lmax ? (int)s->blev[k] : lmax;
     for (int l = 0; l <= lmax && rc == 0; l++) {
-        if (!(dw[l] = malloc(vivp_sgc_level_size(l) * sizeof *dw[l])))
+        if (!(dw[l] = vivp_malloc(vivp_sgc_level_size(l) * sizeof *dw[l])))
             rc = vivp_fail(s->err, VIV_ENOMEM, "out of memory for the weights");
         else
             vivp_sgc_cc_weights(l, dw[l]);
@@ -363,7 +363,7 @@ int vivp_sgc_cc_eval(const viv_sgc *s, size_t n, const double *xi, double *out)
     uint32_t maxdeg[VIV_SGC_MAX_DIM];
     size_t row = degree_table(s, off, maxdeg);
     int nt = n > 256 ? s->threads : 1;
-    double *work = malloc((size_t)nt * row * sizeof *work);
+    double *work = vivp_malloc((size_t)nt * row * sizeof *work);
     if (!work)
         return VIV_ENOMEM;
     long long nn = (long long)n;

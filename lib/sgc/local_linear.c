@@ -251,7 +251,7 @@ int vivp_sgc_ll_stats(viv_sgc *s, double *stats)
 {
     int d = s->dim, m = s->nout;
     size_t sz = (size_t)m * (2 + 2 * (size_t)d);
-    double *acc = calloc(sz, sizeof *acc); /* E2[m], F[m d], T[m d] */
+    double *acc = vivp_calloc(sz, sizeof *acc); /* E2[m], F[m d], T[m d] */
     if (!acc)
         return vivp_fail(s->err, VIV_ENOMEM, "out of memory for the local statistics");
     double *mean = stats, *var = stats + m, *s1 = stats + 2 * m, *st = s1 + (size_t)m * d;
@@ -313,8 +313,8 @@ int vivp_sgc_ll_stats(viv_sgc *s, double *stats)
 int vivp_sgc_ll_level_order(const viv_sgc *s, size_t first, size_t **order)
 {
     size_t n = s->np - first, count[VIV_SGC_MAX_DIM * VIV_SGC_MAX_LEVEL_LOCAL + 2] = {0};
-    size_t *o = malloc((n ? n : 1) * sizeof *o);
-    int *tl = malloc((n ? n : 1) * sizeof *tl);
+    size_t *o = vivp_malloc((n ? n : 1) * sizeof *o);
+    int *tl = vivp_malloc((n ? n : 1) * sizeof *tl);
     if (!o || !tl) {
         free(o);
         free(tl);

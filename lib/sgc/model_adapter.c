@@ -54,8 +54,8 @@ int viv_sgc_model_new(viv_sgc_model **out, const viv_model *model, const viv_res
             return fail_msg(errmsg, errmsg_size, VIV_EINVAL, msg);
         }
     }
-    viv_sgc_model *c = calloc(1, sizeof *c);
-    if (!c || !(c->names = calloc((size_t)nparam, sizeof *c->names)) ||
+    viv_sgc_model *c = vivp_calloc(1, sizeof *c);
+    if (!c || !(c->names = vivp_calloc((size_t)nparam, sizeof *c->names)) ||
         viv_model_copy(&c->model, model) != VIV_OK) {
         viv_sgc_model_free(c);
         return fail_msg(errmsg, errmsg_size, VIV_ENOMEM, "out of memory");
@@ -63,7 +63,7 @@ int viv_sgc_model_new(viv_sgc_model **out, const viv_model *model, const viv_res
     c->nparam = nparam;
     for (int i = 0; i < nparam; i++) {
         size_t len = strlen(names[i]) + 1;
-        if (!(c->names[i] = malloc(len))) {
+        if (!(c->names[i] = vivp_malloc(len))) {
             viv_sgc_model_free(c);
             return fail_msg(errmsg, errmsg_size, VIV_ENOMEM, "out of memory");
         }

@@ -30,7 +30,7 @@ static int stats(viv_sgc *s, const double **out)
         return rc;
     if (!s->stats) {
         size_t n = (size_t)s->nout * (2 + 2 * (size_t)s->dim);
-        double *st = malloc(n * sizeof *st);
+        double *st = vivp_malloc(n * sizeof *st);
         if (!st)
             return vivp_fail(s->err, VIV_ENOMEM, "out of memory for the statistics");
         if (s->rule == VIV_SGC_RULE_CLENSHAW_CURTIS)

@@ -62,7 +62,7 @@ static void put(text *t, const char *fmt, ...)
             return;
         } else {
             size_t cap = 2 * t->cap + (size_t)n + 1;
-            char *q = realloc(t->p, cap);
+            char *q = vivp_realloc(t->p, cap);
             if (!q)
                 t->failed = 1;
             else {
@@ -105,7 +105,7 @@ int viv_sgc_save(viv_sgc *s, const char *path)
     int rc = vivp_sgc_require_all_values(s);
     if (rc)
         return rc;
-    text t = {malloc(4096), 0, 4096, 0};
+    text t = {vivp_malloc(4096), 0, 4096, 0};
     t.failed = !t.p;
     put(&t, "%s %d\nrule %s\ndim %d\noutputs %d\n", MAGIC, VERSION, rule_names[s->rule], s->dim,
         s->nout);
@@ -212,12 +212,12 @@ static int read_whole(const char *path, char **out, size_t *len, char *err)
     if (!f)
         return vivp_fail(err, VIV_EIO, "cannot open %s: %s", path, strerror(errno));
     size_t cap = 1 << 16, n = 0;
-    char *buf = malloc(cap + 1);
+    char *buf = vivp_malloc(cap + 1);
     while (buf) {
         n += fread(buf + n, 1, cap - n, f);
         if (n < cap)
             break;
-        char *q = cap < MAX_FILE_SIZE ? realloc(buf, 2 * cap + 1) : NULL;
+        char *q = cap < MAX_FILE_SIZE ? vivp_realloc(buf, 2 * cap + 1) : NULL;
         if (!q) {
             free(buf);
             buf = NULL;
@@ -359,7 +359,7 @@ static int place_point(viv_sgc *s, cursor *c, const uint32_t *j, size_t *slot,
             return rc;
         b = s->nb - 1;
         if (s->np > *seen_cap) {
-            unsigned char *q = realloc(*seen, 2 * s->np);
+            unsigned char *q = vivp_realloc(*seen, 2 * s->np);
             if (!q)
                 return vivp_fail(c->err, VIV_ENOMEM, "out of memory");
             memset(q + *seen_cap, 0, 2 * s->np - *seen_cap);
@@ -409,7 +409,7 @@ static int read_points(viv_sgc *s, cursor *c, size_t np)
     uint32_t lim = vivp_sgc_level_size(s->rule == VIV_SGC_RULE_CLENSHAW_CURTIS
                                       ? VIV_SGC_MAX_LEVEL_CC
                                       : VIV_SGC_MAX_LEVEL_LOCAL);
-    double *vals = malloc(np * (size_t)m * sizeof *vals), row[VIV_SGC_MAX_OUTPUTS];
+    double *vals = vivp_malloc(np * (size_t)m * sizeof *vals), row[VIV_SGC_MAX_OUTPUTS];
     unsigned char *seen = NULL;
     size_t seen_cap = 0;
     if (!vals)

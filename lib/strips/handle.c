@@ -83,10 +83,10 @@ int viv_strips_new(viv_strips **out, size_t n, const viv_model *model)
     enum { PER_STRIP = SP_COUNT + SD_COUNT + 2 * F_COUNT };
     if (n > SIZE_MAX / sizeof(double) / PER_STRIP)
         return vivp_fail(NULL, VIV_ENOMEM, "%s: n = %zu strips do not fit in memory", __func__, n);
-    viv_strips *s = calloc(1, sizeof *s);
+    viv_strips *s = vivp_calloc(1, sizeof *s);
     if (!s)
         return vivp_fail(NULL, VIV_ENOMEM, "%s: out of memory", __func__);
-    s->mem = malloc(n * PER_STRIP * sizeof(double));
+    s->mem = vivp_malloc(n * PER_STRIP * sizeof(double));
     viv_model *def = NULL;
     if (!s->mem || (!model && viv_model_new(&def) != VIV_OK)) {
         free(s->mem);
