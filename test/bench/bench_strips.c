@@ -382,14 +382,15 @@ static cost hpath_cost(const viv_model *m, size_t n, double rtol, int steps, lon
     for (int r = 0; r < K; r++) {
         hpath hp = {0, NULL};
         hpath_init(&hp, m, n, rtol, &h);
-        double sec = 0, wall = 0;
+        double sec = 0, wall = 0, proc = 0;
         long nf0 = hpath_nfev(&hp);
         for (int k = 0; k < steps; k++) {
             host_motion(&h, (k + 1) * DT);
-            double c0 = bench_cpu(), w0 = bench_now();
+            double c0 = bench_cpu(), w0 = bench_now(), p0 = proc_cpu();
             int rc = hpath_step(&hp, &h, k * DT, DT);
             sec += bench_cpu() - c0;
             wall += bench_now() - w0;
+            proc += proc_cpu() - p0;
             if (rc)
                 die("the host path", rc);
         }
@@ -397,6 +398,7 @@ static cost hpath_cost(const viv_model *m, size_t n, double rtol, int steps, lon
         hpath_free(&hp);
         c.sec = fmin(c.sec, sec);
         c.wall = fmin(c.wall, wall);
+        c.proc = fmin(c.proc, proc);
     }
     host_free(&h);
     return c;
@@ -456,9 +458,9 @@ int main(void)
     enum { NTC = sizeof tcols / sizeof *tcols };
     bench_header("Accuracy: the integrator's tolerance searched for the strips' error", tcols,
                  NTC);
-    char c[8][48];
-    const char *cells[8];
-    for (int k = 0; k < 8; k++)
+    char c[10][48];
+    const char *cells[10];
+    for (int k = 0; k < 10; k++)
         cells[k] = c[k];
     snprintf(c[0], 48, "strips (default)");
     snprintf(c[1], 48, "-");
@@ -499,7 +501,9 @@ int main(void)
      * its loosest tolerance. */
     int tight_n = 0;
     double tight_err = NAN, tight_sub = NAN;
-    for (int nsub = 2 * 100; nsub <= 12800 && !tight_n; nsub *= 2) {
+    for (int msub = 2; msub <= 32 && !tight_n; msub++) {
+        /* the most sub-steps per period that give msub per host step */
+        int nsub = (int)floor(msub * 2 * PI / (DT * om) * (1 - 1e-9));
         history(m, nsub, 0, F, &work);
         double e = force_error(F, ref);
         snprintf(c[0], 48, "strips, %d/period", nsub);
