@@ -11,6 +11,10 @@
  * it, interpolates the host's motion inside each host step and rotates
  * between the host's global axes and each strip's flow frame.
  *
+ * docs/strips.md is the guide: the coupling loops of explicit and implicit
+ * hosts, the frame and velocity conventions, time-step and mesh guidance,
+ * still water, restart, and what a strip-step costs.
+ *
  * @par Host arrays
  * Every per-strip vector the host passes is a caller-owned contiguous
  * array of `3 n` doubles, interleaved `x0 y0 z0 x1 y1 z1 ...`, in the
