@@ -16,11 +16,18 @@
  *     problem: the wake driven by the motion interpolated between the host's
  *     steps (acceleration linear in each step).  The integrator's tolerance
  *     is searched for the error of the strips.
+ *     The integrator cannot be loosened to the strips' error: its step is
+ *     at most the host's (the motion beyond t + dt is not known yet), and
+ *     one DOPRI5 step of 1 ms is already far more accurate.  So the strips'
+ *     sub-steps are also raised until their error is at most the
+ *     integrator's loosest: equal accuracy from both sides.
  *  2. Cost per strip per host step, at 1e4 and 1e6 strips, 1 and 2
  *     threads, and of the host-written path at the matched tolerance.  Only
  *     the library's calls are timed, not the filling of the host's arrays.
- *     One thread: the thread's CPU time (bench_cpu); two threads: wall time
- *     (bench_now), the only clock that sees both; best of K runs.
+ *     One thread: the thread's CPU time (bench_cpu), the three paths
+ *     interleaved step by step so that the machine's load hits them alike;
+ *     two threads: wall time (bench_now), the only clock that sees both.
+ *     Best of several runs, and the fastest single step.
  */
 #include <math.h>
 #include <stdio.h>
@@ -39,8 +46,9 @@ enum { NPHASE = 64 };
 enum { NACC = 4 };
 static const double T_ACC = 10.0;
 static const int REF_SUBSTEPS = 20000;
-/* Timing runs: best of K, host steps per run by size. */
-enum { K = 3 };
+/* Timing runs: the strips best of K_STRIPS, the host path (slower to set
+ * up: an integrator per strip) best of K_HOST. */
+enum { K_STRIPS = 5, K_HOST = 3 };
 
 static void die(const char *what, int rc)
 {
@@ -330,10 +338,11 @@ static double force_error(const double *F, const double *ref)
 
 /* ----------------------------------------------------------------- cost */
 
-/* Seconds of viv_strips_step per run of `steps` host steps, best of K:
- * CPU time of the thread with one thread, wall time with more. */
+/* Seconds per run of `steps` host steps, best of the runs: CPU time of
+ * the thread with one thread, wall time with more. */
 typedef struct {
     double sec, wall, proc; /* proc: CPU time of all threads */
+    double step_wall;       /* the fastest single step, wall time */
     long sub_max, sub_total;
 } cost;
 
@@ -350,17 +359,19 @@ static cost strips_cost(const viv_model *m, size_t n, int threads, int substeps,
 {
     host h;
     host_init(&h, n);
-    cost c = {1e300, 1e300, 1e300, 0, 0};
-    for (int r = 0; r < K; r++) {
+    cost c = {1e300, 1e300, 1e300, 1e300, 0, 0};
+    for (int r = 0; r < K_STRIPS; r++) {
         viv_strips *s = strips_make(m, n, threads, substeps, &h);
         double sec = 0, wall = 0, proc = 0;
         for (int k = 0; k < steps; k++) {
             host_motion(&h, (k + 1) * DT);
             double c0 = bench_cpu(), w0 = bench_now(), p0 = proc_cpu();
             int rc = viv_strips_step(s, DT, n, h.axis, h.flow, h.x, h.v, h.a, h.force);
+            double w1 = bench_now();
             sec += bench_cpu() - c0;
-            wall += bench_now() - w0;
+            wall += w1 - w0;
             proc += proc_cpu() - p0;
+            c.step_wall = fmin(c.step_wall, w1 - w0);
             if (rc)
                 die("viv_strips_step", rc);
         }
@@ -374,34 +385,57 @@ static cost strips_cost(const viv_model *m, size_t n, int threads, int substeps,
     return c;
 }
 
-static cost hpath_cost(const viv_model *m, size_t n, double rtol, int steps, long *nfev)
+/* The three single-threaded paths interleaved step by step, best of
+ * `rounds`: the strips at the default sub-steps (P_STRIPS), the host path
+ * at rtol (P_HOST), the strips at tight_n sub-steps per period (P_TIGHT,
+ * skipped when 0).  Interleaved, the machine's changing load hits all three
+ * alike (as in bench_integrate). */
+enum { P_STRIPS, P_HOST, P_TIGHT, NPATH };
+
+static void interleaved_cost(const viv_model *m, size_t n, double rtol, int tight_n, int steps,
+                             int rounds, cost out[NPATH], long *nfev)
 {
     host h;
     host_init(&h, n);
-    cost c = {1e300, 1e300, 1e300, 0, 0};
-    for (int r = 0; r < K; r++) {
+    for (int p = 0; p < NPATH; p++)
+        out[p] = (cost){1e300, 1e300, 1e300, 1e300, 0, 0};
+    for (int r = 0; r < rounds; r++) {
+        viv_strips *st[NPATH] = {strips_make(m, n, 1, 0, &h), NULL,
+                                 tight_n ? strips_make(m, n, 1, tight_n, &h) : NULL};
         hpath hp = {0, NULL};
         hpath_init(&hp, m, n, rtol, &h);
-        double sec = 0, wall = 0, proc = 0;
+        double sec[NPATH] = {0}, wall[NPATH] = {0}, proc[NPATH] = {0};
         long nf0 = hpath_nfev(&hp);
         for (int k = 0; k < steps; k++) {
             host_motion(&h, (k + 1) * DT);
-            double c0 = bench_cpu(), w0 = bench_now(), p0 = proc_cpu();
-            int rc = hpath_step(&hp, &h, k * DT, DT);
-            sec += bench_cpu() - c0;
-            wall += bench_now() - w0;
-            proc += proc_cpu() - p0;
-            if (rc)
-                die("the host path", rc);
+            for (int p = 0; p < NPATH; p++) {
+                if (p != P_HOST && !st[p])
+                    continue;
+                double c0 = bench_cpu(), w0 = bench_now(), p0 = proc_cpu();
+                int rc = p == P_HOST ? hpath_step(&hp, &h, k * DT, DT)
+                                     : viv_strips_step(st[p], DT, n, h.axis, h.flow, h.x, h.v,
+                                                       h.a, h.force);
+                double w1 = bench_now();
+                sec[p] += bench_cpu() - c0;
+                wall[p] += w1 - w0;
+                proc[p] += proc_cpu() - p0;
+                out[p].step_wall = fmin(out[p].step_wall, w1 - w0);
+                if (rc)
+                    die(p == P_HOST ? "the host path" : "viv_strips_step", rc);
+            }
         }
         *nfev = hpath_nfev(&hp) - nf0;
+        for (int p = 0; p < NPATH; p++) {
+            if (st[p])
+                viv_strips_get_substeps(st[p], &out[p].sub_max, &out[p].sub_total);
+            viv_strips_free(st[p]);
+            out[p].sec = fmin(out[p].sec, sec[p]);
+            out[p].wall = fmin(out[p].wall, wall[p]);
+            out[p].proc = fmin(out[p].proc, proc[p]);
+        }
         hpath_free(&hp);
-        c.sec = fmin(c.sec, sec);
-        c.wall = fmin(c.wall, wall);
-        c.proc = fmin(c.proc, proc);
     }
     host_free(&h);
-    return c;
 }
 
 static double load1(void)
@@ -522,64 +556,61 @@ int main(void)
            tight_n, tight_sub, tight_err);
 
     /* 2. cost */
-    static const bench_col cols[] = {{"path", -26}, {"strips", 7}, {"thr", 3},
+    static const bench_col cols[] = {{"path", -27}, {"strips", 7}, {"thr", 3},
                                      {"clock", 5}, {"ns/strip-step", 13}, {"cpu ns", 6},
                                      {"substeps", 8}, {"force error", 11}, {"ratio", 6}};
     enum { NC = sizeof cols / sizeof *cols };
     const size_t sizes[2] = {10000, 1000000};
     const int steps[2] = {1000, 20};
-    bench_header("Cost per strip per host step, best of 3 runs.  clock: cpu = the thread's CPU "
-                 "time, wall = elapsed;\ncpu ns = CPU time of all threads; ratio = host path / "
-                 "strips (1 thread), at the accuracy of the row",
+    printf("\nLoad average (1 min) before the timing: %.2f on 2 cores.\n", load1());
+    bench_header("Cost per strip per host step.  One thread: the strips, the host path and the "
+                 "tighter strips interleaved\nstep by step, best of 3 runs; two threads: best of "
+                 "5 runs.  clock: cpu = the thread's CPU time, wall = elapsed; best step = the "
+                 "fastest single host step\n(wall); cpu ns = CPU time of all threads; ratio = "
+                 "host path / strips (1 thread), at the accuracy of the row",
                  cols, NC);
     for (int z = 0; z < 2; z++) {
-        double ns1 = NAN;
-        for (int th = 1; th <= 2; th++) {
-            cost sc = strips_cost(m, sizes[z], th, 0, steps[z]);
-            double per = 1e9 / ((double)sizes[z] * steps[z]);
-            if (th == 1)
-                ns1 = per * sc.sec;
-            snprintf(c[0], 48, "viv_strips_step");
+        double per = 1e9 / ((double)sizes[z] * steps[z]);
+        cost pc[NPATH], two;
+        long nfev = 0;
+        interleaved_cost(m, sizes[z], pick_rtol, tight_n, steps[z], K_HOST, pc, &nfev);
+        two = strips_cost(m, sizes[z], 2, 0, steps[z]);
+        const cost *rows[5] = {&pc[P_STRIPS], &pc[P_STRIPS], &two, &pc[P_HOST], &pc[P_TIGHT]};
+        for (int row = 0; row < 5; row++) {
+            const cost *q = rows[row];
+            int th = row == 2 ? 2 : 1;
+            int host_row = row == 3, tight_row = row == 4;
+            if (tight_row && !tight_n)
+                continue;
+            if (host_row)
+                snprintf(c[0], 48, "integrator, rtol %.0e", pick_rtol);
+            else if (tight_row)
+                snprintf(c[0], 48, "viv_strips_step, %d/per", tight_n);
+            else
+                snprintf(c[0], 48, "viv_strips_step");
             snprintf(c[1], 48, "%zu", sizes[z]);
             snprintf(c[2], 48, "%d", th);
-            snprintf(c[3], 48, "%s", th > 1 ? "wall" : "cpu");
-            snprintf(c[4], 48, "%.1f", per * sc.sec);
-            snprintf(c[5], 48, "%.1f", per * sc.proc);
-            snprintf(c[6], 48, "%ld", sc.sub_max);
-            snprintf(c[7], 48, "%.2e", strips_err);
-            snprintf(c[8], 48, "-");
+            snprintf(c[3], 48, "%s", row == 0 || host_row || tight_row ? "cpu" : "wall");
+            snprintf(c[4], 48, "%.1f", per * (row == 1 ? q->wall : q->sec));
+            snprintf(c[5], 48, "%.1f", per * q->proc);
+            if (host_row)
+                snprintf(c[6], 48, "%.2f", (double)nfev / ((double)sizes[z] * steps[z]) / 6.0);
+            else
+                snprintf(c[6], 48, "%ld", q->sub_max);
+            snprintf(c[7], 48, "%.2e", host_row ? pick_err : tight_row ? tight_err : strips_err);
+            if (host_row)
+                snprintf(c[8], 48, "%.2f", pc[P_HOST].sec / pc[P_STRIPS].sec);
+            else if (tight_row)
+                snprintf(c[8], 48, "%.2f", pc[P_HOST].sec / pc[P_TIGHT].sec);
+            else
+                snprintf(c[8], 48, "-");
             bench_row(cols, NC, cells);
-            if (th == 1) {
-                snprintf(c[3], 48, "wall");
-                snprintf(c[4], 48, "%.1f", per * sc.wall);
+            if (row == 1 || row == 2) { /* the fastest single step */
+                snprintf(c[0], 48, "viv_strips_step, best step");
+                snprintf(c[4], 48, "%.1f", 1e9 * q->step_wall / (double)sizes[z]);
+                snprintf(c[5], 48, "-");
                 bench_row(cols, NC, cells);
             }
-        }
-        long nfev = 0;
-        cost hc = hpath_cost(m, sizes[z], pick_rtol, steps[z], &nfev);
-        double per = 1e9 / ((double)sizes[z] * steps[z]), ns_host = per * hc.sec;
-        snprintf(c[0], 48, "integrator, rtol %.0e", pick_rtol);
-        snprintf(c[1], 48, "%zu", sizes[z]);
-        snprintf(c[2], 48, "1");
-        snprintf(c[3], 48, "cpu");
-        snprintf(c[4], 48, "%.1f", ns_host);
-        snprintf(c[5], 48, "%.1f", per * hc.proc);
-        snprintf(c[6], 48, "%.2f", (double)nfev / ((double)sizes[z] * steps[z]) / 6.0);
-        snprintf(c[7], 48, "%.2e", pick_err);
-        snprintf(c[8], 48, "%.2f", ns_host / ns1);
-        bench_row(cols, NC, cells);
-        if (tight_n) {
-            cost tc = strips_cost(m, sizes[z], 1, tight_n, steps[z]);
-            snprintf(c[0], 48, "viv_strips_step, %d/per", tight_n);
-            snprintf(c[1], 48, "%zu", sizes[z]);
-            snprintf(c[2], 48, "1");
-            snprintf(c[3], 48, "cpu");
-            snprintf(c[4], 48, "%.1f", per * tc.sec);
-            snprintf(c[5], 48, "%.1f", per * tc.proc);
-            snprintf(c[6], 48, "%ld", tc.sub_max);
-            snprintf(c[7], 48, "%.2e", tight_err);
-            snprintf(c[8], 48, "%.2f", ns_host / (per * tc.sec));
-            bench_row(cols, NC, cells);
         }
     }
     printf("(substeps: RK4 sub-steps per host step of the strips (viv_strips_get_substeps, the "
