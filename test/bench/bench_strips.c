@@ -564,9 +564,9 @@ int main(void)
     const int steps[2] = {1000, 20};
     printf("\nLoad average (1 min) before the timing: %.2f on 2 cores.\n", load1());
     bench_header("Cost per strip per host step.  One thread: the strips, the host path and the "
-                 "tighter strips interleaved\nstep by step, best of 3 runs; two threads: best of "
-                 "5 runs.  clock: cpu = the thread's CPU time, wall = elapsed; best step = the "
-                 "fastest single host step\n(wall); cpu ns = CPU time of all threads; ratio = "
+                 "tighter strips\ninterleaved step by step, best of 3 runs; two threads: best of "
+                 "5 runs.  clock: cpu = the thread's\nCPU time, wall = elapsed; best step = the "
+                 "fastest single host step (wall); cpu ns = CPU time\nof all threads; ratio = "
                  "host path / strips (1 thread), at the accuracy of the row",
                  cols, NC);
     for (int z = 0; z < 2; z++) {
