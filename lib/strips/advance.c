@@ -95,9 +95,22 @@ static inline double hermite(double p0, double m0, double p1, double m1, double 
            (t3 - t2) * m1;
 }
 
+/* Inlined by force: the per-coupling copies of the loop below exist only
+ * so that `coupling` is a constant in each, which folds the switch in
+ * stage() only if the strip's step and its stages are inlined into them.
+ * GCC's size heuristics kept stage() and advance_strip() out of line,
+ * with the coupling a run-time argument: forced, a strip-step takes 15 %
+ * fewer instructions and about 9 % less time (92-95 ns -> 84-87 ns, 10^4
+ * strips, one thread), with bit-identical forces (docs/strips.md). */
+#if defined(__GNUC__)
+#define STRIPS_INLINE inline __attribute__((always_inline))
+#else
+#define STRIPS_INLINE inline
+#endif
+
 /* d/dt of the wake at step fraction th.  `coupling` is a constant at each
  * call site (the loop is instantiated per coupling), so the switch folds. */
-static inline void stage(const strip_step *k, double th, const double wake[4], double dw[4],
+static STRIPS_INLINE void stage(const strip_step *k, double th, const double wake[4], double dw[4],
                          int coupling)
 {
     double om = k->om0 + th * k->dom;
@@ -122,7 +135,7 @@ static inline void stage(const strip_step *k, double th, const double wake[4], d
 }
 
 /* m classical RK4 sub-steps of the wake over the host step. */
-static inline void integrate_wake(const strip_step *k, long m, double wake[4], int coupling)
+static STRIPS_INLINE void integrate_wake(const strip_step *k, long m, double wake[4], int coupling)
 {
     double h = k->dt / (double)m, dth = 1.0 / (double)m;
     double k1[4], k2[4], k3[4], k4[4], y[4];
@@ -152,7 +165,7 @@ typedef struct {
 
 /* Advance strip i from the committed state into the trial state; returns
  * its sub-steps (0 in still water) and its end W in *om_end. */
-static inline long advance_strip(viv_strips *s, const trial_args *g, size_t i, int coupling,
+static STRIPS_INLINE long advance_strip(viv_strips *s, const trial_args *g, size_t i, int coupling,
                                  double *om_end)
 {
     double *const *cur = s->cur, *const *tri = s->tri;
