@@ -582,8 +582,8 @@ static void bad_input_leaves_the_state_unchanged(void **state)
     viv_strips *fresh = strips_new(n);
     assert_int_equal(viv_strips_trial(fresh, dt, n, m.axis, m.flow, m.x, m.v, m.a, force),
                      VIV_ESTATE);
-    assert_int_equal(viv_strips_new(&fresh, 0, NULL), VIV_EINVAL);
     viv_strips_free(fresh);
+    assert_int_equal(viv_strips_new(&fresh, 0, NULL), VIV_EINVAL);
     free(d);
     free(d0);
     free(before);
