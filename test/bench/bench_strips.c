@@ -18,7 +18,8 @@
  *     is searched for the error of the strips.
  *     The integrator cannot be loosened to the strips' error: its step is
  *     at most the host's (the motion beyond t + dt is not known yet), and
- *     one DOPRI5 step of 1 ms is already far more accurate.  So the strips'
+ *     one DOPRI5 step of 1 ms is already far more accurate than the
+ *     strips at their default sub-steps.  So the strips'
  *     sub-steps are also raised until their error is at most the
  *     integrator's loosest: equal accuracy from both sides.
  *  2. Cost per strip per host step, at 1e4 and 1e6 strips, 1 and 2
@@ -46,8 +47,8 @@ enum { NPHASE = 64 };
 enum { NACC = 4 };
 static const double T_ACC = 10.0;
 static const int REF_SUBSTEPS = 20000;
-/* Timing runs: the strips best of K_STRIPS, the host path (slower to set
- * up: an integrator per strip) best of K_HOST. */
+/* Timing runs: two threads best of K_STRIPS; the one-thread paths,
+ * interleaved, best of K_HOST (slower to set up: an integrator per strip). */
 enum { K_STRIPS = 5, K_HOST = 3 };
 
 static void die(const char *what, int rc)
