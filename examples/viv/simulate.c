@@ -39,7 +39,10 @@ static int history(const char *cmd, viv_cli_model *m, double dt, viv_cli_output 
         times[i] = (double)i * dt;
     if (rc == VIV_CLI_OK && viv_model_set_ur(m->model, m->ur[0]))
         rc = viv_cli_usage_error(cmd, "--ur: %s", viv_model_errmsg(m->model));
-    if (rc == VIV_CLI_OK && viv_response_sample(m->response, m->model, times, n, states))
+    int vrc = rc == VIV_CLI_OK ? viv_response_sample(m->response, m->model, times, n, states) : 0;
+    if (vrc == VIV_EBUDGET) /* refused before running: --t-end asks for too long a run */
+        rc = viv_cli_usage_error(cmd, "--t-end %g: %s", m->t_end, viv_response_errmsg(m->response));
+    else if (vrc)
         rc = viv_cli_fail(cmd, "simulation at ur = %.17g failed: %s", m->ur[0],
                           viv_response_errmsg(m->response));
     if (rc == VIV_CLI_OK)

@@ -34,7 +34,10 @@ static int write_synth(const char *cmd, viv_cli_model *m, double rate, double si
         rc = viv_cli_fail(cmd, "out of memory for %zu samples", n);
     if (rc == VIV_CLI_OK)
         rc = viv_cli_obs_new(cmd, m, &obs);
-    if (rc == VIV_CLI_OK && viv_mcmc_obs_synth(obs, t, n, sigma, seed, x, y))
+    int vrc = rc == VIV_CLI_OK ? viv_mcmc_obs_synth(obs, t, n, sigma, seed, x, y) : 0;
+    if (vrc == VIV_EBUDGET) /* refused before running: --t-end asks for too long a run */
+        rc = viv_cli_usage_error(cmd, "--t-end %g: %s", m->t_end, viv_mcmc_obs_errmsg(obs));
+    else if (vrc)
         rc = viv_cli_fail(cmd, "at ur = %.17g: %s", m->ur[0], viv_mcmc_obs_errmsg(obs));
     if (rc == VIV_CLI_OK)
         rc = viv_cli_output_open(cmd, o);

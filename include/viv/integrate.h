@@ -159,6 +159,8 @@ typedef struct viv_response viv_response;
 #define VIV_RESPONSE_ATOL_DEFAULT 1e-10   /**< absolute tolerance */
 #define VIV_RESPONSE_T_END_DEFAULT 200.0  /**< simulated time [s] */
 #define VIV_RESPONSE_WINDOW_DEFAULT 50.0  /**< measuring window at its end [s] */
+/** Steps (accepted + rejected) of one whole run: a 3-hour record at 1 ms steps */
+#define VIV_RESPONSE_MAX_STEPS_DEFAULT 10000000L
 /**@}*/
 
 /**
@@ -184,6 +186,21 @@ VIV_API int viv_response_set_tolerances(viv_response *r, double rtol, double ato
 VIV_API int viv_response_set_times(viv_response *r, double t_end, double window);
 /** Threads for sweeps (`>= 1`, or 0 for OpenMP's default).  Results never depend on it. */
 VIV_API int viv_response_set_threads(viv_response *r, int threads);
+/**
+ * The run limit: steps (accepted + rejected) of one whole model run, counted
+ * over every step of it (`>= 1`, default #VIV_RESPONSE_MAX_STEPS_DEFAULT).
+ * It applies to every run of compute, sweep, continuation and sample; a run
+ * that spends it fails with VIV_EMAXSTEPS naming the time reached.  A run
+ * that no budget of this size could finish is refused before it starts
+ * with VIV_EBUDGET: when its end time (`t_end`, or the last sample time)
+ * exceeds 10 natural periods `1/f_n` per allowed step, or when a step of a
+ * tenth of a natural period could no longer advance a time that large
+ * (`t_end * DBL_EPSILON >= 0.1 / f_n`).  See docs/integrate.md, "Run limit".
+ * @return 0, VIV_EINVAL (NULL `r`, `max_steps < 1`; the limit is then unchanged).
+ */
+VIV_API int viv_response_set_max_steps(viv_response *r, long max_steps);
+/** The run limit of viv_response_set_max_steps() into `*max_steps`; VIV_EINVAL for NULL. */
+VIV_API int viv_response_get_max_steps(const viv_response *r, long *max_steps);
 
 /**
  * Run the model from its initial state at its `U_r` and measure the steady

@@ -171,6 +171,10 @@ static void accept_step(viv_integrator *ig, double hs, int last, double t_end)
 
 static int too_many_steps(viv_integrator *ig)
 {
+    if (ig->run_max_steps > 0 && ig->steps_end == ig->run_max_steps)
+        return vivp_fail(ig->err, VIV_EMAXSTEPS,
+                        "run limit of %ld steps reached at t = %.17g (viv_response_set_max_steps)",
+                        ig->run_max_steps, ig->t);
     return vivp_fail(ig->err, VIV_EMAXSTEPS, "maximum of %ld steps reached at t = %.17g",
                     ig->max_steps, ig->t);
 }

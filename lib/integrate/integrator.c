@@ -1,4 +1,5 @@
 /* The integrator handle: configuration, reset, step, evolve, statistics. */
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -245,6 +246,16 @@ static int step_once(viv_integrator *ig, double t_end)
     return rc;
 }
 
+/* The step count at which this call must stop: the per-call limit, or the
+ * owner's run limit when that comes first. */
+static void set_steps_end(viv_integrator *ig)
+{
+    long done = ig->naccept + ig->nreject;
+    ig->steps_end = ig->max_steps > LONG_MAX - done ? LONG_MAX : done + ig->max_steps;
+    if (ig->run_max_steps > 0 && ig->run_max_steps < ig->steps_end)
+        ig->steps_end = ig->run_max_steps;
+}
+
 int viv_integrator_step(viv_integrator *ig, double t_end)
 {
     if (!ig)
@@ -252,7 +263,7 @@ int viv_integrator_step(viv_integrator *ig, double t_end)
     int rc = check_run(ig, t_end);
     if (rc || t_end == ig->t)
         return rc;
-    ig->steps_end = ig->naccept + ig->nreject + ig->max_steps;
+    set_steps_end(ig);
     return step_once(ig, t_end);
 }
 
@@ -261,7 +272,7 @@ int viv_integrator_evolve(viv_integrator *ig, double t_end)
     if (!ig)
         return vivp_fail_null(NULL, __func__, "ig");
     int rc = check_run(ig, t_end);
-    ig->steps_end = ig->naccept + ig->nreject + ig->max_steps;
+    set_steps_end(ig);
     while (rc == 0 && ig->t != t_end)
         rc = step_once(ig, t_end);
     return rc;

@@ -24,6 +24,10 @@ struct viv_integrator {
     double *atol_vec; /* NULL: scalar atol */
     long max_steps;
     long steps_end; /* naccept + nreject at which this call must stop */
+    /* Internal, for an owner that runs many step calls as one run (the
+     * response's runs): the limit on naccept + nreject since the reset over
+     * all calls together; 0 for none.  Kept by reset(). */
+    long run_max_steps;
 
     /* state: time, solution and its derivative (first same as last) */
     double t, *y, *dydt;

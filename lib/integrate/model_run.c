@@ -10,6 +10,12 @@ void vivp_run_settings_of(const viv_response *r, vivp_run_settings *s)
     s->atol = r ? r->atol : VIV_RESPONSE_ATOL_DEFAULT;
     s->t_end = r ? r->t_end : VIV_RESPONSE_T_END_DEFAULT;
     s->window = r ? r->window : VIV_RESPONSE_WINDOW_DEFAULT;
+    s->max_steps = r ? r->max_steps : VIV_RESPONSE_MAX_STEPS_DEFAULT;
+}
+
+int vivp_run_check_length(const viv_response *r, const viv_model *model, double t_end, char *err)
+{
+    return vivp_worker_check_length(r, model, t_end, err);
 }
 
 int vivp_run_configure(viv_response *r, const vivp_run_settings *s)
@@ -19,6 +25,8 @@ int vivp_run_configure(viv_response *r, const vivp_run_settings *s)
         rc = viv_response_set_times(r, s->t_end, s->window);
     if (rc == 0)
         rc = viv_response_set_threads(r, 1);
+    if (rc == 0)
+        rc = viv_response_set_max_steps(r, s->max_steps);
     return rc;
 }
 

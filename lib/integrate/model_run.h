@@ -9,6 +9,7 @@
 /* The settings of a response run. */
 typedef struct {
     double rtol, atol, t_end, window;
+    long max_steps; /* the run limit (viv_response_set_max_steps) */
 } vivp_run_settings;
 
 /* The settings of `r`, or the VIV_RESPONSE_*_DEFAULT when `r` is NULL. */
@@ -17,6 +18,11 @@ void vivp_run_settings_of(const viv_response *r, vivp_run_settings *s);
 /* Give response `r` the settings `s`, one thread (an adapter's runs are
  * already one per thread). */
 int vivp_run_configure(viv_response *r, const vivp_run_settings *s);
+
+/* VIV_EBUDGET, with the reason in err (VIV_ERRMSG_SIZE bytes, may be NULL),
+ * when no run of `r`'s run limit could reach t_end on `model`: the up-front
+ * rule of viv_response_set_max_steps; 0 otherwise. */
+int vivp_run_check_length(const viv_response *r, const viv_model *model, double t_end, char *err);
 
 /* Set `names[i] = values[i]` (i < n) on `model`; stops at the first refused value. */
 int vivp_model_set_named(viv_model *model, int n, const char *const *names,

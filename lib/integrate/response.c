@@ -33,6 +33,7 @@ int viv_response_new(viv_response **out)
     r->atol = VIV_RESPONSE_ATOL_DEFAULT;
     r->t_end = VIV_RESPONSE_T_END_DEFAULT;
     r->window = VIV_RESPONSE_WINDOW_DEFAULT;
+    r->max_steps = VIV_RESPONSE_MAX_STEPS_DEFAULT;
     *out = r;
     return VIV_OK;
 }
@@ -87,6 +88,25 @@ int viv_response_set_threads(viv_response *r, int threads)
     if (threads < 0)
         return vivp_fail(r->err, VIV_EINVAL, "threads = %d is invalid: must be >= 0", threads);
     r->threads = threads;
+    return VIV_OK;
+}
+
+int viv_response_set_max_steps(viv_response *r, long max_steps)
+{
+    if (!r)
+        return vivp_fail_null(NULL, __func__, "r");
+    if (max_steps < 1)
+        return vivp_fail(r->err, VIV_EINVAL, "%s: max_steps = %ld is invalid: must be >= 1",
+                        __func__, max_steps);
+    r->max_steps = max_steps;
+    return VIV_OK;
+}
+
+int viv_response_get_max_steps(const viv_response *r, long *max_steps)
+{
+    if (!r || !max_steps)
+        return vivp_fail_null(NULL, __func__, r ? "max_steps" : "r");
+    *max_steps = r->max_steps;
     return VIV_OK;
 }
 

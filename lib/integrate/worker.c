@@ -43,7 +43,35 @@ static int start(viv_worker *w, const viv_response *r, const viv_model *m, const
         rc = viv_integrator_set_rhs(ig, model_rhs, c);
     if (rc == 0)
         rc = viv_integrator_reset(ig, 0.0, s0);
+    /* One limit over the whole run, whether it is stepped by one evolve
+     * call or one step call at a time (the window, the samples). */
+    ig->max_steps = ig->run_max_steps = r->max_steps;
     return rc;
+}
+
+/* The longest step the run-length rule assumes, in natural periods, and
+ * the shortest one that must still advance the time at t_end.  Measured on
+ * the model at the default tolerances: about 1/200 of a period per step at
+ * U_r = 6.4 (docs/integrate.md, "Run limit"). */
+#define RUN_PERIODS_PER_STEP_MAX 10.0
+#define RUN_PERIODS_PER_STEP_MIN 0.1
+
+int vivp_worker_check_length(const viv_response *r, const viv_model *m, double t_end, char *err)
+{
+    double tn = 1.0 / vivp_model_natural_frequency(m);
+    double least = t_end / (RUN_PERIODS_PER_STEP_MAX * tn);
+    if (!(least <= (double)r->max_steps))
+        return vivp_fail(err, VIV_EBUDGET,
+                        "U_r = %g: a run to t = %g s needs at least %.3g steps (one per %g natural "
+                        "periods of %g s), more than the run limit of %ld steps "
+                        "(viv_response_set_max_steps)",
+                        m->ur, t_end, least, RUN_PERIODS_PER_STEP_MAX, tn, r->max_steps);
+    if (!(t_end * DBL_EPSILON < RUN_PERIODS_PER_STEP_MIN * tn))
+        return vivp_fail(err, VIV_EBUDGET,
+                        "U_r = %g: t = %g s is too large for the time to advance by steps of %g "
+                        "natural periods (%g s)",
+                        m->ur, t_end, RUN_PERIODS_PER_STEP_MIN, tn);
+    return VIV_OK;
 }
 
 typedef struct {
@@ -140,7 +168,10 @@ int vivp_worker_measure(viv_worker *w, const viv_response *r, const viv_model *m
 {
     viv_model_coeffs c;
     viv_integrator *ig = w->ig;
-    int rc = start(w, r, m, s0, &c);
+    int rc = vivp_worker_check_length(r, m, r->t_end, err);
+    if (rc)
+        return rc;
+    rc = start(w, r, m, s0, &c);
     double t_w = r->t_end - r->window;
     if (rc == 0 && t_w > 0) {
         ig->dense_off = 1; /* nothing is measured before the window */
@@ -183,7 +214,10 @@ int vivp_worker_sample(viv_worker *w, const viv_response *r, const viv_model *m,
 {
     viv_model_coeffs c;
     viv_integrator *ig = w->ig;
-    int rc = start(w, r, m, m->s0, &c);
+    int rc = n ? vivp_worker_check_length(r, m, times[n - 1], err) : VIV_OK;
+    if (rc)
+        return rc;
+    rc = start(w, r, m, m->s0, &c);
     size_t k = 0;
     while (rc == 0 && k < n && times[k] <= 0.0)
         memcpy(states + N * k++, m->s0, N * sizeof *states);

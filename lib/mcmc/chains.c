@@ -94,6 +94,13 @@ static int start_values(const viv_mcmc *m, viv_chain *c, int k)
     return c->s.logpost > -INFINITY && c->s.logpost_approx > -INFINITY;
 }
 
+/* The error of a chain whose target returned VIV_EBUDGET. */
+static int fatal_error(viv_mcmc *m, const viv_chain *c, int k)
+{
+    return vivp_fail(m->err, c->fatal, "chain %d: the target cannot be evaluated, the run stops: %s",
+                     k, c->fatal_msg[0] ? c->fatal_msg : viv_strerror(c->fatal));
+}
+
 /* Iteration 0 of chain k: its stream, start, log-posterior and proposal. */
 static int chain_init(viv_mcmc *m, viv_chain *c, int k, const double *L0)
 {
@@ -109,8 +116,12 @@ static int chain_init(viv_mcmc *m, viv_chain *c, int k, const double *L0)
             for (int i = 0; i < d; i++)
                 c->x[i] = vivp_prior_draw(&m->prior[i], c->rng);
             ok = start_values(m, c, k);
+            if (c->fatal)
+                break;
         }
     }
+    if (c->fatal)
+        return fatal_error(m, c, k);
     if (!ok)
         return vivp_fail(m->err, VIV_ENONFINITE,
                         m->start_set[k] ? "chain %d: the log-posterior (or the screening one) at the start is not finite"
@@ -195,8 +206,18 @@ static void run_block(viv_mcmc *m, long from, long to)
     (void)nt;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
     for (int k = 0; k < m->nchains; k++)
-        for (long it = from; it < to; it++)
+        for (long it = from; it < to && !m->chains[k].fatal; it++)
             vivp_mcmc_step(m, &m->chains[k], k, it);
+}
+
+/* The first chain (in index order, whatever the threads) whose target
+ * returned VIV_EBUDGET: its error; 0 when none did. */
+static int first_fatal(viv_mcmc *m)
+{
+    for (int k = 0; k < m->nchains; k++)
+        if (m->chains[k].fatal)
+            return fatal_error(m, &m->chains[k], k);
+    return VIV_OK;
 }
 
 /* Failed and non-finite target values of every chain so far. */
@@ -244,6 +265,8 @@ static int run_blocks(viv_mcmc *m, FILE *out)
         long failed0, nonfinite0;
         count_failures(m, &failed0, &nonfinite0);
         run_block(m, from, to);
+        if ((rc = first_fatal(m)) != 0)
+            break; /* the block is not kept: done stays at its start */
         log_failures(m, from, to, failed0, nonfinite0);
         m->done = to;
         if (out)

@@ -69,8 +69,9 @@ int viv_mcmc_set_gaussian(viv_mcmc *m, viv_mcmc_predict_fn f, void *user, size_t
 static int gauss_loglik(const viv_gauss *g, const double *theta, double *pred, int chain,
                         double *logl)
 {
-    if (g->f(theta, pred, chain, g->user) != 0)
-        return -1;
+    int rc = g->f(theta, pred, chain, g->user);
+    if (rc != 0)
+        return rc;
     double s = 0;
     for (size_t i = 0; i < g->n; i++) {
         double r = g->obs[i] - pred[i];
@@ -103,6 +104,11 @@ void vivp_mcmc_logpost(const viv_mcmc *m, viv_chain *c, int chain, const double 
     int rc = m->target == TARGET_GAUSSIAN
                  ? gauss_loglik(&m->gauss, theta, c->work + 4 * m->d, chain, &logl)
                  : m->loglik(theta, &logl, chain, m->loglik_user);
+    if (rc == VIV_EBUDGET) { /* not this theta's fault: the run stops (chains.c) */
+        c->fatal = rc;
+        memcpy(c->fatal_msg, viv_last_errmsg(), sizeof c->fatal_msg);
+        return;
+    }
     if (rc != 0) {
         c->s.counts[VIV_MCMC_FAILED]++;
         if (m->log.fn) /* this thread's last error: the callback's libviv failure, if any */
@@ -137,6 +143,11 @@ void vivp_mcmc_logpost_approx(const viv_mcmc *m, viv_chain *c, int chain, const 
         return;
     }
     c->s.screen[VIV_MCMC_SCREEN_RUNS]++;
-    if (m->screen(theta, &logl, chain, m->screen_user) == 0 && vivp_finite(logl))
+    int rc = m->screen(theta, &logl, chain, m->screen_user);
+    if (rc == VIV_EBUDGET) {
+        c->fatal = rc;
+        memcpy(c->fatal_msg, viv_last_errmsg(), sizeof c->fatal_msg);
+    } else if (rc == 0 && vivp_finite(logl)) {
         *lp = prior + logl;
+    }
 }

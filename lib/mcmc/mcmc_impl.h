@@ -60,6 +60,11 @@ typedef struct {
     /* For the log (not checkpointed): the last failed target's message in
      * this chain, written only by the chain's thread. */
     char why[VIV_ERRMSG_SIZE];
+    /* A target that returned VIV_EBUDGET (it can never be evaluated, see
+     * viv_mcmc_loglik_fn): that status and its message; the chain takes no
+     * further step and the run stops with it.  Written by the chain's thread. */
+    int fatal;
+    char fatal_msg[VIV_ERRMSG_SIZE];
 } viv_chain;
 
 struct viv_mcmc {

@@ -452,6 +452,13 @@ int viv_mcmc_obs_attach(viv_mcmc_obs *o, viv_mcmc *m, const double *sigma)
     if (viv_mcmc_dim(m) != o->nparam)
         return vivp_fail(o->err, VIV_EINVAL, "sampler has %d parameters, observation model %d",
                         viv_mcmc_dim(m), o->nparam);
+    /* A run no step budget can finish is the data's fault, not a proposal's:
+     * refuse it here rather than reject every proposal (VIV_EBUDGET). */
+    double t_last = o->observe == VIV_MCMC_OBS_SERIES ? o->x[o->n - 1] : o->run.t_end;
+    char why[VIV_ERRMSG_SIZE];
+    int rc0 = vivp_run_check_length(o->main.resp, o->base, t_last, why);
+    if (rc0 != 0)
+        return vivp_fail(o->err, rc0, "attach: %s", why);
     int nc = data_cols[o->observe], nch = viv_mcmc_chains(m);
     size_t nobs = o->n * nc;
     double *obs = vivp_malloc(sizeof *obs * nobs);
