@@ -47,6 +47,7 @@ typedef struct {
     const char *data, *out, *checkpoint, *resume;
     param_list params;
     double sigma;
+    double memory_gib; /* --memory-limit */
     long samples, burn, chains, seed;
     int sampler, observe;
     viv_cli_model model;
@@ -169,11 +170,18 @@ static int run_calibration(const char *cmd, calib_args *a, viv_mcmc *m)
         rc = viv_cli_fail(cmd, "%s", viv_mcmc_errmsg(m));
     if (rc != VIV_CLI_OK)
         return rc;
+    if (!(a->memory_gib > 0))
+        return viv_cli_usage_error(cmd, "--memory-limit %g: must be > 0 (GiB)", a->memory_gib);
+    double bytes = a->memory_gib * 1073741824.0;
+    viv_mcmc_set_memory_limit(m, bytes < 1.8e19 ? (uint64_t)fmax(bytes, 1.0) : UINT64_MAX);
     viv_cli_progress bar;
     viv_cli_progress_start(&bar, &a->output, "calibrate", (size_t)a->samples);
     viv_mcmc_set_progress(m, progress_cb, &bar);
     int st = a->resume ? viv_mcmc_resume(m, a->resume) : viv_mcmc_run(m);
     viv_cli_progress_end(&bar);
+    if (st == VIV_EBUDGET) /* refused before it starts: the options ask for too much */
+        return viv_cli_usage_error(cmd, "%s: %s; raise it with --memory-limit GIB",
+                                   a->resume ? "resume" : "run", viv_mcmc_errmsg(m));
     if (st != 0)
         return viv_cli_fail(cmd, "%s: %s", a->resume ? "resume" : "run", viv_mcmc_errmsg(m));
     if (viv_mcmc_write_chains(m, chains)) /* a const call: its message is the thread's */
@@ -218,6 +226,7 @@ static int calibrate(const viv_cli_command *cmd, int argc, char **argv)
     memset(&a, 0, sizeof a);
     a.out = "calibration";
     a.sigma = 0.05;
+    a.memory_gib = 4; /* VIV_MCMC_MEMORY_LIMIT_DEFAULT */
     a.samples = 10000;
     a.burn = -1; /* N/2 */
     a.chains = 4;
@@ -247,6 +256,8 @@ static int calibrate(const viv_cli_command *cmd, int argc, char **argv)
         {"--resume", VIV_CLI_STRING, &a.resume, "FILE", "continue from a checkpoint", NULL, NULL},
         {"--out", VIV_CLI_STRING, &a.out, "DIR", "output directory (default calibration)", NULL,
          NULL},
+        {"--memory-limit", VIV_CLI_DOUBLE, &a.memory_gib, "GIB",
+         "memory the run may use, in GiB (default 4)", NULL, NULL},
         {NULL, 0, NULL, NULL, NULL, NULL, NULL},
     };
     viv_cli_model_init(&a.model);
@@ -276,5 +287,5 @@ const viv_cli_command viv_cmd_calibrate = {
     "calibrate", "Bayesian calibration of model parameters by MCMC (DRAM) on observed data",
     "--data FILE [--ur VALUE] --param NAME:LO:HI ... [--observe series|measures] [--sigma S] "
     "[--samples N] [--burn B] [--chains C] [--sampler dram|am|dr|rwm] [--seed N] "
-    "[--checkpoint FILE] [--resume FILE] [--out DIR] [options]",
+    "[--checkpoint FILE] [--resume FILE] [--out DIR] [--memory-limit GIB] [options]",
     calibrate};

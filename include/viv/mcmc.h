@@ -39,6 +39,7 @@
 #define VIV_MCMC_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 #include "common.h"
 #include "integrate.h"
@@ -69,6 +70,16 @@ enum viv_mcmc_sampler {
  * non-finite `*logl` is rejected and counted the same way.  `theta` has
  * `d` values and lies inside the prior's support.  Called concurrently
  * for different chains (`chain` = 0 ... chains-1).
+ *
+ * The one exception is `VIV_EBUDGET`: it says that the target cannot be
+ * evaluated at all, for a reason that does not depend on `theta` (the VIV
+ * observation model returns it when its runs are longer than the run limit
+ * could ever reach, viv_response_set_max_steps()).  It is not a rejection:
+ * that chain takes no further step, and the run (or resume) stops at the
+ * end of the block with VIV_EBUDGET, the message naming the first such
+ * chain in index order and quoting the calling thread's viv_last_errmsg()
+ * of that evaluation; the block is not kept.  The same holds for the
+ * prediction callback and the screening log-likelihood.
  */
 typedef int (*viv_mcmc_loglik_fn)(const double *theta, double *logl, int chain, void *user);
 
@@ -262,6 +273,27 @@ VIV_API int viv_mcmc_set_start(viv_mcmc *m, int chain, const double *theta);
 VIV_API int viv_mcmc_set_threads(viv_mcmc *m, int threads);
 /** Iterations per block (`>= 1`): the unit of streaming, progress and checkpoints. */
 VIV_API int viv_mcmc_set_block(viv_mcmc *m, long block);
+/** The default memory limit of a run, 4 GiB (viv_mcmc_set_memory_limit()). */
+#define VIV_MCMC_MEMORY_LIMIT_DEFAULT ((uint64_t)4 << 30)
+/**
+ * The memory a run or a resume may allocate, in bytes (`>= 1`; `UINT64_MAX`
+ * for no limit; default #VIV_MCMC_MEMORY_LIMIT_DEFAULT).  Every sample is
+ * kept in memory whether or not it is also streamed to a file, so a run
+ * needs about `chains * samples * (d + 1) * 8` bytes for the samples plus
+ * each chain's state (`(4 d + 4 d^2 + n) * 8` bytes and its 5 kB random
+ * stream, `n` the observations of a Gaussian likelihood); a resume reads
+ * the checkpoint into memory too and needs the samples twice.  A run whose
+ * estimate is over the limit is refused before anything is allocated, with
+ * VIV_EBUDGET and the estimate in the message.  The default is a fixed
+ * number, not a share of the machine's memory, so that a configuration is
+ * accepted or refused the same way on every machine; it holds 4 chains of
+ * 44 million iterations of 2 parameters, far more than the VIV model can
+ * run in a day.
+ * @return 0, VIV_EINVAL (NULL `m`, `bytes` 0; the limit is then unchanged).
+ */
+VIV_API int viv_mcmc_set_memory_limit(viv_mcmc *m, uint64_t bytes);
+/** The memory limit of viv_mcmc_set_memory_limit() into `*bytes`; VIV_EINVAL for NULL. */
+VIV_API int viv_mcmc_get_memory_limit(const viv_mcmc *m, uint64_t *bytes);
 /** Progress callback (may be NULL). */
 VIV_API int viv_mcmc_set_progress(viv_mcmc *m, viv_mcmc_progress_fn f, void *user);
 /**
@@ -305,7 +337,9 @@ VIV_API int viv_mcmc_set_checkpoint(viv_mcmc *m, const char *path, long every);
  * starts inside the support, a finite log-posterior at each start).
  * @return 0, #VIV_MCMC_STOPPED, VIV_EINVAL, VIV_ESTATE (no target or
  * prior), VIV_ENONFINITE (the log-posterior at a start is not finite),
- * VIV_EIO (output or checkpoint file), VIV_ENOMEM.
+ * VIV_EIO (output or checkpoint file), VIV_ENOMEM, VIV_EBUDGET (over the
+ * memory limit of viv_mcmc_set_memory_limit(), refused before it starts;
+ * or a target returned VIV_EBUDGET: see #viv_mcmc_loglik_fn).
  */
 VIV_API int viv_mcmc_run(viv_mcmc *m);
 /**

@@ -169,6 +169,13 @@ static int thread_count(const viv_response *r, size_t n)
     return (size_t)t > n ? (int)n : t;
 }
 
+/* The first failed row one thread met, with its status and message. */
+typedef struct {
+    size_t row; /* n: none */
+    int status;
+    char msg[VIV_ERRMSG_SIZE];
+} sweep_failure;
+
 int viv_response_sweep(viv_response *r, const viv_model *model, const double *ur, size_t n,
                        double *out)
 {
@@ -180,16 +187,22 @@ int viv_response_sweep(viv_response *r, const viv_model *model, const double *ur
     int nt = thread_count(r, n);
     viv_worker *w = vivp_calloc((size_t)nt, sizeof *w);
     viv_model **m = vivp_calloc((size_t)nt, sizeof *m);
+    sweep_failure *first = vivp_calloc((size_t)nt, sizeof *first);
     int *status = vivp_calloc(n, sizeof *status);
-    int ok = w && m && status;
-    for (int k = 0; ok && k < nt; k++)
+    int ok = w && m && first && status;
+    for (int k = 0; ok && k < nt; k++) {
+        first[k].row = n;
         ok = vivp_worker_init(&w[k]) == 0 && viv_model_copy(&m[k], model) == 0;
+    }
     if (!ok) {
         rc = vivp_fail(r->err, VIV_ENOMEM, "out of memory for %d sweep workers", nt);
         goto done;
     }
     /* Each run is independent and deterministic: the thread count
-     * changes only who computes a row, never its value. */
+     * changes only who computes a row, never its value.  Each thread keeps
+     * the first failure it met, with the run's own message (a repeat might
+     * succeed, as after a transient allocation failure), and the lowest row
+     * over the threads is the first in input order, whatever the threads. */
 #pragma omp parallel for num_threads(nt) schedule(dynamic, 1)
     for (size_t i = 0; i < n; i++) {
 #ifdef _OPENMP
@@ -201,22 +214,28 @@ int viv_response_sweep(viv_response *r, const viv_model *model, const double *ur
         m[k]->ur = ur[i];
         status[i] = vivp_worker_measure(&w[k], r, m[k], m[k]->s0, out + i * VIV_NMEASURES, NULL,
                                        msg);
-        if (status[i])
+        if (status[i]) {
             fill_nan(out + i * VIV_NMEASURES, 1);
+            if (i < first[k].row) {
+                first[k].row = i;
+                first[k].status = status[i];
+                memcpy(first[k].msg, msg, sizeof msg);
+            }
+        }
     }
     r->nfev = 0;
-    for (int k = 0; k < nt; k++)
+    int kf = 0;
+    for (int k = 0; k < nt; k++) {
         r->nfev += w[k].nfev;
+        if (first[k].row < first[kf].row)
+            kf = k;
+    }
     for (size_t i = 0; i < n; i++) /* the error names the first only */
         if (status[i])
             vivp_log(&r->log, VIV_LOG_WARNING, "sweep: the run at U_r = %g (row %zu) failed (%s); "
                      "its row is NaN", ur[i], i, viv_strerror(status[i]));
-    for (size_t i = 0; i < n && rc == 0; i++)
-        if (status[i]) { /* run it again, alone, for its message */
-            double row[VIV_NMEASURES];
-            m[0]->ur = ur[i];
-            rc = vivp_worker_measure(&w[0], r, m[0], m[0]->s0, row, NULL, r->err);
-        }
+    if (first[kf].row < n)
+        rc = vivp_fail(r->err, first[kf].status, "%s", first[kf].msg);
 done:
     for (int k = 0; k < nt && w && m; k++) {
         vivp_worker_free(&w[k]);
@@ -224,6 +243,7 @@ done:
     }
     free(w);
     free(m);
+    free(first);
     free(status);
     return rc;
 }

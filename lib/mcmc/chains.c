@@ -301,6 +301,26 @@ static int continue_run(viv_mcmc *m)
     return rc;
 }
 
+/* VIV_EBUDGET when a run (or, with `resume`, a resume, which also holds
+ * the checkpoint file in memory) would need more than the memory limit:
+ * checked before anything is allocated.  In doubles, which cannot overflow. */
+static int check_memory(viv_mcmc *m, int resume)
+{
+    double d = m->d, values = (d + 1) * (double)m->nsamples * m->nchains;
+    double per_chain = 8 * (4 * d + 4 * d * d + (double)m->gauss.n) + 5120;
+    double bytes = 8 * values * (resume ? 2 : 1) + per_chain * m->nchains;
+    if (bytes <= (double)m->memory_limit)
+        return VIV_OK;
+    const double gib = 1073741824.0;
+    return vivp_fail(m->err, VIV_EBUDGET,
+                     "the %s needs about %.3g GiB (%d chains x %ld iterations x %d values x 8 "
+                     "bytes, every sample kept in memory%s), over the memory limit of %.3g GiB "
+                     "(viv_mcmc_set_memory_limit)",
+                     resume ? "resume" : "run", bytes / gib, m->nchains, m->nsamples, m->d + 1,
+                     resume ? ", twice while the checkpoint is read" : "",
+                     (double)m->memory_limit / gib);
+}
+
 /* The target's own preparation for this run (the VIV workspaces). */
 static int prepare_target(viv_mcmc *m)
 {
@@ -316,6 +336,8 @@ int viv_mcmc_run(viv_mcmc *m)
     viv_chain *c = NULL;
     int rc = check_config(m);
     if (rc == 0)
+        rc = check_memory(m, 0);
+    if (rc == 0)
         rc = prepare_target(m);
     if (rc == 0)
         rc = init_chains(m, &c);
@@ -330,6 +352,8 @@ int viv_mcmc_resume(viv_mcmc *m, const char *path)
     if (!m || !path)
         return m ? vivp_fail(m->err, VIV_EINVAL, "checkpoint file name is NULL") : VIV_EINVAL;
     int rc = check_config(m);
+    if (rc == 0)
+        rc = check_memory(m, 1);
     if (rc == 0)
         rc = prepare_target(m);
     if (rc == 0)

@@ -38,6 +38,7 @@ int viv_mcmc_new(viv_mcmc **out, int d)
     m->nsamples = 10000;
     m->block = 100;
     m->seed = 1;
+    m->memory_limit = VIV_MCMC_MEMORY_LIMIT_DEFAULT;
     if (viv_mcmc_set_chains(m, 4) != 0) {
         viv_mcmc_free(m);
         return vivp_fail(NULL, VIV_ENOMEM, "%s: out of memory", __func__);
@@ -338,6 +339,23 @@ int viv_mcmc_set_block(viv_mcmc *m, long block)
     if (block < 1)
         return vivp_fail(m->err, VIV_EINVAL, "block = %ld must be >= 1", block);
     m->block = block;
+    return VIV_OK;
+}
+
+int viv_mcmc_set_memory_limit(viv_mcmc *m, uint64_t bytes)
+{
+    CHECK_HANDLE(m);
+    if (bytes < 1)
+        return vivp_fail(m->err, VIV_EINVAL, "%s: bytes = 0 must be >= 1", __func__);
+    m->memory_limit = bytes;
+    return VIV_OK;
+}
+
+int viv_mcmc_get_memory_limit(const viv_mcmc *m, uint64_t *bytes)
+{
+    if (!m || !bytes)
+        return vivp_fail_null(NULL, __func__, m ? "bytes" : "m");
+    *bytes = m->memory_limit;
     return VIV_OK;
 }
 

@@ -99,8 +99,7 @@ void vivp_mcmc_logpost(const viv_mcmc *m, viv_chain *c, int chain, const double 
     }
     double logl = 0;
     c->s.screen[VIV_MCMC_TARGET_RUNS]++;
-    if (m->log.fn) /* so that a failure without a message leaves none */
-        vivp_clear_errmsg();
+    vivp_clear_errmsg(); /* so that a failure without a message leaves none */
     int rc = m->target == TARGET_GAUSSIAN
                  ? gauss_loglik(&m->gauss, theta, c->work + 4 * m->d, chain, &logl)
                  : m->loglik(theta, &logl, chain, m->loglik_user);
@@ -143,6 +142,7 @@ void vivp_mcmc_logpost_approx(const viv_mcmc *m, viv_chain *c, int chain, const 
         return;
     }
     c->s.screen[VIV_MCMC_SCREEN_RUNS]++;
+    vivp_clear_errmsg();
     int rc = m->screen(theta, &logl, chain, m->screen_user);
     if (rc == VIV_EBUDGET) {
         c->fatal = rc;

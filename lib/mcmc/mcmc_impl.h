@@ -92,6 +92,7 @@ struct viv_mcmc {
     void *progress_user;
     char *out_path, *ckpt_path;
     long ckpt_every;
+    uint64_t memory_limit; /* bytes a run may allocate (viv_mcmc_set_memory_limit) */
 
     /* run state */
     viv_chain *chains; /* nchains, NULL before a run */
