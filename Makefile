@@ -143,6 +143,17 @@ $(B)/test/%: test/%.c $(SHLIB) $(FLAGS_STAMP) | deps-test
 	@mkdir -p $(dir $@)
 	$(COMPILE) -Itest $(CFLAGS) $(LDFLAGS) -o $@ $< $(LINK_VIV) -lcmocka $(LDLIBS)
 
+# --------------------------------------------- tests linked against libviv.a
+# A test that calls a hidden vivp_ internal (the allocation-failure hook
+# vivp_alloc_fail_at, lib/common/internal.h) links the static library, where
+# hidden symbols still resolve; it is otherwise a test program like the others
+# (check-unit, check-fast, check-valgrind run it).
+STATIC_TESTS := $(B)/test/test_response_faults
+$(STATIC_TESTS): $(B)/test/%: test/%.c $(STLIB) $(FLAGS_STAMP) | deps-test
+	@mkdir -p $(dir $@)
+	$(COMPILE) -Itest -Ilib $(CFLAGS) $(LDFLAGS) -o $@ $< $(STLIB) $(OMPFLAGS) $(LDLIBS_LIB) \
+	    -lcmocka $(LDLIBS)
+
 $(B)/bench/%: test/bench/%.c $(SHLIB) $(FLAGS_STAMP)
 	@mkdir -p $(dir $@)
 	$(COMPILE) -Itest/bench $(CFLAGS) $(LDFLAGS) -o $@ $< $(LINK_VIV) $(LDLIBS)

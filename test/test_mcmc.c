@@ -3,6 +3,7 @@
  * calibration at U_r = 6.4 (heavy, native tier only). */
 #include <math.h>
 #include <stdio.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <gsl/gsl_randist.h>
@@ -1069,10 +1070,138 @@ static void test_viv_calibration_recovers_the_truth(void **state)
     viv_mcmc_obs_free(o);
 }
 
+/* ------------------------------------------- runs that cannot finish, sizes */
+
+/* A target that cannot be evaluated at all in chain 1 from theta > 0.7 on
+ * (VIV_EBUDGET: independent of theta in the VIV observation model; here
+ * made to appear part-way through the run). */
+static int budget_loglik(const double *th, double *logl, int chain, void *user)
+{
+    (void)user;
+    *logl = -0.5 * (th[0] - 0.5) * (th[0] - 0.5) / 0.01;
+    return chain == 1 && th[0] > 0.7 ? VIV_EBUDGET : 0;
+}
+
+static viv_mcmc *budget_run(int threads, int *rc)
+{
+    viv_mcmc *m = make_sampler(1, budget_loglik, 0, 1, VIV_MCMC_RWM, 3, 5000, 4);
+    double start[1] = {0.5};
+    for (int k = 0; k < 3; k++)
+        assert_int_equal(viv_mcmc_set_start(m, k, start), VIV_OK);
+    assert_int_equal(viv_mcmc_set_threads(m, threads), VIV_OK);
+    *rc = viv_mcmc_run(m);
+    return m;
+}
+
+/* VIV_EBUDGET from the target stops the run with that error (not one
+ * rejection per proposal), naming the chain, for any number of threads;
+ * the block it happened in is not kept and nothing is counted as failed. */
+static void test_target_returning_ebudget_stops_the_run(void **state)
+{
+    (void)state;
+    int rc1, rc2;
+    viv_mcmc *m1 = budget_run(1, &rc1), *m2 = budget_run(2, &rc2);
+    assert_int_equal(rc1, VIV_EBUDGET);
+    assert_int_equal(rc2, VIV_EBUDGET);
+    assert_non_null(strstr(viv_mcmc_errmsg(m1), "chain 1: the target cannot be evaluated"));
+    assert_string_equal(viv_mcmc_errmsg(m1), viv_mcmc_errmsg(m2));
+    long done1 = 0, done2 = 0, c[VIV_MCMC_NCOUNTS];
+    assert_int_equal(viv_mcmc_get_iterations(m1, &done1), VIV_OK);
+    assert_int_equal(viv_mcmc_get_iterations(m2, &done2), VIV_OK);
+    assert_int_equal(done1, done2);
+    assert_true(done1 < 5000 && (done1 == 1 || done1 % 100 == 0)); /* blocks end at 100 k */
+    for (int k = 0; k < 3; k++) {
+        assert_int_equal(viv_mcmc_get_counts(m1, k, c), VIV_OK);
+        assert_int_equal(c[VIV_MCMC_FAILED], 0);
+    }
+    viv_mcmc_free(m1);
+    viv_mcmc_free(m2);
+}
+
+/* Series data with a time of 1e300: no run of the 1e7-step limit reaches
+ * it, so attach refuses it at once (not one failed run per proposal). */
+static void test_attach_refuses_data_no_run_can_reach(void **state)
+{
+    (void)state;
+    viv_mcmc_obs *o = make_obs();
+    const char *names[1] = {"CL0"};
+    double t[3] = {0, 1, 1e300}, x[3] = {0, 0.1, 0}, y[3] = {0, 0.2, 0}, sigma[2] = {0.05, 0.05};
+    assert_int_equal(viv_mcmc_obs_set_params(o, names, 1), VIV_OK);
+    assert_int_equal(viv_mcmc_obs_set_series(o, t, x, y, 3), VIV_OK);
+    viv_mcmc *m = NULL;
+    assert_int_equal(viv_mcmc_new(&m, 1), VIV_OK);
+    assert_int_equal(viv_mcmc_set_prior_uniform(m, 0, 0.15, 0.6), VIV_OK);
+    assert_int_equal(viv_mcmc_obs_attach(o, m, sigma), VIV_EBUDGET);
+    assert_non_null(strstr(viv_mcmc_obs_errmsg(o), "attach: "));
+    assert_non_null(strstr(viv_mcmc_obs_errmsg(o), "run limit of 10000000 steps"));
+    viv_mcmc_free(m);
+    viv_mcmc_obs_free(o);
+}
+
+/* Measures whose simulated time is set to 1e300 after the attach: every
+ * model run is refused (VIV_EBUDGET), so the run stops at the first start,
+ * within a second, with the model's reason. */
+static void test_viv_runs_that_cannot_finish_stop_the_sampler(void **state)
+{
+    (void)state;
+    viv_mcmc_obs *o = make_obs();
+    const char *names[1] = {"CL0"};
+    double ur[1] = {6.4}, ax[1] = {0.1}, ay[1] = {0.5}, fy[1] = {1}, sigma[3] = {0.05, 0.05, 0.05};
+    assert_int_equal(viv_mcmc_obs_set_params(o, names, 1), VIV_OK);
+    assert_int_equal(viv_mcmc_obs_set_measures(o, ur, ax, ay, fy, 1), VIV_OK);
+    viv_mcmc *m = NULL;
+    assert_int_equal(viv_mcmc_new(&m, 1), VIV_OK);
+    assert_int_equal(viv_mcmc_set_prior_uniform(m, 0, 0.15, 0.6), VIV_OK);
+    assert_int_equal(viv_mcmc_set_samples(m, 100), VIV_OK);
+    assert_int_equal(viv_mcmc_obs_attach(o, m, sigma), VIV_OK);
+    assert_int_equal(viv_mcmc_obs_set_times(o, 1e300, 1), VIV_OK);
+    clock_t c0 = clock();
+    assert_int_equal(viv_mcmc_run(m), VIV_EBUDGET);
+    assert_true((double)(clock() - c0) / CLOCKS_PER_SEC < 1.0);
+    assert_non_null(strstr(viv_mcmc_errmsg(m), "chain 0: the target cannot be evaluated"));
+    assert_non_null(strstr(viv_mcmc_errmsg(m), "more than the run limit"));
+    viv_mcmc_free(m);
+    viv_mcmc_obs_free(o);
+}
+
+/* The memory limit: 4 GiB by default; 4096 chains of 1e9 iterations are
+ * refused before anything is allocated, with the estimate in GiB; a small
+ * run whose samples alone (2 chains x 100 x 2 values x 8 bytes = 3200
+ * bytes) exceed the limit is refused, and runs under a larger one. */
+static void test_runs_over_the_memory_limit_are_refused(void **state)
+{
+    (void)state;
+    viv_mcmc *m = make_sampler(2, flat, 0, 1, VIV_MCMC_DRAM, 4096, 1000000000L, 1);
+    uint64_t limit = 0;
+    assert_int_equal(viv_mcmc_get_memory_limit(m, &limit), VIV_OK);
+    assert_true(limit == (uint64_t)4 << 30 && limit == VIV_MCMC_MEMORY_LIMIT_DEFAULT);
+    assert_int_equal(viv_mcmc_run(m), VIV_EBUDGET);
+    /* 4096 x 1e9 x 3 x 8 bytes = 9.155e4 GiB */
+    assert_non_null(strstr(viv_mcmc_errmsg(m), "about 9.16e+04 GiB"));
+    assert_non_null(strstr(viv_mcmc_errmsg(m), "memory limit of 4 GiB"));
+    assert_int_equal(viv_mcmc_resume(m, "no-such-checkpoint"), VIV_EBUDGET);
+    assert_int_equal(viv_mcmc_set_memory_limit(m, 0), VIV_EINVAL);
+    assert_int_equal(viv_mcmc_get_memory_limit(m, &limit), VIV_OK);
+    assert_true(limit == VIV_MCMC_MEMORY_LIMIT_DEFAULT);
+    viv_mcmc_free(m);
+    m = make_sampler(1, flat, 0, 1, VIV_MCMC_RWM, 2, 100, 1);
+    assert_int_equal(viv_mcmc_set_memory_limit(m, 3000), VIV_OK);
+    assert_int_equal(viv_mcmc_run(m), VIV_EBUDGET);
+    assert_int_equal(viv_mcmc_set_memory_limit(m, 1 << 20), VIV_OK);
+    assert_int_equal(viv_mcmc_run(m), VIV_OK);
+    assert_int_equal(viv_mcmc_set_memory_limit(NULL, 5), VIV_EINVAL);
+    assert_int_equal(viv_mcmc_get_memory_limit(m, NULL), VIV_EINVAL);
+    viv_mcmc_free(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_linear_gaussian_mean_and_covariance),
+        cmocka_unit_test(test_target_returning_ebudget_stops_the_run),
+        cmocka_unit_test(test_attach_refuses_data_no_run_can_reach),
+        cmocka_unit_test(test_viv_runs_that_cannot_finish_stop_the_sampler),
+        cmocka_unit_test(test_runs_over_the_memory_limit_are_refused),
         cmocka_unit_test(test_normal_1d_with_rwm),
         cmocka_unit_test(test_correlated_gaussian_every_sampler),
         cmocka_unit_test(test_banana_adaptive_samplers),

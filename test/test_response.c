@@ -2,8 +2,10 @@
  * measures"): agreement with an independent GSL reference (gslref.h),
  * convergence, the expected shape of docs/model.md, sweeps, continuation,
  * sampling, and bad input. */
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
+#include <time.h>
 
 #include "testutil.h"
 
@@ -425,6 +427,127 @@ static void test_failed_sweep_rows_are_logged(void **state)
     viv_model_free(m);
 }
 
+/* ------------------------------------------------------------ run limit */
+
+/* The run limit (docs/integrate.md, "Run limit"): 1e7 by default, a bad
+ * value refused and the old one kept. */
+static void test_run_limit_defaults_to_1e7_and_refuses_bad_values(void **state)
+{
+    (void)state;
+    viv_response *r = NULL;
+    long n = 0;
+    assert_int_equal(viv_response_new(&r), VIV_OK);
+    assert_int_equal(viv_response_get_max_steps(r, &n), VIV_OK);
+    assert_int_equal(n, 10000000L);
+    assert_int_equal(n, VIV_RESPONSE_MAX_STEPS_DEFAULT);
+    assert_refused(viv_response_set_max_steps(r, 0), r, "max_steps");
+    assert_refused(viv_response_set_max_steps(r, -5), r, "max_steps");
+    assert_int_equal(viv_response_get_max_steps(r, &n), VIV_OK);
+    assert_int_equal(n, VIV_RESPONSE_MAX_STEPS_DEFAULT);
+    assert_int_equal(viv_response_set_max_steps(r, 1234), VIV_OK);
+    assert_int_equal(viv_response_get_max_steps(r, &n), VIV_OK);
+    assert_int_equal(n, 1234);
+    assert_int_equal(viv_response_set_max_steps(NULL, 5), VIV_EINVAL);
+    assert_int_equal(viv_response_get_max_steps(r, NULL), VIV_EINVAL);
+    viv_response_free(r);
+}
+
+/* A sampled run steps one integrator call at a time; its steps are
+ * counted over the whole run: 20 s at U_r = 6.4 takes about 7000 steps at
+ * the default tolerances, so a limit of 1000 stops it, with at most 1000
+ * steps (six evaluations each, plus the two of the start) spent. */
+static void test_sampled_run_counts_steps_over_the_whole_run(void **state)
+{
+    (void)state;
+    enum { NT = 2001 };
+    static double times[NT], states[NT * NS];
+    for (int k = 0; k < NT; k++)
+        times[k] = 0.01 * k;
+    viv_model *m = model_at(6.4);
+    viv_response *r = NULL;
+    assert_int_equal(viv_response_new(&r), VIV_OK);
+    assert_int_equal(viv_response_sample(r, m, times, NT, states), VIV_OK);
+    long nfev_full = 0, nfev = 0;
+    assert_int_equal(viv_response_get_nfev(r, &nfev_full), VIV_OK);
+    assert_true(nfev_full > 6 * 1000);
+    assert_int_equal(viv_response_set_max_steps(r, 1000), VIV_OK);
+    assert_int_equal(viv_response_sample(r, m, times, NT, states), VIV_EMAXSTEPS);
+    assert_non_null(strstr(viv_response_errmsg(r), "run limit of 1000 steps"));
+    assert_non_null(strstr(viv_response_errmsg(r), "U_r = 6.4"));
+    assert_int_equal(viv_response_get_nfev(r, &nfev), VIV_OK);
+    assert_true(nfev <= 6 * 1000 + 2);
+    viv_response_free(r);
+    viv_model_free(m);
+}
+
+/* The measuring window is stepped one call at a time too: a window as long
+ * as the run (20 s) is stopped by the same limit. */
+static void test_measured_run_counts_steps_over_the_whole_run(void **state)
+{
+    (void)state;
+    viv_model *m = model_at(6.4);
+    viv_response *r = response_with(1e-8, 1e-10, 20, 20);
+    double out[VIV_NMEASURES], sentinel[VIV_NMEASURES] = {-1, -2, -3, -4};
+    memcpy(out, sentinel, sizeof out);
+    assert_int_equal(viv_response_set_max_steps(r, 1000), VIV_OK);
+    assert_int_equal(viv_response_compute(r, m, out, NULL), VIV_EMAXSTEPS);
+    assert_non_null(strstr(viv_response_errmsg(r), "run limit of 1000 steps"));
+    assert_memory_equal(out, sentinel, sizeof out);
+    assert_int_equal(viv_response_set_times(r, 20, 5), VIV_OK); /* most steps in one evolve */
+    assert_int_equal(viv_response_compute(r, m, out, NULL), VIV_EMAXSTEPS);
+    assert_int_equal(viv_response_set_max_steps(r, VIV_RESPONSE_MAX_STEPS_DEFAULT), VIV_OK);
+    assert_int_equal(viv_response_compute(r, m, out, NULL), VIV_OK);
+    viv_response_free(r);
+    viv_model_free(m);
+}
+
+/* A run no budget of the limit could finish is refused before it starts
+ * (VIV_EBUDGET), in far less than a second, its outputs untouched: an end
+ * time over 10 natural periods per allowed step, or one so large that a
+ * step of a tenth of a period no longer advances the time. */
+static void test_unreachable_run_length_is_refused_up_front(void **state)
+{
+    (void)state;
+    viv_model *m = model_at(6.4);
+    viv_response *r = NULL;
+    assert_int_equal(viv_response_new(&r), VIV_OK);
+    double times[3] = {0, 1e299, 1e300}, states[3 * NS], sentinel[3 * NS];
+    for (int k = 0; k < 3 * NS; k++)
+        states[k] = sentinel[k] = 5.0 + k;
+    clock_t c0 = clock();
+    assert_int_equal(viv_response_sample(r, m, times, 3, states), VIV_EBUDGET);
+    assert_non_null(strstr(viv_response_errmsg(r), "more than the run limit of 10000000"));
+    assert_memory_equal(states, sentinel, sizeof states);
+    double out[VIV_NMEASURES] = {7, 7, 7, 7};
+    assert_int_equal(viv_response_set_times(r, 1e300, 1), VIV_OK);
+    assert_int_equal(viv_response_compute(r, m, out, NULL), VIV_EBUDGET);
+    assert_true(out[0] == 7 && out[3] == 7);
+    double ur[2] = {3, 6.4}, rows[2 * VIV_NMEASURES];
+    assert_int_equal(viv_response_sweep(r, m, ur, 2, rows), VIV_EBUDGET);
+    assert_true(isnan(rows[0]) && isnan(rows[VIV_NMEASURES]));
+    assert_non_null(strstr(viv_response_errmsg(r), "U_r = 3:"));
+    /* 1e18 s at a limit of LONG_MAX steps: within budget, but at that time
+     * a step of 0.054 s is below the resolution of t (1e18 * 2.2e-16 = 222 s) */
+    assert_int_equal(viv_response_set_max_steps(r, LONG_MAX), VIV_OK);
+    times[2] = 1e18;
+    times[1] = 1e17;
+    assert_int_equal(viv_response_sample(r, m, times, 3, states), VIV_EBUDGET);
+    assert_non_null(strstr(viv_response_errmsg(r), "too large for the time to advance"));
+    assert_memory_equal(states, sentinel, sizeof states);
+    assert_true((double)(clock() - c0) / CLOCKS_PER_SEC < 1.0);
+    /* The boundary: a 3-hour record (10800 s, 2011 periods of 10 natural
+     * periods of 0.537 s) is refused with a limit of 2000 steps; with 2100 it
+     * starts, and stops when the limit is spent. */
+    assert_int_equal(viv_response_set_times(r, 10800, 10800), VIV_OK);
+    assert_int_equal(viv_response_set_max_steps(r, 2000), VIV_OK);
+    assert_int_equal(viv_response_compute(r, m, out, NULL), VIV_EBUDGET);
+    assert_int_equal(viv_response_set_max_steps(r, 2100), VIV_OK);
+    assert_int_equal(viv_response_compute(r, m, out, NULL), VIV_EMAXSTEPS);
+    assert_non_null(strstr(viv_response_errmsg(r), "run limit of 2100 steps"));
+    viv_response_free(r);
+    viv_model_free(m);
+}
+
 int main(void)
 {
     gsl_set_error_handler_off(); /* GSL failures come back as codes */
@@ -444,6 +567,10 @@ int main(void)
         cmocka_unit_test(test_failed_sweep_rows_are_logged),
         cmocka_unit_test(test_bad_ur_is_refused_and_output_untouched),
         cmocka_unit_test(test_bad_sample_times_are_refused_and_output_untouched),
+        cmocka_unit_test(test_run_limit_defaults_to_1e7_and_refuses_bad_values),
+        cmocka_unit_test(test_sampled_run_counts_steps_over_the_whole_run),
+        cmocka_unit_test(test_measured_run_counts_steps_over_the_whole_run),
+        cmocka_unit_test(test_unreachable_run_length_is_refused_up_front),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
