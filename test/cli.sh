@@ -176,6 +176,20 @@ expect_exit 1 "6.4.*t = " sweep --ur 6.4 --set Ay=1e300 $FAST
 expect_exit 1 "" simulate --ur 6.4 --set Ay=1e300 --t-end 1
 # rtol below 10 machine epsilons cannot be met: a usage error naming it.
 expect_exit 2 "rtol = 1e-300" sweep --ur 6.4 --rtol 1e-300 --atol 0 $FAST
+# Runs no step budget reaches (docs/integrate.md, "Run limit"), refused before they start;
+# data of such a time refused at attach; a calibration over the memory limit refused.
+expect_exit 2 "--t-end 1e\+300: .*run limit of 10000000 steps" simulate --ur 6.4 --t-end 1e300 \
+    --dt-out 1e299
+expect_exit 2 "run limit of 10000000 steps" synth --ur 6.4 --t-end 1e300 --rate 1e-299
+printf 't,x_d,y_d\n0,0,0\n1,0.1,0.2\n1e300,0,0\n' >"$T/far.csv"
+expect_exit 2 "attach: .*run limit" calibrate --data "$T/far.csv" --ur 6.4 --param CL0:0.1:0.5 \
+    --samples 100 --out "$T/far" --quiet
+printf 't,x_d,y_d\n0,0,0\n1,0.1,0.2\n' >"$T/near.csv"
+expect_exit 2 "about 6.1e\+04 GiB.*memory limit of 4 GiB.*--memory-limit" calibrate \
+    --data "$T/near.csv" --ur 6.4 --param CL0:0.1:0.5 --chains 4096 --samples 1000000000 \
+    --out "$T/huge" --quiet
+expect_exit 2 "--memory-limit 0" calibrate --data "$T/near.csv" --ur 6.4 --param CL0:0.1:0.5 \
+    --samples 100 --out "$T/zero" --quiet --memory-limit 0
 
 # -o: written atomically; a failed run leaves no file (and no temporary).
 expect_exit 0 "" sweep --ur 2:3:1 $FAST -o "$T/ok.csv"
