@@ -97,8 +97,9 @@ static int start_values(const viv_mcmc *m, viv_chain *c, int k)
 /* The error of a chain whose target returned VIV_EBUDGET. */
 static int fatal_error(viv_mcmc *m, const viv_chain *c, int k)
 {
-    return vivp_fail(m->err, c->fatal, "chain %d: the target cannot be evaluated, the run stops: %s",
-                     k, c->fatal_msg[0] ? c->fatal_msg : viv_strerror(c->fatal));
+    return vivp_fail(m->err, c->fatal,
+                     "chain %d: the target cannot be evaluated, the run stops: %s", k,
+                     c->fatal_msg[0] ? c->fatal_msg : viv_strerror(c->fatal));
 }
 
 /* Iteration 0 of chain k: its stream, start, log-posterior and proposal. */
