@@ -37,6 +37,7 @@ static void test_sweep_reports_a_transient_allocation_failure(void **state)
         int failed = 0, healed = 0, logged = 0;
         for (long n = 1; n < 200; n++) {
             assert_int_equal(viv_response_set_log(r, heal, &logged), VIV_OK);
+            memset(out, 0, sizeof out); /* a failed set-up leaves it as it was */
             vivp_alloc_fail_at(n);
             int rc = viv_response_sweep(r, m, ur, 3, out);
             long counted = vivp_alloc_fail_at(0);
