@@ -1134,6 +1134,16 @@ static void test_attach_refuses_data_no_run_can_reach(void **state)
     assert_int_equal(viv_mcmc_obs_attach(o, m, sigma), VIV_EBUDGET);
     assert_non_null(strstr(viv_mcmc_obs_errmsg(o), "attach: "));
     assert_non_null(strstr(viv_mcmc_obs_errmsg(o), "run limit of 10000000 steps"));
+    /* with a time of 100 s: accepted under the default limit, refused under 10 steps */
+    t[2] = 100;
+    assert_int_equal(viv_mcmc_obs_set_series(o, t, x, y, 3), VIV_OK);
+    assert_int_equal(viv_mcmc_obs_set_max_steps(o, 0), VIV_EINVAL);
+    assert_int_equal(viv_mcmc_obs_set_max_steps(o, 10), VIV_OK);
+    assert_int_equal(viv_mcmc_obs_attach(o, m, sigma), VIV_EBUDGET);
+    assert_non_null(strstr(viv_mcmc_obs_errmsg(o), "run limit of 10 steps"));
+    assert_int_equal(viv_mcmc_obs_set_max_steps(o, VIV_RESPONSE_MAX_STEPS_DEFAULT), VIV_OK);
+    assert_int_equal(viv_mcmc_obs_attach(o, m, sigma), VIV_OK);
+    assert_int_equal(viv_mcmc_obs_set_max_steps(NULL, 5), VIV_EINVAL);
     viv_mcmc_free(m);
     viv_mcmc_obs_free(o);
 }

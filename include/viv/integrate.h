@@ -217,7 +217,9 @@ VIV_API int viv_response_get_nfev(const viv_response *r, long *nfev);
  * Independent runs, one per `ur[i]` (each from the model's initial
  * state), in parallel.  `out` has `n * VIV_NMEASURES` values, row `i` for
  * `ur[i]`.  A run that fails gives a row of NaN; the call then returns the
- * error of the first failed `ur` (in input order) and names it.
+ * error of the first failed `ur` (in input order, whatever the threads) and
+ * names it, with the status and message that run gave (it is not repeated,
+ * so a transient failure is reported too).
  */
 VIV_API int viv_response_sweep(viv_response *r, const viv_model *model, const double *ur,
                                size_t n, double *out);

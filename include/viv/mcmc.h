@@ -523,6 +523,13 @@ VIV_API int viv_mcmc_obs_set_params(viv_mcmc_obs *obs, const char *const *names,
 VIV_API int viv_mcmc_obs_set_tolerances(viv_mcmc_obs *obs, double rtol, double atol);
 /** Simulated time and measuring window of the measures, `0 < window <= t_end`. */
 VIV_API int viv_mcmc_obs_set_times(viv_mcmc_obs *obs, double t_end, double window);
+/**
+ * The run limit of every model run of the observation model, `>= 1`
+ * (default #VIV_RESPONSE_MAX_STEPS_DEFAULT): see viv_response_set_max_steps().
+ * viv_mcmc_obs_attach() refuses data that no run of this limit could reach.
+ * @return 0, VIV_EINVAL (NULL `obs`, `max_steps < 1`; the limit is then unchanged).
+ */
+VIV_API int viv_mcmc_obs_set_max_steps(viv_mcmc_obs *obs, long max_steps);
 
 /**
  * Observation model (a): `n >= 1` sample times (finite, `>= 0`,
@@ -587,6 +594,11 @@ VIV_API int viv_mcmc_obs_predict(viv_mcmc_obs *obs, const double *theta, double 
  * of `m`, and more at the start of a run if viv_mcmc_set_chains() added
  * chains since; `obs` must outlive the runs of `m` and its data must not
  * be changed meanwhile (a run then fails with VIV_ESTATE: attach again).
+ * Data that no model run within the run limit could reach (a sample time,
+ * or the measures' `t_end`, past the rule of viv_response_set_max_steps())
+ * are refused with VIV_EBUDGET; should a run be refused later (the times
+ * changed since), its evaluation returns VIV_EBUDGET and the sampler stops
+ * (#viv_mcmc_loglik_fn).
  */
 VIV_API int viv_mcmc_obs_attach(viv_mcmc_obs *obs, viv_mcmc *m, const double *sigma);
 

@@ -201,6 +201,18 @@ int viv_mcmc_obs_set_times(viv_mcmc_obs *o, double t_end, double window)
     return reconfigure(o, &old);
 }
 
+int viv_mcmc_obs_set_max_steps(viv_mcmc_obs *o, long max_steps)
+{
+    if (!o)
+        return vivp_fail_null(NULL, __func__, "obs");
+    if (max_steps < 1)
+        return vivp_fail(o->err, VIV_EINVAL, "%s: max_steps = %ld is invalid: must be >= 1",
+                        __func__, max_steps);
+    vivp_run_settings old = o->run;
+    o->run.max_steps = max_steps;
+    return reconfigure(o, &old);
+}
+
 /* Take n rows of the abscissa x and the columns cols (ncol of them). */
 static int set_data(viv_mcmc_obs *o, int observe, const double *x, const double *const *cols,
                     size_t n)
