@@ -3,12 +3,18 @@
  * target, renamed over it.  A new file gets the mode fopen would give
  * (0666 under the umask), a replaced regular file keeps its mode, nothing
  * temporary is left behind, and a failed write leaves the old file as it
- * was.  The helper is hidden in libviv, so this program compiles the same
+ * was.  What is at the path is never destroyed: links are followed,
+ * devices and FIFOs written in place, a directory refused.  The helper is hidden in libviv, so this program compiles the same
  * source in, as the tool does. */
+/* mknod (the test's own device nodes) is XSI. */
+#define _XOPEN_SOURCE 700
+
 #include <dirent.h>
 #include <errno.h>
 #include <stdio.h>
 #include <sys/stat.h>
+#include <sys/sysmacros.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <viv.h>
@@ -137,19 +143,167 @@ static void test_failed_write_leaves_the_old_file_and_no_temporary(void **state)
     assert_int_equal(entries(state), 1);
 }
 
-/* The rename fails (the target is a directory): the temporary goes too. */
-static void test_failed_rename_leaves_no_temporary(void **state)
+/* A directory is refused up front with EISDIR ("Is a directory"), not
+ * with the rename's EBUSY or ENOTEMPTY, and nothing is left beside it. */
+static void test_directory_is_refused_with_eisdir(void **state)
 {
     char path[4200], inner[4300];
     path_in(state, "target", path, sizeof path);
     assert_int_equal(mkdir(path, 0755), 0);
     snprintf(inner, sizeof inner, "%s/keep", path);
-    put(inner, "x", 0644); /* a non-empty directory cannot be replaced */
+    put(inner, "x", 0644);
+    errno = 0;
     assert_int_equal(vivp_atomic_write(path, write_text, "new\n"), -1);
-    assert_true(errno != 0);
+    assert_int_equal(errno, EISDIR);
     assert_int_equal(entries(state), 1);
+    assert_contents(inner, "x");
+    char dot[4300]; /* `-o .`: the rename would say EBUSY */
+    snprintf(dot, sizeof dot, "%s/.", path);
+    errno = 0;
+    assert_int_equal(vivp_atomic_write(dot, write_text, "new\n"), -1);
+    assert_int_equal(errno, EISDIR);
     assert_int_equal(unlink(inner), 0);
     assert_int_equal(rmdir(path), 0);
+}
+
+static int is_char_device(const char *path)
+{
+    struct stat st;
+    return lstat(path, &st) == 0 && S_ISCHR(st.st_mode);
+}
+
+/* The test's own copies of /dev/full (1, 7) and /dev/null (1, 3), so that a
+ * writer that renames over its target destroys nothing of the system's:
+ * mknod needs root (or CAP_MKNOD); without it the system's nodes are safe
+ * to use, since a process that cannot mknod cannot rename over /dev
+ * either.  0, or -1 when neither is possible (the test is skipped). */
+static int device(void **state, const char *name, unsigned minor, char *path, size_t size)
+{
+    path_in(state, name, path, size);
+    if (mknod(path, S_IFCHR | 0666, makedev(1, minor)) == 0)
+        return 0;
+    if (geteuid() == 0)
+        return -1; /* root without CAP_MKNOD: /dev is not safe to aim at */
+    snprintf(path, size, "/dev/%s", name);
+    return is_char_device(path) ? 0 : -1;
+}
+
+/* A character device is written in place: /dev/full reports the full disk
+ * (not a success after renaming a regular file over the node), /dev/null
+ * takes the data and stays a device. */
+static void test_character_devices_are_written_in_place(void **state)
+{
+    char full[4200], null[4200];
+    if (device(state, "full", 7, full, sizeof full) || device(state, "null", 3, null, sizeof null))
+        skip();
+    errno = 0;
+    assert_int_equal(vivp_atomic_write(full, write_text, "new\n"), -1);
+    assert_int_equal(errno, ENOSPC);
+    assert_true(is_char_device(full));
+    assert_int_equal(vivp_atomic_write(null, write_text, "new\n"), 0);
+    assert_true(is_char_device(null));
+    if (strncmp(full, "/dev/", 5) != 0) {
+        assert_int_equal(entries(state), 2);
+        assert_int_equal(unlink(full), 0);
+        assert_int_equal(unlink(null), 0);
+    }
+}
+
+/* A FIFO stays a FIFO and its reader gets the data. */
+static void test_fifo_reader_gets_the_data(void **state)
+{
+    char path[4200];
+    path_in(state, "target", path, sizeof path);
+    assert_int_equal(mkfifo(path, 0600), 0);
+    pid_t child = fork();
+    assert_true(child >= 0);
+    if (child == 0) { /* the reader: exit 0 when it read exactly the text */
+        char buf[64] = {0};
+        FILE *f = fopen(path, "r");
+        size_t n = f ? fread(buf, 1, sizeof buf - 1, f) : 0;
+        _exit(n == 5 && memcmp(buf, "fifo\n", 5) == 0 ? 0 : 1);
+    }
+    assert_int_equal(vivp_atomic_write(path, write_text, "fifo\n"), 0);
+    int status = 0;
+    assert_int_equal(waitpid(child, &status, 0), child);
+    assert_true(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+    struct stat st;
+    assert_int_equal(lstat(path, &st), 0);
+    assert_true(S_ISFIFO(st.st_mode));
+    assert_int_equal(entries(state), 1);
+}
+
+static int is_link(const char *path)
+{
+    struct stat st;
+    return lstat(path, &st) == 0 && S_ISLNK(st.st_mode);
+}
+
+/* A symbolic link stays a link; its target is replaced, keeping its mode. */
+static void test_symlink_is_followed_to_its_target(void **state)
+{
+    char path[4200], link[4200];
+    path_in(state, "target", path, sizeof path);
+    path_in(state, "link", link, sizeof link);
+    put(path, "old\n", KEPT_MODE);
+    assert_int_equal(symlink("target", link), 0); /* relative: to the link's directory */
+    assert_int_equal(vivp_atomic_write(link, write_text, "new\n"), 0);
+    assert_true(is_link(link));
+    assert_contents(path, "new\n");
+    assert_int_equal(mode_of(path), KEPT_MODE);
+    assert_int_equal(entries(state), 2);
+    assert_int_equal(unlink(link), 0);
+}
+
+/* A dangling link: its target is created, the link kept. */
+static void test_dangling_symlink_creates_its_target(void **state)
+{
+    char path[4200], link[4200];
+    path_in(state, "target", path, sizeof path);
+    path_in(state, "link", link, sizeof link);
+    assert_int_equal(symlink(path, link), 0); /* absolute */
+    assert_int_equal(vivp_atomic_write(link, write_text, "new\n"), 0);
+    assert_true(is_link(link));
+    assert_contents(path, "new\n");
+    assert_int_equal(mode_of(path), NEW_MODE);
+    assert_int_equal(entries(state), 2);
+    assert_int_equal(unlink(link), 0);
+}
+
+/* The temporary goes beside the link's target (the rename must stay
+ * within one file system), not beside the link. */
+static void test_temporary_of_a_link_is_beside_its_target(void **state)
+{
+    char sub[4200], path[4300], link[4200];
+    path_in(state, "sub", sub, sizeof sub);
+    snprintf(path, sizeof path, "%s/target", sub);
+    path_in(state, "link", link, sizeof link);
+    assert_int_equal(mkdir(sub, 0755), 0);
+    assert_int_equal(symlink("sub/target", link), 0);
+    vivp_atomic_file a;
+    assert_int_equal(vivp_atomic_open(&a, link), 0);
+    assert_memory_equal(a.tmp, a.path, strlen(a.path));
+    assert_non_null(strstr(a.path, "sub/target"));
+    fputs("x\n", a.fp);
+    assert_int_equal(vivp_atomic_commit(&a), 0);
+    assert_contents(path, "x\n");
+    assert_true(is_link(link));
+    assert_int_equal(unlink(path), 0);
+    assert_int_equal(rmdir(sub), 0);
+    assert_int_equal(unlink(link), 0);
+}
+
+/* A loop of links is ELOOP, with nothing created. */
+static void test_loop_of_links_is_eloop(void **state)
+{
+    char link[4200];
+    path_in(state, "link", link, sizeof link);
+    assert_int_equal(symlink("link", link), 0);
+    errno = 0;
+    assert_int_equal(vivp_atomic_write(link, write_text, "new\n"), -1);
+    assert_int_equal(errno, ELOOP);
+    assert_int_equal(entries(state), 1);
+    assert_int_equal(unlink(link), 0);
 }
 
 static void test_unwritable_place_fails_with_errno_and_leaves_nothing(void **state)
@@ -267,7 +421,13 @@ int main(void)
         T(test_new_file_gets_0666_under_the_umask),
         T(test_replaced_file_keeps_its_mode),
         T(test_failed_write_leaves_the_old_file_and_no_temporary),
-        T(test_failed_rename_leaves_no_temporary),
+        T(test_directory_is_refused_with_eisdir),
+        T(test_character_devices_are_written_in_place),
+        T(test_fifo_reader_gets_the_data),
+        T(test_symlink_is_followed_to_its_target),
+        T(test_dangling_symlink_creates_its_target),
+        T(test_temporary_of_a_link_is_beside_its_target),
+        T(test_loop_of_links_is_eloop),
         T(test_unwritable_place_fails_with_errno_and_leaves_nothing),
         T(test_concurrent_temporaries_are_distinct_and_beside_the_target),
         T(test_model_parameter_files_are_written_like_fopen),

@@ -63,6 +63,90 @@ static void release(vivp_atomic_file *a)
     a->tmp = a->path = NULL;
 }
 
+/* Links followed before giving up with ELOOP (the kernel's own limit). */
+#define MAX_LINKS 40
+
+/* `path` with every symbolic link at its end followed (a dangling link gives
+ * the path it points to), in a new string; NULL with errno.  Only the last
+ * component is followed: the directories on the way stay as named, which is
+ * where the kernel looks for them anyway. */
+static char *follow_links(const char *path)
+{
+    size_t len = strlen(path);
+    char *cur = malloc(len + 1);
+    if (!cur) {
+        errno = ENOMEM;
+        return NULL;
+    }
+    memcpy(cur, path, len + 1);
+    for (int hops = 0;; hops++) {
+        struct stat st;
+        if (lstat(cur, &st) != 0 || !S_ISLNK(st.st_mode))
+            return cur; /* not there (a new file) or not a link: the target */
+        if (hops == MAX_LINKS) {
+            free(cur);
+            errno = ELOOP;
+            return NULL;
+        }
+        /* The size lstat gives may be 0 (procfs) or stale: grow until it fits. */
+        size_t size = st.st_size > 0 ? (size_t)st.st_size + 1 : 256;
+        char *link = NULL;
+        ssize_t n;
+        for (;;) {
+            char *grown = realloc(link, size);
+            if (!grown) {
+                free(link);
+                free(cur);
+                errno = ENOMEM;
+                return NULL;
+            }
+            link = grown;
+            n = readlink(cur, link, size);
+            if (n < 0 || (size_t)n < size)
+                break;
+            size *= 2;
+        }
+        if (n < 0) {
+            int e = errno;
+            free(link);
+            free(cur);
+            errno = e;
+            return NULL;
+        }
+        link[n] = '\0';
+        /* A relative link is relative to the directory holding the link. */
+        const char *slash = strrchr(cur, '/');
+        size_t dir = link[0] != '/' && slash ? (size_t)(slash - cur) + 1 : 0;
+        char *next = malloc(dir + (size_t)n + 1);
+        if (!next) {
+            free(link);
+            free(cur);
+            errno = ENOMEM;
+            return NULL;
+        }
+        memcpy(next, cur, dir);
+        memcpy(next + dir, link, (size_t)n + 1);
+        free(link);
+        free(cur);
+        cur = next;
+    }
+}
+
+/* Open a device or FIFO to write in place: there is nothing to replace. */
+static int open_in_place(vivp_atomic_file *a)
+{
+    int fd = open(a->path, O_WRONLY | O_CLOEXEC);
+    if (fd < 0 || !(a->fp = fdopen(fd, "w"))) {
+        int e = errno;
+        if (fd >= 0)
+            close(fd);
+        release(a);
+        errno = e;
+        return -1;
+    }
+    return 0;
+}
+
 int vivp_atomic_open(vivp_atomic_file *a, const char *path)
 {
     memset(a, 0, sizeof *a);
@@ -70,20 +154,32 @@ int vivp_atomic_open(vivp_atomic_file *a, const char *path)
         errno = EINVAL;
         return -1;
     }
-    size_t len = strlen(path);
-    a->path = malloc(len + 1);
+    /* A symbolic link stays a link: its target is what gets replaced. */
+    a->path = follow_links(path);
+    if (!a->path)
+        return -1;
+    struct stat st;
+    int exists = stat(a->path, &st) == 0;
+    if (exists && S_ISDIR(st.st_mode)) {
+        release(a);
+        errno = EISDIR;
+        return -1;
+    }
+    /* A character device (/dev/null, /dev/full, a terminal), a FIFO or any
+     * other special file is written in place, as the shell's `>` does: a
+     * rename would replace the node with a regular file. */
+    if (exists && !S_ISREG(st.st_mode))
+        return open_in_place(a);
+    size_t len = strlen(a->path);
     a->tmp = malloc(len + 22);
-    if (!a->path || !a->tmp) {
+    if (!a->tmp) {
         release(a);
         errno = ENOMEM;
         return -1;
     }
-    memcpy(a->path, path, len + 1);
-    memcpy(a->tmp, path, len);
-    /* An existing regular file keeps its permission bits.  (Other kinds of
-     * target, and symbolic links, are replaced by the rename as they are.) */
-    struct stat st;
-    int keep = stat(path, &st) == 0 && S_ISREG(st.st_mode);
+    memcpy(a->tmp, a->path, len);
+    /* An existing regular file keeps its permission bits. */
+    int keep = exists;
     int fd = create_tmp(a, len);
     if (fd < 0) {
         int e = errno;
@@ -111,9 +207,9 @@ int vivp_atomic_commit(vivp_atomic_file *a)
         e = EIO;
     if (fclose(a->fp) != 0 && !e)
         e = errno;
-    if (!e && rename(a->tmp, a->path) != 0)
+    if (!e && a->tmp && rename(a->tmp, a->path) != 0)
         e = errno;
-    if (e)
+    if (e && a->tmp)
         unlink(a->tmp);
     release(a);
     errno = e;
@@ -125,7 +221,8 @@ void vivp_atomic_abort(vivp_atomic_file *a)
     int e = errno;
     if (a->fp) {
         fclose(a->fp);
-        unlink(a->tmp);
+        if (a->tmp) /* written in place: nothing to take back */
+            unlink(a->tmp);
     }
     release(a);
     errno = e;
