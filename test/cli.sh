@@ -194,6 +194,53 @@ expect_eq "-o new file mode" "$(stat -c %a "$T/mode.csv")" 644
 chmod 640 "$T/mode.csv"
 "$VIV" params -o "$T/mode.csv"
 expect_eq "-o replaced file keeps its mode" "$(stat -c %a "$T/mode.csv")" 640
+# -o never destroys what is at the path (docs/conventions.md, "Files").  Devices: the test's own
+# copies of /dev/full and /dev/null (mknod, as root on CI), so that a writer that renames over its
+# target harms nothing; without mknod, the system's nodes (safe: such a user cannot rename in /dev).
+if mknod -m 666 "$T/full" c 1 7 2>/dev/null && mknod -m 666 "$T/null" c 1 3 2>/dev/null; then
+    FULL=$T/full NULLDEV=$T/null
+elif [ "$(id -u)" != 0 ] && [ -c /dev/full ] && [ -c /dev/null ]; then
+    FULL=/dev/full NULLDEV=/dev/null
+else
+    FULL= NULLDEV=
+    echo "cli.sh: skipping the -o device checks: mknod not permitted"
+fi
+if [ -n "$FULL" ]; then
+    expect_exit 1 "No space left on device" params -o "$FULL"
+    [ -c "$FULL" ] || fail "-o $FULL: the device was replaced"
+    expect_exit 0 "" params -o "$NULLDEV"
+    [ -c "$NULLDEV" ] || fail "-o $NULLDEV: the device was replaced"
+fi
+if mkfifo "$T/fifo" 2>/dev/null; then
+    cat "$T/fifo" >"$T/fifo.got" &
+    reader=$!
+    expect_exit 0 "" params -o "$T/fifo"
+    [ -p "$T/fifo" ] || kill "$reader" # replaced: the reader would wait for ever
+    wait "$reader"
+    [ -p "$T/fifo" ] || fail "-o FIFO: the FIFO was replaced"
+    expect_eq "-o FIFO: the reader gets the data" "$(cat "$T/fifo.got")" "$("$VIV" params)"
+    rm -f "$T/fifo"
+else
+    echo "cli.sh: skipping the -o FIFO check: mkfifo not permitted"
+fi
+ln -s mode.csv "$T/link.csv"
+expect_exit 0 "" sweep --ur 2:3:1 $FAST -o "$T/link.csv"
+[ -L "$T/link.csv" ] || fail "-o symlink: the link was replaced"
+expect_eq "-o symlink: its target is written" "$(cat "$T/mode.csv")" "$(cat "$T/ok.csv")"
+expect_eq "-o symlink: the target keeps its mode" "$(stat -c %a "$T/mode.csv")" 640
+ln -s dangling.csv "$T/dangling-link.csv"
+expect_exit 0 "" params -o "$T/dangling-link.csv"
+[ -L "$T/dangling-link.csv" ] && [ -s "$T/dangling.csv" ] ||
+    fail "-o dangling symlink: the link was not kept or its target not created"
+rm -f "$T/link.csv" "$T/dangling-link.csv" "$T/dangling.csv"
+mkdir "$T/adir"
+expect_exit 1 "'$T/adir'.*[Ii]s a directory" params -o "$T/adir"
+case $VIV in /*) viv_abs=$VIV ;; *) viv_abs=$PWD/$VIV ;; esac
+(cd "$T/adir" && "$viv_abs" params -o . >/dev/null 2>"$T/err"; echo $? >"$T/rc")
+tests=$((tests + 1))
+[ "$(cat "$T/rc")" = 1 ] && grep -q "'\.'.*[Ii]s a directory" "$T/err" ||
+    fail "-o .: exit $(cat "$T/rc"), $(cat "$T/err")"
+expect_eq "-o directory: nothing left in it" "$(ls -A "$T/adir" | wc -l | tr -d ' ')" 0
 
 # ------------------------------------------------------- synth, calibrate
 expect_exit 0 "" synth --ur 6.4 --rtol 1e-5 --atol 1e-8 --seed 3 -o "$T/synth.csv"
