@@ -277,6 +277,61 @@ awk -v m="$cl0" 'BEGIN { exit !(m > 0.28 && m < 0.32) }' || fail "measures calib
 expect_exit 2 "own U_r" calibrate --observe measures --data "$T/measures.csv" --ur 6 --param CL0:0.15:0.6
 printf 't,x_d,y_d\n0,1,2\n0.02,1\n' >"$T/ragged.csv"
 expect_exit 1 "ragged.csv:3" calibrate --data "$T/ragged.csv" --ur 6.4 --param CD0:0.06:0.24 --out "$T/cal"
+# The smaller defects of issue 10: a duplicate --param, a subnormal number, a directory as
+# --params, a UTF-8 byte-order mark, a NUL byte, checkpoints and --out.
+expect_exit 2 "CL0 is given twice" calibrate $CAL --param CL0:0.1:0.5 --out "$T/cal"
+expect_exit 0 "" sweep --ur 1e-320 $FAST
+expect_eq "--ur 1e-320 (a subnormal) is the number it is" "$(sed -n 2p "$T/out" | cut -d, -f1)" \
+    "9.9998886718268301e-321"
+expect_exit 1 "'\.'.*is a directory" sweep --ur 6.4 --params . $FAST
+printf '\357\273\277' >"$T/bom.csv"
+cat "$T/synth.csv" >>"$T/bom.csv"
+expect_exit 0 "" calibrate $CAL --data "$T/bom.csv" --samples 20 --chains 1 --out "$T/calbom"
+printf '\357\273\277CL0 = 0.4\n' >"$T/bom.par"
+expect_exit 0 "" sweep --ur 6.4 --params "$T/bom.par" $FAST
+expect_eq "a byte-order mark before a parameter name is skipped" "$(cat "$T/out")" \
+    "$("$VIV" sweep --ur 6.4 --set CL0=0.4 $FAST)"
+printf 't,x_d,y_d\n0,1\0002\n' >"$T/nul.csv"
+expect_exit 1 "nul.csv:2:4: a NUL byte" calibrate $CAL --data "$T/nul.csv" --out "$T/cal"
+printf 'CL0 = 0.4\nCD0\000 = 1\n' >"$T/nul.par"
+expect_exit 1 "nul.par:2:4: a NUL byte" sweep --ur 6.4 --params "$T/nul.par" $FAST
+# Checkpoints every N/10 iterations, also when N < 1000; an unwritable path is refused before
+# sampling, and --out is created only once the data were read.
+expect_exit 0 "" calibrate $CAL --samples 20 --chains 1 --out "$T/cal20" --checkpoint "$T/cal20.ckpt"
+[ -s "$T/cal20.ckpt" ] || fail "calibrate --samples 20 --checkpoint wrote no checkpoint"
+expect_exit 1 "--checkpoint '$T/no/such/c.ckpt'" calibrate $CAL --samples 20 --out "$T/calno" \
+    --checkpoint "$T/no/such/c.ckpt"
+[ ! -e "$T/calno" ] || fail "calibrate created --out although its --checkpoint is unwritable"
+expect_exit 1 "missing.csv" calibrate $CAL --data "$T/missing.csv" --out "$T/calmissing"
+[ ! -e "$T/calmissing" ] || fail "calibrate created --out before reading the data"
+expect_exit 1 "nul.csv" calibrate $CAL --data "$T/nul.csv" --out "$T/calbad"
+[ ! -e "$T/calbad" ] || fail "calibrate created --out for data it refused"
+# SIGTERM during a calibration: a final checkpoint and consistent partial outputs, exit 143;
+# resuming from it gives the uninterrupted run.
+SIGCAL="$CAL --samples 1000 --chains 2"
+"$VIV" calibrate $SIGCAL --out "$T/calsig" --checkpoint "$T/sig.ckpt" >/dev/null 2>"$T/sigerr" &
+sigpid=$!
+i=0 # until the first block has streamed (the run has started)
+while [ "$i" -lt 600 ] && [ "$(cat "$T/calsig/chains.partial.csv" 2>/dev/null | wc -l)" -lt 2 ]; do
+    sleep 0.05
+    i=$((i + 1))
+done
+kill -TERM "$sigpid"
+wait "$sigpid"
+sigrc=$?
+expect_eq "SIGTERM during calibrate: exit status" "$sigrc" 143
+grep -q "stopped by signal 15" "$T/sigerr" || fail "SIGTERM: no message: $(cat "$T/sigerr")"
+[ -s "$T/sig.ckpt" ] || fail "SIGTERM: no checkpoint"
+[ ! -e "$T/calsig/chains.partial.csv" ] || fail "SIGTERM: the sample stream was left behind"
+sigrows=$(sed 1d "$T/calsig/chains.csv" | wc -l | tr -d ' ')
+tests=$((tests + 1))
+[ "$sigrows" -gt 0 ] && [ "$sigrows" -lt 2000 ] && [ $((sigrows % 2)) = 0 ] ||
+    fail "SIGTERM: chains.csv has $sigrows rows, expected a part of both chains"
+expect_eq "SIGTERM: diagnostics.csv" "$(sed 1d "$T/calsig/diagnostics.csv" | wc -l | tr -d ' ')" 2
+expect_exit 0 "" calibrate $SIGCAL --out "$T/calsig" --resume "$T/sig.ckpt"
+expect_exit 0 "" calibrate $SIGCAL --out "$T/calfull"
+expect_eq "SIGTERM then --resume gives the uninterrupted run" "$(cat "$T/calsig/chains.csv")" \
+    "$(cat "$T/calfull/chains.csv")"
 
 # -------------------------------------------------------- sgc, surrogate
 UQ="--uncertain CD0:0.05 --uncertain CL0:0.05"

@@ -2,9 +2,11 @@
  * or synthetic data (docs/mcmc.md, docs/cli.md). */
 #include <errno.h>
 #include <math.h>
+#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "cli.h"
 
@@ -38,6 +40,10 @@ static int parse_param(void *target, const char *cmd, const char *option, const 
         !(p->lo[p->n] < p->hi[p->n]))
         return viv_cli_usage_error(cmd, "%s '%s': LO and HI must be numbers with LO < HI", option,
                                    value);
+    for (int i = 0; i < p->n; i++)
+        if (strcmp(p->names[i], p->names[p->n]) == 0)
+            return viv_cli_usage_error(cmd, "%s '%s': parameter %s is given twice", option, value,
+                                       p->names[i]);
     p->n++;
     return 0;
 }
@@ -64,12 +70,71 @@ static int dir_file(const char *cmd, const char *dir, const char *name, char *bu
     return VIV_CLI_OK;
 }
 
+/* SIGINT or SIGTERM received during the run (0: none).  The tool, not the
+ * library, handles signals: the handler only records the signal, the
+ * progress callback (called between blocks) then stops the run, which
+ * writes its checkpoint and returns VIV_STOPPED. */
+static volatile sig_atomic_t stop_signal = 0;
+
+static void on_signal(int signo)
+{
+    stop_signal = signo;
+}
+
+/* Install (or, with `on` 0, remove) the SIGINT and SIGTERM handlers.  A
+ * second signal, the handler being reset, ends the process at once. */
+static void catch_signals(int on)
+{
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sigemptyset(&sa.sa_mask);
+    sa.sa_handler = on ? on_signal : SIG_DFL;
+    sa.sa_flags = on ? SA_RESETHAND : 0;
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+}
+
 static int progress_cb(long done, long total, void *user)
 {
     (void)total;
     viv_cli_progress *bar = user;
     viv_cli_progress_add(bar, (size_t)done - bar->done);
-    return 0;
+    return stop_signal != 0;
+}
+
+/* The checkpoint file, if any. */
+static const char *ckpt_path(const calib_args *a)
+{
+    return a->checkpoint ? a->checkpoint : a->resume;
+}
+
+/* The checkpoint must be writable before any sampling: a writable
+ * directory (the --out directory, created later, counts) and not a
+ * directory itself. */
+static int check_checkpoint_path(const char *cmd, const calib_args *a)
+{
+    const char *path = ckpt_path(a);
+    if (!path)
+        return VIV_CLI_OK;
+    const char *opt = a->checkpoint ? "--checkpoint" : "--resume";
+    struct stat st;
+    if (stat(path, &st) == 0 && S_ISDIR(st.st_mode))
+        return viv_cli_usage_error(cmd, "%s '%s' is a directory", opt, path);
+    char dir[4096];
+    const char *slash = strrchr(path, '/');
+    size_t len = slash ? (size_t)(slash - path) : 1;
+    if (len >= sizeof dir)
+        return viv_cli_usage_error(cmd, "%s '%s': path too long", opt, path);
+    memcpy(dir, slash ? path : ".", len);
+    dir[len] = '\0';
+    if (slash && len == 0)
+        strcpy(dir, "/");
+    if (stat(dir, &st) != 0 && errno == ENOENT && strcmp(dir, a->out) == 0)
+        return VIV_CLI_OK;
+    if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode) || access(dir, W_OK | X_OK) != 0)
+        return viv_cli_fail(cmd, "%s '%s': directory '%s' is not writable: %s", opt, path, dir,
+                            errno ? strerror(errno) : "not a directory");
+    return VIV_CLI_OK;
 }
 
 /* The sampler, its priors and settings, and the observation model attached. */
@@ -96,7 +161,12 @@ static int setup_sampler(const char *cmd, calib_args *a, viv_mcmc_obs *obs, viv_
     if (viv_mcmc_obs_attach(obs, m, sigma))
         return viv_cli_usage_error(cmd, "%s", viv_mcmc_obs_errmsg(obs));
     const char *ckpt = a->checkpoint ? a->checkpoint : a->resume;
-    long every = a->samples / 10 > 100 ? a->samples / 10 : 100;
+    /* Every N/10 iterations, as documented.  Checkpoints are written at the
+     * ends of blocks (100 iterations by default), so a shorter period
+     * shortens the blocks too (the samples do not depend on the block). */
+    long every = a->samples / 10 > 1 ? a->samples / 10 : 1;
+    if (ckpt && every < 100 && viv_mcmc_set_block(m, every))
+        return viv_cli_usage_error(cmd, "--checkpoint: %s", viv_mcmc_errmsg(m));
     if (ckpt && viv_mcmc_set_checkpoint(m, ckpt, every))
         return viv_cli_usage_error(cmd, "--checkpoint: %s", viv_mcmc_errmsg(m));
     return VIV_CLI_OK;
@@ -172,16 +242,31 @@ static int run_calibration(const char *cmd, calib_args *a, viv_mcmc *m)
     viv_cli_progress bar;
     viv_cli_progress_start(&bar, &a->output, "calibrate", (size_t)a->samples);
     viv_mcmc_set_progress(m, progress_cb, &bar);
+    catch_signals(1);
     int st = a->resume ? viv_mcmc_resume(m, a->resume) : viv_mcmc_run(m);
+    catch_signals(0);
     viv_cli_progress_end(&bar);
-    if (st != 0)
+    if (st < 0)
         return viv_cli_fail(cmd, "%s: %s", a->resume ? "resume" : "run", viv_mcmc_errmsg(m));
+    /* Stopped by a signal: the iterations done so far, consistently. */
+    long done = st == VIV_STOPPED ? viv_mcmc_iterations(m) : a->samples;
     if (viv_mcmc_write_chains(m, chains)) /* a const call: its message is the thread's */
         return viv_cli_fail(cmd, "%s", viv_last_errmsg());
     remove(stream);
-    rc = write_table(cmd, a->out, "summary.csv", m, a->burn, write_summary);
+    char summary[4096];
+    rc = dir_file(cmd, a->out, "summary.csv", summary, sizeof summary);
+    if (rc == VIV_CLI_OK && done - a->burn >= 4)
+        rc = write_table(cmd, a->out, "summary.csv", m, a->burn, write_summary);
+    else if (rc == VIV_CLI_OK)
+        remove(summary); /* not enough after burn-in: no summary rather than an old one */
     if (rc == VIV_CLI_OK)
         rc = write_table(cmd, a->out, "diagnostics.csv", m, a->burn, diagnostics_writer);
+    if (rc == VIV_CLI_OK && st == VIV_STOPPED) {
+        fprintf(stderr, "viv %s: stopped by signal %d after %ld of %ld iterations%s%s\n", cmd,
+                (int)stop_signal, done, a->samples, ckpt_path(a) ? "; resume from " : "",
+                ckpt_path(a) ? ckpt_path(a) : "");
+        rc = 128 + (int)stop_signal;
+    }
     return rc;
 }
 
@@ -207,6 +292,12 @@ static int check_args(const char *cmd, calib_args *a)
     if (a->samples - a->burn < 4)
         return viv_cli_usage_error(cmd, "--burn %ld leaves fewer than 4 of --samples %ld", a->burn,
                                    a->samples);
+    return check_checkpoint_path(cmd, a);
+}
+
+/* The --out directory, once the data were read and validated. */
+static int make_out_dir(const char *cmd, const calib_args *a)
+{
     if (mkdir(a->out, 0777) != 0 && errno != EEXIST)
         return viv_cli_fail(cmd, "cannot create --out '%s': %s", a->out, strerror(errno));
     return VIV_CLI_OK;
@@ -242,7 +333,8 @@ static int calibrate(const viv_cli_command *cmd, int argc, char **argv)
          NULL},
         {"--seed", VIV_CLI_LONG, &a.seed, "N", "seed of the random streams (default 1)", NULL,
          NULL},
-        {"--checkpoint", VIV_CLI_STRING, &a.checkpoint, "FILE", "checkpoint every N/10 iterations",
+        {"--checkpoint", VIV_CLI_STRING, &a.checkpoint, "FILE",
+         "checkpoint every N/10 iterations (and when stopped by SIGINT or SIGTERM)",
          NULL, NULL},
         {"--resume", VIV_CLI_STRING, &a.resume, "FILE", "continue from a checkpoint", NULL, NULL},
         {"--out", VIV_CLI_STRING, &a.out, "DIR", "output directory (default calibration)", NULL,
@@ -264,6 +356,8 @@ static int calibrate(const viv_cli_command *cmd, int argc, char **argv)
         rc = viv_cli_obs_new(cmd->name, &a.model, &obs);
     if (rc == 0)
         rc = setup_sampler(cmd->name, &a, obs, &m);
+    if (rc == 0)
+        rc = make_out_dir(cmd->name, &a);
     if (rc == 0)
         rc = run_calibration(cmd->name, &a, m);
     viv_mcmc_free(m);

@@ -40,7 +40,9 @@ int viv_cli_to_double(const char *s, double *v)
     char *end;
     errno = 0;
     double x = strtod(s, &end);
-    if (end == s || *end != '\0' || errno == ERANGE || !isfinite(x))
+    /* ERANGE with a finite result is an underflow: a subnormal such as
+     * 1e-320 is the number it is (overflow gives an infinity, refused). */
+    if (end == s || *end != '\0' || !isfinite(x))
         return -1;
     *v = x;
     return 0;

@@ -4,6 +4,7 @@
 
 #include <math.h>
 #include <stddef.h>
+#include <stdio.h>
 
 #include "viv/common.h"
 
@@ -61,5 +62,15 @@ static inline int vivp_finite(double x) { return isfinite(x); }
 
 /* 1 when all n values are finite. */
 int vivp_all_finite(const double *x, size_t n);
+
+/* Read one line of a text file into `buf` (without its '\n'); on the first
+ * line (`first`), a UTF-8 byte-order mark is skipped.  1 for a line, 0 at
+ * the end of the file, or a VIVP_LINE_* failure: a NUL byte (at column
+ * `*col`, counted from 1 in the line as stored, the mark not counted), a
+ * line that does not fit `size`, a read error (errno set). */
+enum { VIVP_LINE_ERROR = -1, VIVP_LINE_TOO_LONG = -2, VIVP_LINE_NUL = -3 };
+int vivp_text_line(FILE *f, char *buf, size_t size, int first, size_t *col);
+/* 1 when `f` (opened for reading, which succeeds on a directory) is a directory. */
+int vivp_text_is_dir(FILE *f);
 
 #endif

@@ -61,11 +61,17 @@ static int read_rows(char *err, const char *path, FILE *f, const char *header, i
     double row[16];
     size_t cap = 0;
     long line = 0;
-    int rc = VIV_OK, have_header = 0;
-    while (rc == 0 && fgets(buf, sizeof buf, f)) {
+    int rc = VIV_OK, have_header = 0, got;
+    size_t col = 0;
+    while (rc == 0 && (got = vivp_text_line(f, buf, sizeof buf, line == 0, &col))) {
         line++;
-        if (!strchr(buf, '\n') && !feof(f))
+        if (got == VIVP_LINE_NUL)
+            return vivp_fail(err, VIV_EFORMAT, "%s:%ld:%zu: a NUL byte (not a text file?)", path,
+                            line, col);
+        if (got == VIVP_LINE_TOO_LONG)
             return vivp_fail(err, VIV_EFORMAT, "%s:%ld: line too long", path, line);
+        if (got == VIVP_LINE_ERROR)
+            return vivp_fail(err, VIV_EIO, "cannot read %s: %s", path, strerror(errno));
         chomp(buf);
         if (!have_header) {
             if (strcmp(buf, header) != 0)
@@ -78,8 +84,6 @@ static int read_rows(char *err, const char *path, FILE *f, const char *header, i
                 rc = vivp_fail(err, VIV_ENOMEM, "%s:%ld: out of memory", path, line);
         }
     }
-    if (rc == 0 && ferror(f))
-        rc = vivp_fail(err, VIV_EIO, "cannot read %s", path);
     if (rc == 0 && !have_header)
         rc = vivp_fail(err, VIV_EFORMAT, "%s: empty file (header \"%s\" expected)", path, header);
     if (rc == 0 && *nrows == 0)
@@ -93,6 +97,10 @@ int vivp_csv_read(char *err, const char *path, const char *header, int ncol, dou
     FILE *f = fopen(path, "r");
     if (!f)
         return vivp_fail(err, VIV_EIO, "cannot open %s", path);
+    if (vivp_text_is_dir(f)) {
+        fclose(f);
+        return vivp_fail(err, VIV_EIO, "cannot read %s: is a directory", path);
+    }
     double *r = NULL;
     size_t n = 0;
     int rc = read_rows(err, path, f, header, ncol, &r, &n);

@@ -52,18 +52,28 @@ int viv_model_read_params(viv_model *model, const char *path)
     if (!f)
         return vivp_fail(model->err, VIV_EIO, "cannot open parameter file %s: %s", path,
                         strerror(errno));
+    if (vivp_text_is_dir(f)) {
+        fclose(f);
+        return vivp_fail(model->err, VIV_EIO, "cannot read parameter file %s: is a directory",
+                        path);
+    }
     double p[P_COUNT];
     int seen[P_COUNT] = {0};
     memcpy(p, model->p, sizeof p);
     char line[1024], why[VIV_ERRMSG_SIZE];
-    int lineno = 0, rc = VIV_OK;
-    while (rc == VIV_OK && fgets(line, sizeof line, f)) {
+    int lineno = 0, rc = VIV_OK, got;
+    size_t col = 0;
+    while (rc == VIV_OK && (got = vivp_text_line(f, line, sizeof line, lineno == 0, &col))) {
         lineno++;
         const char *name = NULL;
         double value = 0;
         int i, kind;
-        if (!strchr(line, '\n') && !feof(f))
+        if (got == VIVP_LINE_NUL)
+            rc = vivp_fail(why, VIV_EFORMAT, "a NUL byte (not a text file?)");
+        else if (got == VIVP_LINE_TOO_LONG)
             rc = vivp_fail(why, VIV_EFORMAT, "line too long");
+        else if (got == VIVP_LINE_ERROR)
+            rc = vivp_fail(why, VIV_EIO, "read error: %s", strerror(errno));
         else if ((kind = parse_line(line, &name, &value, why)) < 0)
             rc = kind;
         else if (kind == 0)
@@ -75,9 +85,9 @@ int viv_model_read_params(viv_model *model, const char *path)
         else
             p[i] = value;
     }
-    if (rc == VIV_OK && ferror(f))
-        rc = vivp_fail(why, VIV_EIO, "read error");
     fclose(f);
+    if (rc && got == VIVP_LINE_NUL) /* the line and column of the NUL */
+        return vivp_fail(model->err, rc, "%s:%d:%zu: %s", path, lineno, col, why);
     if (rc)
         return vivp_fail(model->err, rc, "%s:%d: %s", path, lineno, why);
     memcpy(model->p, p, sizeof p);
