@@ -284,6 +284,10 @@ expect_exit 0 "" sweep --ur 1e-320 $FAST
 expect_eq "--ur 1e-320 (a subnormal) is the number it is" "$(sed -n 2p "$T/out" | cut -d, -f1)" \
     "9.9998886718268301e-321"
 expect_exit 1 "'\.'.*is a directory" sweep --ur 6.4 --params . $FAST
+printf 'CL0 = 1e-320\n' >"$T/subnormal.par"
+expect_exit 0 "" sweep --ur 6.4 --params "$T/subnormal.par" $FAST
+expect_eq "a subnormal in a parameter file is the number it is" "$(cat "$T/out")" \
+    "$("$VIV" sweep --ur 6.4 --set CL0=1e-320 $FAST)"
 printf '\357\273\277' >"$T/bom.csv"
 cat "$T/synth.csv" >>"$T/bom.csv"
 expect_exit 0 "" calibrate $CAL --data "$T/bom.csv" --samples 20 --chains 1 --out "$T/calbom"

@@ -28,7 +28,9 @@ static int parse_row(char *err, const char *path, long line, char *s, int ncol, 
         if (end == p || (*end != ',' && *end != '\0') || (*end == '\0' && j + 1 < ncol))
             return vivp_fail(err, VIV_EFORMAT, "%s:%ld: field %d is not a number, or too few fields",
                             path, line, j + 1);
-        if (!vivp_finite(v) || errno == ERANGE)
+        /* ERANGE with a finite value is an underflow: a subnormal is the
+         * number it is; an overflow is infinite and refused. */
+        if (!vivp_finite(v))
             return vivp_fail(err, VIV_EFORMAT, "%s:%ld: field %d is not finite", path, line, j + 1);
         row[j] = v;
         p = end + (*end == ',');
