@@ -36,11 +36,11 @@ static int parse_line(char *line, const char **name, double *value, char *why)
         return vivp_fail(why, VIV_EFORMAT, "missing parameter name");
     errno = 0;
     *value = strtod(v, &end);
-    if (*v == '\0' || *end != '\0')
+    /* ERANGE with a finite value is an underflow: a subnormal is the number
+     * it is.  An overflow is refused here, a written "nan" or "inf" by the
+     * parameter's range. */
+    if (*v == '\0' || *end != '\0' || (errno == ERANGE && !vivp_finite(*value)))
         return vivp_fail(why, VIV_EFORMAT, "value '%s' of %s is not a number", v, n);
-    /* ERANGE with a finite value is an underflow: a subnormal is accepted. */
-    if (!vivp_finite(*value))
-        return vivp_fail(why, VIV_EFORMAT, "value '%s' of %s is not a finite number", v, n);
     *name = n;
     return 1;
 }
