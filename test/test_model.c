@@ -549,6 +549,47 @@ static void test_malformed_param_files_name_the_line(void **state)
     assert_int_equal(viv_model_write_params(m, "/nonexistent/dir/params"), VIV_EIO);
 }
 
+/* What spreadsheet programs and damaged files bring (issue 10): a UTF-8
+ * byte-order mark is skipped, a subnormal value is the number it is, a NUL
+ * byte is named at its line and column, a directory is VIV_EIO. */
+static void test_param_file_skips_a_byte_order_mark(void **state)
+{
+    viv_model *m = *state;
+    char path[] = "viv_test_paramsXXXXXX";
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    close(fd);
+    write_file(path, "\xEF\xBB\xBF" "CL0 = 0.4\nCD0 = 1e-320\n");
+    assert_int_equal(viv_model_read_params(m, path), VIV_OK);
+    double v;
+    viv_model_get(m, "CL0", &v);
+    assert_true(v == 0.4);
+    viv_model_get(m, "CD0", &v);
+    assert_true(v == 1e-320);
+    remove(path);
+}
+
+static void test_param_file_nul_byte_is_named_at_line_and_column(void **state)
+{
+    viv_model *m = *state;
+    char path[] = "viv_test_paramsXXXXXX";
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    static const char text[] = "CL0 = 0.4\nCD0\0 = 1\n";
+    assert_int_equal(write(fd, text, sizeof text - 1), (ssize_t)(sizeof text - 1));
+    close(fd);
+    assert_int_equal(viv_model_read_params(m, path), VIV_EFORMAT);
+    assert_non_null(strstr(viv_model_errmsg(m), ":2:4: a NUL byte"));
+    remove(path);
+}
+
+static void test_param_file_that_is_a_directory_is_eio(void **state)
+{
+    viv_model *m = *state;
+    assert_int_equal(viv_model_read_params(m, "."), VIV_EIO);
+    assert_non_null(strstr(viv_model_errmsg(m), "is a directory"));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -576,6 +617,11 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_param_file_is_read, setup, teardown),
         cmocka_unit_test_setup_teardown(test_param_file_round_trips_exactly, setup, teardown),
         cmocka_unit_test_setup_teardown(test_malformed_param_files_name_the_line, setup,
+                                        teardown),
+        cmocka_unit_test_setup_teardown(test_param_file_skips_a_byte_order_mark, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_param_file_nul_byte_is_named_at_line_and_column,
+                                        setup, teardown),
+        cmocka_unit_test_setup_teardown(test_param_file_that_is_a_directory_is_eio, setup,
                                         teardown),
     };
     return cmocka_run_group_tests_name("viv_model", tests, NULL, NULL);
