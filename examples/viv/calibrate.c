@@ -131,6 +131,7 @@ static int check_checkpoint_path(const char *cmd, const calib_args *a)
         strcpy(dir, "/");
     if (stat(dir, &st) != 0 && errno == ENOENT && strcmp(dir, a->out) == 0)
         return VIV_CLI_OK;
+    errno = 0;
     if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode) || access(dir, W_OK | X_OK) != 0)
         return viv_cli_fail(cmd, "%s '%s': directory '%s' is not writable: %s", opt, path, dir,
                             errno ? strerror(errno) : "not a directory");
