@@ -413,6 +413,42 @@ static void test_chain_files_are_written_like_fopen(void **state)
     assert_writes_like_fopen(state, write_chains);
 }
 
+/* The library's writers never destroy what is at the path either: through
+ * a link the target is written and the link kept; a directory is refused
+ * with a message that says so. */
+static void assert_writes_through_links(void **state, int (*write)(const char *path))
+{
+    char path[4200], link[4200];
+    path_in(state, "target", path, sizeof path);
+    path_in(state, "link", link, sizeof link);
+    assert_int_equal(symlink("target", link), 0);
+    assert_int_equal(write(link), VIV_OK);
+    assert_true(is_link(link));
+    assert_int_equal(mode_of(path), NEW_MODE);
+    assert_int_equal(entries(state), 2);
+    assert_int_equal(unlink(link), 0);
+    assert_int_equal(unlink(path), 0);
+    assert_int_equal(mkdir(path, 0755), 0);
+    assert_true(write(path) < 0);
+    assert_non_null(strstr(viv_last_errmsg(), "Is a directory"));
+    assert_int_equal(rmdir(path), 0);
+}
+
+static void test_model_parameter_files_follow_links_and_refuse_directories(void **state)
+{
+    assert_writes_through_links(state, write_params);
+}
+
+static void test_surrogate_files_follow_links_and_refuse_directories(void **state)
+{
+    assert_writes_through_links(state, write_surrogate);
+}
+
+static void test_chain_files_follow_links_and_refuse_directories(void **state)
+{
+    assert_writes_through_links(state, write_chains);
+}
+
 int main(void)
 {
     umask(TEST_UMASK);
@@ -433,6 +469,9 @@ int main(void)
         T(test_model_parameter_files_are_written_like_fopen),
         T(test_surrogate_files_are_written_like_fopen),
         T(test_chain_files_are_written_like_fopen),
+        T(test_model_parameter_files_follow_links_and_refuse_directories),
+        T(test_surrogate_files_follow_links_and_refuse_directories),
+        T(test_chain_files_follow_links_and_refuse_directories),
     };
 #undef T
     return cmocka_run_group_tests(tests, NULL, NULL);
