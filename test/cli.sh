@@ -208,6 +208,53 @@ expect_eq "-o new file mode" "$(stat -c %a "$T/mode.csv")" 644
 chmod 640 "$T/mode.csv"
 "$VIV" params -o "$T/mode.csv"
 expect_eq "-o replaced file keeps its mode" "$(stat -c %a "$T/mode.csv")" 640
+# -o never destroys what is at the path (docs/conventions.md, "Files").  Devices: the test's own
+# copies of /dev/full and /dev/null (mknod, as root on CI), so that a writer that renames over its
+# target harms nothing; without mknod, the system's nodes (safe: such a user cannot rename in /dev).
+if mknod -m 666 "$T/full" c 1 7 2>/dev/null && mknod -m 666 "$T/null" c 1 3 2>/dev/null; then
+    FULL=$T/full NULLDEV=$T/null
+elif [ "$(id -u)" != 0 ] && [ -c /dev/full ] && [ -c /dev/null ]; then
+    FULL=/dev/full NULLDEV=/dev/null
+else
+    FULL= NULLDEV=
+    echo "cli.sh: skipping the -o device checks: mknod not permitted"
+fi
+if [ -n "$FULL" ]; then
+    expect_exit 1 "No space left on device" params -o "$FULL"
+    [ -c "$FULL" ] || fail "-o $FULL: the device was replaced"
+    expect_exit 0 "" params -o "$NULLDEV"
+    [ -c "$NULLDEV" ] || fail "-o $NULLDEV: the device was replaced"
+fi
+if mkfifo "$T/fifo" 2>/dev/null; then
+    cat "$T/fifo" >"$T/fifo.got" &
+    reader=$!
+    expect_exit 0 "" params -o "$T/fifo"
+    [ -p "$T/fifo" ] || kill "$reader" # replaced: the reader would wait for ever
+    wait "$reader"
+    [ -p "$T/fifo" ] || fail "-o FIFO: the FIFO was replaced"
+    expect_eq "-o FIFO: the reader gets the data" "$(cat "$T/fifo.got")" "$("$VIV" params)"
+    rm -f "$T/fifo"
+else
+    echo "cli.sh: skipping the -o FIFO check: mkfifo not permitted"
+fi
+ln -s mode.csv "$T/link.csv"
+expect_exit 0 "" sweep --ur 2:3:1 $FAST -o "$T/link.csv"
+[ -L "$T/link.csv" ] || fail "-o symlink: the link was replaced"
+expect_eq "-o symlink: its target is written" "$(cat "$T/mode.csv")" "$(cat "$T/ok.csv")"
+expect_eq "-o symlink: the target keeps its mode" "$(stat -c %a "$T/mode.csv")" 640
+ln -s dangling.csv "$T/dangling-link.csv"
+expect_exit 0 "" params -o "$T/dangling-link.csv"
+[ -L "$T/dangling-link.csv" ] && [ -s "$T/dangling.csv" ] ||
+    fail "-o dangling symlink: the link was not kept or its target not created"
+rm -f "$T/link.csv" "$T/dangling-link.csv" "$T/dangling.csv"
+mkdir "$T/adir"
+expect_exit 1 "'$T/adir'.*[Ii]s a directory" params -o "$T/adir"
+case $VIV in /*) viv_abs=$VIV ;; *) viv_abs=$PWD/$VIV ;; esac
+(cd "$T/adir" && "$viv_abs" params -o . >/dev/null 2>"$T/err"; echo $? >"$T/rc")
+tests=$((tests + 1))
+[ "$(cat "$T/rc")" = 1 ] && grep -q "'\.'.*[Ii]s a directory" "$T/err" ||
+    fail "-o .: exit $(cat "$T/rc"), $(cat "$T/err")"
+expect_eq "-o directory: nothing left in it" "$(ls -A "$T/adir" | wc -l | tr -d ' ')" 0
 
 # ------------------------------------------------------- synth, calibrate
 expect_exit 0 "" synth --ur 6.4 --rtol 1e-5 --atol 1e-8 --seed 3 -o "$T/synth.csv"
@@ -244,6 +291,65 @@ awk -v m="$cl0" 'BEGIN { exit !(m > 0.28 && m < 0.32) }' || fail "measures calib
 expect_exit 2 "own U_r" calibrate --observe measures --data "$T/measures.csv" --ur 6 --param CL0:0.15:0.6
 printf 't,x_d,y_d\n0,1,2\n0.02,1\n' >"$T/ragged.csv"
 expect_exit 1 "ragged.csv:3" calibrate --data "$T/ragged.csv" --ur 6.4 --param CD0:0.06:0.24 --out "$T/cal"
+# The smaller defects of issue 10: a duplicate --param, a subnormal number, a directory as
+# --params, a UTF-8 byte-order mark, a NUL byte, checkpoints and --out.
+expect_exit 2 "CL0 is given twice" calibrate $CAL --param CL0:0.1:0.5 --out "$T/cal"
+expect_exit 0 "" sweep --ur 1e-320 $FAST
+expect_eq "--ur 1e-320 (a subnormal) is the number it is" "$(sed -n 2p "$T/out" | cut -d, -f1)" \
+    "9.9998886718268301e-321"
+expect_exit 1 "'\.'.*is a directory" sweep --ur 6.4 --params . $FAST
+printf 'CL0 = 1e-320\n' >"$T/subnormal.par"
+expect_exit 0 "" sweep --ur 6.4 --params "$T/subnormal.par" $FAST
+expect_eq "a subnormal in a parameter file is the number it is" "$(cat "$T/out")" \
+    "$("$VIV" sweep --ur 6.4 --set CL0=1e-320 $FAST)"
+printf '\357\273\277' >"$T/bom.csv"
+cat "$T/synth.csv" >>"$T/bom.csv"
+expect_exit 0 "" calibrate $CAL --data "$T/bom.csv" --samples 20 --chains 1 --out "$T/calbom"
+printf '\357\273\277CL0 = 0.4\n' >"$T/bom.par"
+expect_exit 0 "" sweep --ur 6.4 --params "$T/bom.par" $FAST
+expect_eq "a byte-order mark before a parameter name is skipped" "$(cat "$T/out")" \
+    "$("$VIV" sweep --ur 6.4 --set CL0=0.4 $FAST)"
+printf 't,x_d,y_d\n0,1\0002\n' >"$T/nul.csv"
+expect_exit 1 "nul.csv:2:4: a NUL byte" calibrate $CAL --data "$T/nul.csv" --out "$T/cal"
+printf 'CL0 = 0.4\nCD0\000 = 1\n' >"$T/nul.par"
+expect_exit 1 "nul.par:2:4: a NUL byte" sweep --ur 6.4 --params "$T/nul.par" $FAST
+# Checkpoints every N/10 iterations, also when N < 1000; an unwritable path is refused before
+# sampling, and --out is created only once the data were read.
+expect_exit 0 "" calibrate $CAL --samples 20 --chains 1 --out "$T/cal20" --checkpoint "$T/cal20.ckpt"
+[ -s "$T/cal20.ckpt" ] || fail "calibrate --samples 20 --checkpoint wrote no checkpoint"
+expect_exit 1 "--checkpoint '$T/no/such/c.ckpt'" calibrate $CAL --samples 20 --out "$T/calno" \
+    --checkpoint "$T/no/such/c.ckpt"
+[ ! -e "$T/calno" ] || fail "calibrate created --out although its --checkpoint is unwritable"
+expect_exit 1 "missing.csv" calibrate $CAL --data "$T/missing.csv" --out "$T/calmissing"
+[ ! -e "$T/calmissing" ] || fail "calibrate created --out before reading the data"
+expect_exit 1 "nul.csv" calibrate $CAL --data "$T/nul.csv" --out "$T/calbad"
+[ ! -e "$T/calbad" ] || fail "calibrate created --out for data it refused"
+# SIGTERM during a calibration: a final checkpoint and consistent partial outputs, exit 143;
+# resuming from it gives the uninterrupted run.
+SIGCAL="$CAL --samples 1000 --chains 2"
+"$VIV" calibrate $SIGCAL --out "$T/calsig" --checkpoint "$T/sig.ckpt" >/dev/null 2>"$T/sigerr" &
+sigpid=$!
+i=0 # until the first block has streamed (the run has started)
+while [ "$i" -lt 600 ] && [ "$(cat "$T/calsig/chains.partial.csv" 2>/dev/null | wc -l)" -lt 2 ]; do
+    sleep 0.05
+    i=$((i + 1))
+done
+kill -TERM "$sigpid"
+wait "$sigpid"
+sigrc=$?
+expect_eq "SIGTERM during calibrate: exit status" "$sigrc" 143
+grep -q "stopped by signal 15" "$T/sigerr" || fail "SIGTERM: no message: $(cat "$T/sigerr")"
+[ -s "$T/sig.ckpt" ] || fail "SIGTERM: no checkpoint"
+[ ! -e "$T/calsig/chains.partial.csv" ] || fail "SIGTERM: the sample stream was left behind"
+sigrows=$(sed 1d "$T/calsig/chains.csv" | wc -l | tr -d ' ')
+tests=$((tests + 1))
+[ "$sigrows" -gt 0 ] && [ "$sigrows" -lt 2000 ] && [ $((sigrows % 2)) = 0 ] ||
+    fail "SIGTERM: chains.csv has $sigrows rows, expected a part of both chains"
+expect_eq "SIGTERM: diagnostics.csv" "$(sed 1d "$T/calsig/diagnostics.csv" | wc -l | tr -d ' ')" 2
+expect_exit 0 "" calibrate $SIGCAL --out "$T/calsig" --resume "$T/sig.ckpt"
+expect_exit 0 "" calibrate $SIGCAL --out "$T/calfull"
+expect_eq "SIGTERM then --resume gives the uninterrupted run" "$(cat "$T/calsig/chains.csv")" \
+    "$(cat "$T/calfull/chains.csv")"
 
 # -------------------------------------------------------- sgc, surrogate
 UQ="--uncertain CD0:0.05 --uncertain CL0:0.05"
