@@ -147,6 +147,13 @@ $(B)/bench/%: test/bench/%.c $(SHLIB) $(FLAGS_STAMP)
 	@mkdir -p $(dir $@)
 	$(COMPILE) -Itest/bench $(CFLAGS) $(LDFLAGS) -o $@ $< $(LINK_VIV) $(LDLIBS)
 
+# test_oom (issue 10, allocation failures) links the static library, to reach the test-only
+# hook vivp_alloc_fail_at, which the shared library does not export.
+$(B)/test/test_oom: test/test_oom.c $(STLIB) $(FLAGS_STAMP) | deps-test
+	@mkdir -p $(dir $@)
+	$(COMPILE) -Itest $(CFLAGS) $(LDFLAGS) -o $@ $< $(STLIB) $(OMPFLAGS) $(LDLIBS_LIB) -lcmocka \
+	    $(LDLIBS)
+
 tests: $(TEST_BIN)
 
 # One make target per test program and tier, so that make -j runs them side by side:

@@ -31,8 +31,7 @@ void vivp_chains_destroy(viv_chain *c, int n)
         free(c[k].chol);
         free(c[k].work);
         free(c[k].samples);
-        if (c[k].rng)
-            gsl_rng_free(c[k].rng);
+        vivp_rng_free(c[k].rng);
     }
     free(c);
 }
@@ -65,7 +64,7 @@ viv_chain *vivp_chains_alloc(const viv_mcmc *m)
         ck->chol = vivp_calloc(d * d, sizeof(double));
         ck->work = vivp_calloc(work_size(m), sizeof(double));
         ck->samples = vivp_malloc(sizeof(double) * (d + 1) * (size_t)m->nsamples);
-        ck->rng = gsl_rng_alloc(gsl_rng_mt19937);
+        ck->rng = vivp_rng_new();
         if (!ck->x || !ck->mean || !ck->cov || !ck->chol || !ck->work || !ck->samples || !ck->rng) {
             vivp_chains_destroy(c, m->nchains);
             return NULL;

@@ -155,4 +155,10 @@ int vivp_checkpoint_read(viv_mcmc *m, const char *path);
 int vivp_csv_read(char *err, const char *path, const char *header, int ncol, double **rows,
                  size_t *nrows);
 
+/* rng.c: an mt19937 generator seeded as gsl_rng_alloc seeds it, allocated through
+ * vivp_malloc (NULL when out of memory, never GSL's error handler); freed with
+ * vivp_rng_free (accepts NULL). */
+gsl_rng *vivp_rng_new(void);
+void vivp_rng_free(gsl_rng *r);
+
 #endif

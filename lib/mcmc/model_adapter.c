@@ -62,7 +62,7 @@ static int ws_init(const viv_mcmc_obs *o, obs_ws *w, size_t n)
     if (rc == 0)
         rc = ws_configure(o, w);
     if (rc == 0 && n && !(w->states = vivp_malloc(sizeof *w->states * VIV_MODEL_NSTATE * n)))
-        rc = VIV_ENOMEM;
+        rc = vivp_fail(NULL, VIV_ENOMEM, "out of memory for a workspace of %zu samples", n);
     if (rc != 0)
         ws_free(w);
     return rc;
@@ -386,27 +386,29 @@ int viv_mcmc_obs_synth(viv_mcmc_obs *o, const double *t, size_t n, double sigma,
                         sigma);
     const double *cols[1] = {t};
     int rc = check_data(o, "t", t, cols, 0, n, 1);
+    if (rc != 0)
+        return rc;
     obs_ws w;
-    if (rc == 0)
-        rc = ws_init(o, &w, n);
-    if (rc != 0)
-        return rc;
-    rc = run_series(&w, t, n, x_d, y_d);
-    if (rc != 0)
-        vivp_fail(o->err, rc, "synthetic data: %s", viv_response_errmsg(w.resp));
-    ws_free(&w);
-    gsl_rng *rng = rc == 0 ? gsl_rng_alloc(gsl_rng_mt19937) : NULL;
-    if (rc == 0 && !rng)
-        rc = VIV_ENOMEM;
-    if (rc != 0)
-        return rc;
-    gsl_rng_set(rng, seed);
-    for (size_t k = 0; k < n; k++) {
-        x_d[k] += gsl_ran_gaussian(rng, sigma);
-        y_d[k] += gsl_ran_gaussian(rng, sigma);
+    if ((rc = ws_init(o, &w, n)) != 0)
+        return vivp_fail(o->err, rc, "synth: %s", viv_last_errmsg());
+    gsl_rng *rng = vivp_rng_new();
+    if (!rng) {
+        ws_free(&w);
+        return vivp_fail(o->err, VIV_ENOMEM, "synth: out of memory for the random generator");
     }
-    gsl_rng_free(rng);
-    return VIV_OK;
+    rc = run_series(&w, t, n, x_d, y_d);
+    if (rc != 0) {
+        vivp_fail(o->err, rc, "synthetic data: %s", viv_response_errmsg(w.resp));
+    } else {
+        gsl_rng_set(rng, seed);
+        for (size_t k = 0; k < n; k++) {
+            x_d[k] += gsl_ran_gaussian(rng, sigma);
+            y_d[k] += gsl_ran_gaussian(rng, sigma);
+        }
+    }
+    vivp_rng_free(rng);
+    ws_free(&w);
+    return rc;
 }
 
 /* The sampler's prediction callback: the chain's own workspace. */
@@ -438,7 +440,7 @@ static int prepare_cb(viv_mcmc *m, void *user)
         int rc = ws_init(o, &o->ws[o->nws], o->observe == VIV_MCMC_OBS_SERIES ? o->n : 0);
         if (rc != 0)
             return vivp_fail(m->err, rc, "cannot make the workspace of chain %d: %s", o->nws,
-                            viv_strerror(rc));
+                            viv_last_errmsg());
     }
     return VIV_OK;
 }
@@ -457,10 +459,16 @@ int viv_mcmc_obs_attach(viv_mcmc_obs *o, viv_mcmc *m, const double *sigma)
     double *obs = vivp_malloc(sizeof *obs * nobs);
     int *group = vivp_malloc(sizeof *group * nobs);
     obs_ws *ws = vivp_calloc((size_t)nch, sizeof *ws);
-    int rc = obs && group && ws ? VIV_OK : VIV_ENOMEM, made = 0;
+    int rc = obs && group && ws ? VIV_OK
+                                : vivp_fail(o->err, VIV_ENOMEM,
+                                            "attach: out of memory for %zu observations", nobs),
+        made = 0;
     for (; rc == 0 && made < nch; made++)
-        if ((rc = ws_init(o, &ws[made], o->observe == VIV_MCMC_OBS_SERIES ? o->n : 0)) != 0)
+        if ((rc = ws_init(o, &ws[made], o->observe == VIV_MCMC_OBS_SERIES ? o->n : 0)) != 0) {
+            vivp_fail(o->err, rc, "attach: the workspace of chain %d: %s", made,
+                      viv_last_errmsg());
             break;
+        }
     /* Series: all x/D, then all y/D; measures: row by row, as predicted. */
     for (size_t i = 0; rc == 0 && i < o->n; i++)
         for (int j = 0; j < nc; j++) {
@@ -468,11 +476,12 @@ int viv_mcmc_obs_attach(viv_mcmc_obs *o, viv_mcmc *m, const double *sigma)
             obs[at] = o->data[i * nc + j];
             group[at] = j;
         }
+    int in_m = rc == 0; /* from here a failure's message is in m */
     for (int i = 0; rc == 0 && i < o->nparam; i++)
         rc = viv_mcmc_set_param_name(m, i, o->pnames[i]);
     if (rc == 0)
         rc = viv_mcmc_set_gaussian(m, predict_cb, o, nobs, obs, group, nc, sigma);
-    if (rc != 0 && rc != VIV_ENOMEM)
+    if (rc != 0 && in_m)
         vivp_fail(o->err, rc, "attach: %s", viv_mcmc_errmsg(m));
     free(obs);
     free(group);

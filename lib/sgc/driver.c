@@ -51,6 +51,11 @@ static int run_batch(viv_sgc *s, viv_sgc_fn fn, void *user, int nt)
     for (size_t k = 0; k < n; k++) {
         char at[200];
         vivp_sgc_describe(param + k * d, (int)d, at, sizeof at);
+        if (status[k] == VIV_ENOMEM) { /* a libviv call in the callback ran out of memory */
+            rc = vivp_fail(s->err, VIV_ENOMEM, "out of memory at point %zu (p = [%s])%s%s",
+                          s->nloaded + k, at, *why ? ": " : "", why);
+            goto done;
+        }
         if (status[k]) {
             rc = vivp_fail(s->err, VIV_ECALLBACK,
                           "the model returned %d at point %zu (p = [%s])%s%s", status[k],

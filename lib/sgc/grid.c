@@ -163,15 +163,22 @@ static int build_fixed(viv_sgc *s, int rule, int level, const double *weights)
                         "of %zu",
                         level, s->dim, n == cap ? "more than " : "", n == cap ? s->budget : n,
                         s->budget);
-    vivp_sgc_clear(s);
+    /* The new grid is built beside the committed one, which a failure (out of memory)
+     * restores: a failed call leaves the handle unchanged. */
+    viv_sgc old = *s;
+    vivp_sgc_forget_grid(s);
     s->rule = rule;
     s->mode = SGC_FIXED;
     if ((rc = vivp_sgc_reserve_points(s, n)) == 0)
         rc = vivp_sgc_each_level(s->dim, level, weights, add_level, s);
     if (rc) {
-        vivp_sgc_clear(s);
+        vivp_sgc_free_grid(s);
+        memcpy(old.err, s->err, sizeof old.err);
+        *s = old;
         return rc;
     }
+    vivp_sgc_free_grid(&old);
+    memset(s->scale, 0, (size_t)s->nout * sizeof *s->scale);
     s->status = VIV_SGC_NEEDS_VALUES;
     return VIV_OK;
 }

@@ -41,7 +41,7 @@ int viv_sgc_grid_new(viv_sgc **out, int dim, int nout)
     return VIV_OK;
 }
 
-void vivp_sgc_clear(viv_sgc *s)
+void vivp_sgc_free_grid(viv_sgc *s)
 {
     free(s->pidx);
     free(s->val);
@@ -53,6 +53,12 @@ void vivp_sgc_clear(viv_sgc *s)
     free(s->stats);
     vivp_sgc_hash_free(&s->phash);
     vivp_sgc_hash_free(&s->bhash);
+}
+
+void vivp_sgc_forget_grid(viv_sgc *s)
+{
+    memset(&s->phash, 0, sizeof s->phash);
+    memset(&s->bhash, 0, sizeof s->bhash);
     s->pidx = NULL;
     s->val = s->coef = s->bind = s->stats = NULL;
     s->blev = NULL;
@@ -63,6 +69,12 @@ void vivp_sgc_clear(viv_sgc *s)
     s->hit_max_level = s->hit_budget = 0;
     s->runs = 0;
     s->status = VIV_SGC_EMPTY;
+}
+
+void vivp_sgc_clear(viv_sgc *s)
+{
+    vivp_sgc_free_grid(s);
+    vivp_sgc_forget_grid(s);
     memset(s->scale, 0, (size_t)s->nout * sizeof *s->scale);
 }
 

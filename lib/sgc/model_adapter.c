@@ -58,14 +58,15 @@ int viv_sgc_model_new(viv_sgc_model **out, const viv_model *model, const viv_res
     if (!c || !(c->names = vivp_calloc((size_t)nparam, sizeof *c->names)) ||
         viv_model_copy(&c->model, model) != VIV_OK) {
         viv_sgc_model_free(c);
-        return fail_msg(errmsg, errmsg_size, VIV_ENOMEM, "out of memory");
+        return fail_msg(errmsg, errmsg_size, VIV_ENOMEM, "out of memory for the model context");
     }
     c->nparam = nparam;
     for (int i = 0; i < nparam; i++) {
         size_t len = strlen(names[i]) + 1;
         if (!(c->names[i] = vivp_malloc(len))) {
             viv_sgc_model_free(c);
-            return fail_msg(errmsg, errmsg_size, VIV_ENOMEM, "out of memory");
+            return fail_msg(errmsg, errmsg_size, VIV_ENOMEM,
+                            "out of memory for the parameter names");
         }
         memcpy(c->names[i], names[i], len);
     }

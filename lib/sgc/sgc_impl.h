@@ -124,6 +124,10 @@ void vivp_sgc_log_stop(const viv_sgc *s);
 
 /* handle.c */
 void vivp_sgc_clear(viv_sgc *s);
+/* The two halves of clear but the scale: free the grid's arrays; forget them (NULL, zero
+ * counts, status empty) without freeing, to build a new grid beside a kept copy. */
+void vivp_sgc_free_grid(viv_sgc *s);
+void vivp_sgc_forget_grid(viv_sgc *s);
 int vivp_sgc_map_xi(const viv_sgc *s, const double *xi, double *param, char *err);
 
 /* grid.c */

@@ -228,8 +228,10 @@ static int read_whole(const char *path, char **out, size_t *len, char *err)
     }
     int rd_err = ferror(f);
     fclose(f);
+    if (!buf && cap >= MAX_FILE_SIZE)
+        return vivp_fail(err, VIV_EFORMAT, "%s is too large (over %zu bytes)", path, cap);
     if (!buf)
-        return vivp_fail(err, VIV_EFORMAT, "%s is too large or memory is short", path);
+        return vivp_fail(err, VIV_ENOMEM, "out of memory reading %s (%zu bytes)", path, cap);
     if (rd_err) {
         free(buf);
         return vivp_fail(err, VIV_EIO, "cannot read %s", path);
@@ -292,7 +294,7 @@ static int read_header(cursor *c, viv_sgc **out, size_t *npoints)
         return rc;
     viv_sgc *s;
     if (viv_sgc_grid_new(&s, (int)dim, (int)nout))
-        return vivp_fail(c->err, VIV_ENOMEM, "out of memory");
+        return vivp_fail(c->err, VIV_ENOMEM, "out of memory for the grid");
     s->rule = rule;
     s->mode = SGC_FIXED;
     for (int i = 0; i < s->dim && rc == 0; i++) {
@@ -346,7 +348,9 @@ static int place_point(viv_sgc *s, cursor *c, const uint32_t *j, size_t *slot,
         if (vivp_sgc_hash_find(&s->phash, s->pidx, d, j) != SGC_NONE)
             return bad(c, "a point appears twice");
         *slot = s->np;
-        return vivp_sgc_add_point(s, j);
+        if ((rc = vivp_sgc_add_point(s, j)) != 0)
+            return vivp_fail(c->err, rc, "%s", s->err);
+        return VIV_OK;
     }
     uint32_t lev[VIV_SGC_MAX_DIM];
     for (int i = 0; i < d; i++)
@@ -356,12 +360,13 @@ static int place_point(viv_sgc *s, cursor *c, const uint32_t *j, size_t *slot,
         if (vivp_sgc_block_size(d, lev) > s->budget - s->np)
             return bad(c, "the grid is larger than the budget");
         if ((rc = vivp_sgc_add_block(s, lev, 0)) != 0)
-            return rc;
+            return vivp_fail(c->err, rc, "%s", s->err);
         b = s->nb - 1;
         if (s->np > *seen_cap) {
             unsigned char *q = vivp_realloc(*seen, 2 * s->np);
             if (!q)
-                return vivp_fail(c->err, VIV_ENOMEM, "out of memory");
+                return vivp_fail(c->err, VIV_ENOMEM, "out of memory for %zu point marks",
+                                 2 * s->np);
             memset(q + *seen_cap, 0, 2 * s->np - *seen_cap);
             *seen = q;
             *seen_cap = 2 * s->np;
