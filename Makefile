@@ -148,11 +148,13 @@ $(B)/bench/%: test/bench/%.c $(SHLIB) $(FLAGS_STAMP)
 	$(COMPILE) -Itest/bench $(CFLAGS) $(LDFLAGS) -o $@ $< $(LINK_VIV) $(LDLIBS)
 
 # test_oom (issue 10, allocation failures) links the static library, to reach the test-only
-# hook vivp_alloc_fail_at, which the shared library does not export.
-$(B)/test/test_oom: test/test_oom.c $(STLIB) $(FLAGS_STAMP) | deps-test
+# hook vivp_alloc_fail_at, which the shared library does not export, and the tool's messages
+# (options.o), to check how the tool maps an allocation failure to its exit status.
+$(B)/test/test_oom: test/test_oom.c $(STLIB) $(B)/obj/examples/viv/options.o $(FLAGS_STAMP) \
+    | deps-test
 	@mkdir -p $(dir $@)
-	$(COMPILE) -Itest $(CFLAGS) $(LDFLAGS) -o $@ $< $(STLIB) $(OMPFLAGS) $(LDLIBS_LIB) -lcmocka \
-	    $(LDLIBS)
+	$(COMPILE) -Itest -Iexamples/viv $(CFLAGS) $(LDFLAGS) -o $@ $< \
+	    $(B)/obj/examples/viv/options.o $(STLIB) $(OMPFLAGS) $(LDLIBS_LIB) -lcmocka $(LDLIBS)
 
 tests: $(TEST_BIN)
 

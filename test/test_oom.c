@@ -11,6 +11,7 @@
 #include <stdio.h>
 #include <unistd.h>
 
+#include "cli.h" /* the viv tool's messages (examples/viv/options.c) */
 #include "testutil.h"
 #include "viv.h"
 
@@ -855,6 +856,34 @@ static int strips_step(long n, double *res, size_t *nres, int *hit)
     return strips_start_step(n, res, nres, hit, 1);
 }
 
+/* ------------------------------------------------------------ the tool */
+
+/* The viv tool maps a library status to its exit status: out of memory
+ * is a failure (exit 1), never a usage error (exit 2, "Try --help"). */
+static void test_tool_out_of_memory_is_exit_1(void **state)
+{
+    (void)state;
+    assert_int_equal(viv_cli_exit_status(VIV_ENOMEM), VIV_CLI_FAIL);
+    assert_int_equal(viv_cli_exit_status(VIV_EINVAL), VIV_CLI_USAGE);
+    assert_int_equal(viv_cli_exit_status(VIV_OK), VIV_CLI_OK);
+    /* The calibrate command's attach (setup_sampler) with its first allocation failing. */
+    viv_mcmc_obs *o = obs();
+    write_text("oom_t.csv", "t,x_d,y_d\n0,0.5,1\n0.02,0.25,-1\n");
+    assert_int_equal(viv_mcmc_obs_read(o, "oom_t.csv", VIV_MCMC_OBS_SERIES), VIV_OK);
+    viv_mcmc *m = NULL;
+    assert_int_equal(viv_mcmc_new(&m, 1), VIV_OK);
+    assert_int_equal(viv_mcmc_set_prior_uniform(m, 0, 0.2, 0.4), VIV_OK);
+    const double sigma[2] = {0.1, 0.1};
+    arm(1);
+    int st = viv_mcmc_obs_attach(o, m, sigma);
+    assert_true(disarm(1));
+    assert_int_equal(st, VIV_ENOMEM);
+    assert_oom_message("attach", 1, viv_mcmc_obs_errmsg(o));
+    assert_int_equal(viv_cli_refused("calibrate", st, "%s", viv_mcmc_obs_errmsg(o)), VIV_CLI_FAIL);
+    viv_mcmc_free(m);
+    viv_mcmc_obs_free(o);
+}
+
 /* -------------------------------------------------------------- tests */
 
 #define OOM_TEST(name)                                                                             \
@@ -916,6 +945,7 @@ int main(void)
         cmocka_unit_test(test_obs_synth),        cmocka_unit_test(test_obs_attach),
         cmocka_unit_test(test_strips_new),       cmocka_unit_test(test_strips_set_param),
         cmocka_unit_test(test_strips_start),     cmocka_unit_test(test_strips_step),
+        cmocka_unit_test(test_tool_out_of_memory_is_exit_1),
     };
     int failed = cmocka_run_group_tests(tests, NULL, NULL);
     printf("allocation-failure points exercised: %ld\n", points);

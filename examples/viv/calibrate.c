@@ -78,27 +78,31 @@ static int setup_sampler(const char *cmd, calib_args *a, viv_mcmc_obs *obs, viv_
     const char *names[MAX_PARAMS];
     for (int i = 0; i < a->params.n; i++)
         names[i] = a->params.names[i];
-    if (viv_mcmc_obs_set_params(obs, names, a->params.n))
-        return viv_cli_usage_error(cmd, "--param: %s", viv_mcmc_obs_errmsg(obs));
+    int st = viv_mcmc_obs_set_params(obs, names, a->params.n);
+    if (st)
+        return viv_cli_refused(cmd, st, "--param: %s", viv_mcmc_obs_errmsg(obs));
     if (viv_mcmc_obs_read(obs, a->data, a->observe))
         return viv_cli_fail(cmd, "--data: %s", viv_mcmc_obs_errmsg(obs));
     viv_mcmc *m = NULL;
     if (viv_mcmc_new(&m, a->params.n))
         return viv_cli_fail(cmd, "out of memory creating the sampler");
     *mp = m;
-    int bad = viv_mcmc_set_sampler(m, a->sampler) || viv_mcmc_set_chains(m, (int)a->chains) ||
-              viv_mcmc_set_samples(m, a->samples) || viv_mcmc_set_seed(m, (unsigned long)a->seed);
-    for (int i = 0; i < a->params.n && !bad; i++)
-        bad = viv_mcmc_set_prior_uniform(m, i, a->params.lo[i], a->params.hi[i]);
-    if (bad)
-        return viv_cli_usage_error(cmd, "%s", viv_mcmc_errmsg(m));
+    /* The status of the first refused setting: out of memory is exit 1, not a usage error. */
+    if (!(st = viv_mcmc_set_sampler(m, a->sampler)) &&
+        !(st = viv_mcmc_set_chains(m, (int)a->chains)) &&
+        !(st = viv_mcmc_set_samples(m, a->samples)))
+        st = viv_mcmc_set_seed(m, (unsigned long)a->seed);
+    for (int i = 0; i < a->params.n && !st; i++)
+        st = viv_mcmc_set_prior_uniform(m, i, a->params.lo[i], a->params.hi[i]);
+    if (st)
+        return viv_cli_refused(cmd, st, "%s", viv_mcmc_errmsg(m));
     double sigma[3] = {a->sigma, a->sigma, a->sigma};
-    if (viv_mcmc_obs_attach(obs, m, sigma))
-        return viv_cli_usage_error(cmd, "%s", viv_mcmc_obs_errmsg(obs));
+    if ((st = viv_mcmc_obs_attach(obs, m, sigma)))
+        return viv_cli_refused(cmd, st, "%s", viv_mcmc_obs_errmsg(obs));
     const char *ckpt = a->checkpoint ? a->checkpoint : a->resume;
     long every = a->samples / 10 > 100 ? a->samples / 10 : 100;
-    if (ckpt && viv_mcmc_set_checkpoint(m, ckpt, every))
-        return viv_cli_usage_error(cmd, "--checkpoint: %s", viv_mcmc_errmsg(m));
+    if (ckpt && (st = viv_mcmc_set_checkpoint(m, ckpt, every)))
+        return viv_cli_refused(cmd, st, "--checkpoint: %s", viv_mcmc_errmsg(m));
     return VIV_CLI_OK;
 }
 
@@ -148,7 +152,7 @@ static int write_table(const char *cmd, const char *dir, const char *name, const
     if (rc == VIV_CLI_OK)
         rc = viv_cli_output_open(cmd, &o);
     if (rc == VIV_CLI_OK && writer(m, burn, o.fp))
-        rc = viv_cli_fail(cmd, "%s: %s", name, viv_mcmc_errmsg(m));
+        rc = viv_cli_fail(cmd, "%s: %s", name, viv_last_errmsg()); /* const calls */
     return rc == VIV_CLI_OK ? viv_cli_output_close(cmd, &o, rc) : rc;
 }
 

@@ -97,6 +97,23 @@ int viv_cli_usage_error(const char *cmd, const char *fmt, ...)
 #endif
     ;
 
+/**
+ * The exit status of a library call's status when it set up what the user asked for: a
+ * refused value (VIV_EINVAL) is a usage error, 2; anything else (VIV_ENOMEM above all: out
+ * of memory is never the user's mistake) a failure, 1; VIV_OK is 0.
+ */
+int viv_cli_exit_status(int status);
+
+/**
+ * Print `viv CMD: <formatted message>` for a library call that returned `status`, with the
+ * pointer to --help when that is a usage error; returns viv_cli_exit_status(status).
+ */
+int viv_cli_refused(const char *cmd, int status, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+
 /** Print `viv CMD: <formatted message>` to stderr; returns VIV_CLI_FAIL. */
 int viv_cli_fail(const char *cmd, const char *fmt, ...)
 #if defined(__GNUC__)

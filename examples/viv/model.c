@@ -246,8 +246,8 @@ int viv_cli_obs_new(const char *cmd, viv_cli_model *m, viv_mcmc_obs **obs)
         return viv_cli_usage_error(cmd, "--ur: %s", viv_model_errmsg(m->model));
     if (viv_mcmc_obs_new(obs, m->model))
         return viv_cli_fail(cmd, "out of memory creating the observation model");
-    if (viv_mcmc_obs_set_tolerances(*obs, m->rtol, m->atol) ||
-        viv_mcmc_obs_set_times(*obs, m->t_end, m->window))
-        return viv_cli_usage_error(cmd, "%s", viv_mcmc_obs_errmsg(*obs));
+    int st = viv_mcmc_obs_set_tolerances(*obs, m->rtol, m->atol);
+    if (st || (st = viv_mcmc_obs_set_times(*obs, m->t_end, m->window)))
+        return viv_cli_refused(cmd, st, "%s", viv_mcmc_obs_errmsg(*obs));
     return VIV_CLI_OK;
 }

@@ -35,6 +35,23 @@ int viv_cli_fail(const char *cmd, const char *fmt, ...)
     return VIV_CLI_FAIL;
 }
 
+int viv_cli_refused(const char *cmd, int status, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vmessage(cmd, fmt, ap);
+    va_end(ap);
+    if (viv_cli_exit_status(status) == VIV_CLI_FAIL)
+        return VIV_CLI_FAIL;
+    fprintf(stderr, "Try 'viv %s%s--help'.\n", cmd ? cmd : "", cmd ? " " : "");
+    return VIV_CLI_USAGE;
+}
+
+int viv_cli_exit_status(int status)
+{
+    return status == VIV_OK ? VIV_CLI_OK : status == VIV_EINVAL ? VIV_CLI_USAGE : VIV_CLI_FAIL;
+}
+
 int viv_cli_to_double(const char *s, double *v)
 {
     char *end;

@@ -1,5 +1,6 @@
 /* The response handle: options, single runs, sweeps over U_r. */
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -169,7 +170,12 @@ int viv_response_sweep(viv_response *r, const viv_model *model, const double *ur
         goto done;
     }
     /* Each run is independent and deterministic: the thread count
-     * changes only who computes a row, never its value. */
+     * changes only who computes a row, never its value.  The message of
+     * the first failed row (in input order) is kept: a run is never
+     * repeated for it, since a repeat may succeed (a transient allocation
+     * failure) and the failure would go unreported. */
+    char why[VIV_ERRMSG_SIZE] = "";
+    size_t why_at = SIZE_MAX;
 #pragma omp parallel for num_threads(nt) schedule(dynamic, 1)
     for (size_t i = 0; i < n; i++) {
 #ifdef _OPENMP
@@ -181,8 +187,14 @@ int viv_response_sweep(viv_response *r, const viv_model *model, const double *ur
         m[k]->ur = ur[i];
         status[i] = vivp_worker_measure(&w[k], r, m[k], m[k]->s0, out + i * VIV_NMEASURES, NULL,
                                        msg);
-        if (status[i])
+        if (status[i]) {
             fill_nan(out + i * VIV_NMEASURES, 1);
+#pragma omp critical(vivp_sweep_why)
+            if (i < why_at) {
+                why_at = i;
+                memcpy(why, msg, sizeof why);
+            }
+        }
     }
     r->nfev = 0;
     for (int k = 0; k < nt; k++)
@@ -191,12 +203,8 @@ int viv_response_sweep(viv_response *r, const viv_model *model, const double *ur
         if (status[i])
             vivp_log(&r->log, VIV_LOG_WARNING, "sweep: the run at U_r = %g (row %zu) failed (%s); "
                      "its row is NaN", ur[i], i, viv_strerror(status[i]));
-    for (size_t i = 0; i < n && rc == 0; i++)
-        if (status[i]) { /* run it again, alone, for its message */
-            double row[VIV_NMEASURES];
-            m[0]->ur = ur[i];
-            rc = vivp_worker_measure(&w[0], r, m[0], m[0]->s0, row, NULL, r->err);
-        }
+    if (why_at < n)
+        rc = vivp_fail(r->err, status[why_at], "%s", why);
 done:
     for (int k = 0; k < nt && w && m; k++) {
         vivp_worker_free(&w[k]);
