@@ -84,7 +84,8 @@ EXAMPLES := $(B)/bin/viv $(addprefix $(B)/bin/,$(EXAMPLE_PROGS))
 .PHONY: all tests deps-lib deps-test check check-slow check-docrefs check-fortran check-riser \
         check-riser-slow demo-riser check-unit check-unit-slow check-fast \
         check-cli check-study check-abi check-install check-cxx check-readme check-examples \
-        check-sanitize check-sanitize-slow check-valgrind check-valgrind-smoke check-clang demo \
+        check-sanitize check-sanitize-slow check-sanitize-serial check-tsan check-tsan-slow \
+        check-valgrind check-valgrind-smoke check-clang demo \
         bench docs install uninstall abi-baseline clean deps deps-demo
 
 all: deps-lib $(SHLIB) $(STLIB) $(EXAMPLES) $(B)/bin/riser
@@ -224,18 +225,49 @@ check-install: all
 check-clang:
 	+$(MAKE) --no-print-directory B=$(B)/clang CC=clang WERROR=1 all tests
 
-# The fast tier again, built with ASan + UBSan (OPENMP=0: the OpenMP runtime is not
-# instrumented), and the CLI tests on the instrumented viv.  The user's flags come first,
-# the sanitizer's after them.
-# check-sanitize-slow: the same build, every test program in the slow tier (the heavy
-# model-in-the-loop cases under ASan + UBSan too).
+# ------------------------------------------------------------ sanitizers (issue 10)
+# check-sanitize (make check): the fast tier again, built with ASan + UBSan with OpenMP on
+# (gcc's libgomp, which ASan handles), so the threaded paths -- parallel sweep, chains,
+# collocation, strips -- are sanitized too, and the CLI tests on the instrumented viv.
+# test_oom's allocation-failure runs are in the fast tier: LeakSanitizer checks that none
+# of them leaks.  The user's flags come first, the sanitizer's after them.
+# check-sanitize-slow (make check-slow): the same build, every test program in the slow
+# tier; check-sanitize-serial: the fast tier of the OPENMP=0 build under ASan + UBSan.
 SANITIZE := -fsanitize=address,undefined -fno-sanitize-recover=all
-MAKE_ASAN = +$(MAKE) --no-print-directory B=$(B)/asan OPENMP=0 \
+MAKE_ASAN = +$(MAKE) --no-print-directory B=$(B)/asan OPENMP=1 \
     CFLAGS="$(CFLAGS) -O1 -g -fno-omit-frame-pointer $(SANITIZE)" LDFLAGS="$(LDFLAGS) $(SANITIZE)"
 check-sanitize:
 	$(MAKE_ASAN) check-fast check-cli
 check-sanitize-slow:
 	$(MAKE_ASAN) check-unit-slow
+check-sanitize-serial:
+	+$(MAKE) --no-print-directory B=$(B)/asan-serial OPENMP=0 \
+	    CFLAGS="$(CFLAGS) -O1 -g -fno-omit-frame-pointer $(SANITIZE)" \
+	    LDFLAGS="$(LDFLAGS) $(SANITIZE)" check-fast
+
+# ThreadSanitizer over the threaded code: clang -fsanitize=thread with libomp and its
+# OpenMP race detector, libarcher (an OMPT tool shipped with libomp-dev, loaded through
+# OMP_TOOL_LIBRARIES), which tells TSan about OpenMP's barriers and tasks; without it TSan
+# reports races inside libomp itself.  The programs with parallel loops: test_response
+# (parallel sweep), test_mcmc (parallel chains), test_sgc (parallel collocation),
+# test_strips (the strips' parallel step), test_oom (allocation failures in threads).
+# The shared library leaves the TSan symbols to the program (-z undefs after the build's
+# --no-undefined): clang links the TSan runtime into executables only, and its shared
+# runtime (-shared-libsan) crashes at start-up on this LLVM 14.  check-tsan (make check)
+# runs their fast tier; check-tsan-slow (make check-slow) the default tier, heavy cases too.
+TSAN := -fsanitize=thread
+TSAN_TESTS := test_response test_mcmc test_sgc test_strips test_oom
+ARCHER = $(firstword $(wildcard /usr/lib/llvm-*/lib/libarcher.so))
+TSAN_ENV = OMP_TOOL_LIBRARIES=$(ARCHER) \
+    TSAN_OPTIONS="halt_on_error=1 exitcode=66 ignore_noninstrumented_modules=1"
+MAKE_TSAN = +$(TSAN_ENV) $(MAKE) --no-print-directory B=$(B)/tsan CC=clang OPENMP=1 \
+    CFLAGS="$(CFLAGS) -O1 -g $(TSAN)" LDFLAGS="$(LDFLAGS) $(TSAN)" LDLIBS="$(LDLIBS) -Wl,-z,undefs"
+check-tsan: deps-test
+	@[ -n "$(ARCHER)" ] || { echo "check-tsan: libarcher.so (libomp-dev) not found" >&2; exit 1; }
+	$(MAKE_TSAN) $(addprefix fast-,$(TSAN_TESTS))
+check-tsan-slow: deps-test
+	@[ -n "$(ARCHER)" ] || { echo "check-tsan: libarcher.so (libomp-dev) not found" >&2; exit 1; }
+	$(MAKE_TSAN) $(addprefix unit-,$(TSAN_TESTS))
 
 # --------------------------------------------------------------- test tiers
 # make check: what every change must pass, under about 6 minutes on 2 cores: the unit,
@@ -245,10 +277,11 @@ check-sanitize-slow:
 # budget (docs/conventions.md, "Test tiers", has each tier's measured time).
 # The longest first, so that make -j starts them first (check-sanitize and check-clang
 # build on their own, beside the main build).
-CHECK := all tests check-sanitize check-clang check-unit check-cli check-study check-readme \
-    check-install check-examples check-cxx check-abi check-docrefs check-fortran check-riser docs \
-    check-valgrind-smoke
-CHECK_SLOW := all tests check-sanitize-slow check-unit-slow check-valgrind check-riser-slow
+CHECK := all tests check-sanitize check-clang check-tsan check-unit check-cli check-study \
+    check-readme check-install check-examples check-cxx check-abi check-docrefs check-fortran \
+    check-riser docs check-valgrind-smoke
+CHECK_SLOW := all tests check-sanitize-slow check-sanitize-serial check-tsan-slow check-unit-slow \
+    check-valgrind check-riser-slow
 
 # Both run their targets in parallel, one job per core (CHECK_JOBS), unless make was
 # started with -j already, with output kept per target (-Otarget), and warnings as errors.

@@ -35,6 +35,9 @@ present() {
     # clang's OpenMP runtime is a separate package (nothing to check without clang).
     libomp-dev) ! have clang || printf 'int main(void) { return 0; }\n' |
         clang -fopenmp -x c - -o /dev/null 2>/dev/null ;;
+    # clang's TSan runtime (check-tsan), which --no-install-recommends leaves out.
+    libclang-rt-14-dev) ! have clang || printf 'int main(void) { return 0; }\n' |
+        clang -fsanitize=thread -x c - -o /dev/null 2>/dev/null ;;
     groff-base) have groff ;;
     binutils) have readelf ;;
     gnuplot-nox) have gnuplot ;;
