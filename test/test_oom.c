@@ -757,6 +757,42 @@ static int obs_attach(long n, double *res, size_t *nres, int *hit)
     return rc;
 }
 
+/* A calibration over the VIV model (the viv calibrate path): an
+ * allocation failure inside a prediction must stop the run with
+ * VIV_ENOMEM, not count as a rejected proposal. */
+static int mcmc_run_model(long n, double *res, size_t *nres, int *hit)
+{
+    viv_mcmc_obs *o = obs();
+    write_text("oom_r.csv", "t,x_d,y_d\n0,0.5,1\n0.02,0.25,-1\n0.04,0.1,-0.5\n");
+    assert_int_equal(viv_mcmc_obs_read(o, "oom_r.csv", VIV_MCMC_OBS_SERIES), VIV_OK);
+    viv_mcmc *m = NULL;
+    assert_int_equal(viv_mcmc_new(&m, 1), VIV_OK);
+    assert_int_equal(viv_mcmc_set_prior_uniform(m, 0, 0.2, 0.4), VIV_OK);
+    assert_int_equal(viv_mcmc_set_chains(m, 2), VIV_OK);
+    assert_int_equal(viv_mcmc_set_threads(m, 2), VIV_OK);
+    assert_int_equal(viv_mcmc_set_samples(m, 20), VIV_OK);
+    assert_int_equal(viv_mcmc_set_seed(m, 5), VIV_OK);
+    const double sigma[2] = {0.1, 0.1};
+    assert_int_equal(viv_mcmc_obs_attach(o, m, sigma), VIV_OK);
+    arm(n);
+    int rc = viv_mcmc_run(m);
+    *hit = disarm(n);
+    if (rc == VIV_OK) {
+        put_chains(res, nres, m);
+        for (int k = 0; k < 2; k++) {
+            long c[VIV_MCMC_NCOUNTS];
+            assert_int_equal(viv_mcmc_get_counts(m, k, c), VIV_OK);
+            double failed = (double)c[VIV_MCMC_FAILED];
+            put(res, nres, &failed, 1);
+        }
+    } else {
+        assert_oom_message("viv_mcmc_run (model)", n, viv_mcmc_errmsg(m));
+    }
+    viv_mcmc_free(m);
+    viv_mcmc_obs_free(o);
+    return rc;
+}
+
 /* ------------------------------------------------------------- strips */
 
 enum { NSTRIP = 3 };
@@ -921,6 +957,7 @@ OOM_TEST(obs_new)
 OOM_TEST(obs_read)
 OOM_TEST(obs_synth)
 OOM_TEST(obs_attach)
+OOM_TEST(mcmc_run_model)
 OOM_TEST(strips_new)
 OOM_TEST(strips_set_param)
 OOM_TEST(strips_start)
@@ -945,6 +982,7 @@ int main(void)
         cmocka_unit_test(test_obs_synth),        cmocka_unit_test(test_obs_attach),
         cmocka_unit_test(test_strips_new),       cmocka_unit_test(test_strips_set_param),
         cmocka_unit_test(test_strips_start),     cmocka_unit_test(test_strips_step),
+        cmocka_unit_test(test_mcmc_run_model),
         cmocka_unit_test(test_tool_out_of_memory_is_exit_1),
     };
     int failed = cmocka_run_group_tests(tests, NULL, NULL);
