@@ -254,7 +254,10 @@ check-sanitize-serial:
 # The shared library leaves the TSan symbols to the program (-z undefs after the build's
 # --no-undefined): clang links the TSan runtime into executables only, and its shared
 # runtime (-shared-libsan) crashes at start-up on this LLVM 14.  check-tsan (make check)
-# runs their fast tier; check-tsan-slow (make check-slow) the default tier, heavy cases too.
+# runs their fast tier (about 35 CPU-seconds from scratch); check-tsan-slow (make
+# check-slow) the default tier, heavy cases too (test_mcmc's alone is 2.5 minutes under
+# TSan), except test_sgc's, whose heavy case is a serial Monte Carlo reference (over 8
+# minutes under TSan): its threaded collocation runs in the fast tier.
 TSAN := -fsanitize=thread
 TSAN_TESTS := test_response test_mcmc test_sgc test_strips test_oom
 ARCHER = $(firstword $(wildcard /usr/lib/llvm-*/lib/libarcher.so))
@@ -267,7 +270,7 @@ check-tsan: deps-test
 	$(MAKE_TSAN) $(addprefix fast-,$(TSAN_TESTS))
 check-tsan-slow: deps-test
 	@[ -n "$(ARCHER)" ] || { echo "check-tsan: libarcher.so (libomp-dev) not found" >&2; exit 1; }
-	$(MAKE_TSAN) $(addprefix unit-,$(TSAN_TESTS))
+	$(MAKE_TSAN) $(addprefix unit-,$(filter-out test_sgc,$(TSAN_TESTS))) fast-test_sgc
 
 # --------------------------------------------------------------- test tiers
 # make check: what every change must pass, under about 6 minutes on 2 cores: the unit,
