@@ -106,7 +106,9 @@ typedef struct viv_sgc viv_sgc;
  * (the mapped inputs).  Return 0 on success, anything else is an error
  * (viv_sgc_run() then fails with VIV_ECALLBACK and names the point; when
  * the callback failed because a libviv call failed, that call's message,
- * from the callback thread's viv_last_errmsg(), follows).
+ * from the callback thread's viv_last_errmsg(), follows).  A callback that
+ * returns VIV_ENOMEM (out of memory) makes viv_sgc_run() fail with
+ * VIV_ENOMEM, "out of memory at point ...".
  */
 typedef int (*viv_sgc_fn)(const double *param, double *out, void *user);
 
