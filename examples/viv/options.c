@@ -35,6 +35,25 @@ int viv_cli_fail(const char *cmd, const char *fmt, ...)
     return VIV_CLI_FAIL;
 }
 
+int viv_cli_refused(const char *cmd, int status, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vmessage(cmd, fmt, ap);
+    va_end(ap);
+    if (viv_cli_exit_status(status) == VIV_CLI_FAIL)
+        return VIV_CLI_FAIL;
+    fprintf(stderr, "Try 'viv %s%s--help'.\n", cmd ? cmd : "", cmd ? " " : "");
+    return VIV_CLI_USAGE;
+}
+
+int viv_cli_exit_status(int status)
+{
+    if (status == VIV_OK)
+        return VIV_CLI_OK;
+    return status == VIV_EINVAL || status == VIV_EBUDGET ? VIV_CLI_USAGE : VIV_CLI_FAIL;
+}
+
 int viv_cli_to_double(const char *s, double *v)
 {
     char *end;

@@ -1,5 +1,6 @@
 /* The response handle: options, single runs, sweeps over U_r. */
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
