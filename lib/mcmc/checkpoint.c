@@ -144,21 +144,164 @@ static int read_file(char *err, const char *path, unsigned char **buf, size_t *l
     return VIV_OK;
 }
 
-/* The chains' state from the body (after the header) into c. */
-static int take_chains(const viv_mcmc *m, source *s, viv_chain *c, long done)
+/* The layout of GSL's mt19937 state (gsl/rng/mt.c), checked against
+ * gsl_rng_size before use: a crafted index outside 0..624 makes GSL read
+ * and write outside the state. */
+enum { MT_N = 624 };
+typedef struct {
+    unsigned long mt[MT_N];
+    int mti;
+} mt_state;
+
+/* Whether the generator state is one mt19937 can be in: the index in
+ * 0..N, 32-bit words, not the all-zero state (which it never leaves). */
+static int rng_ok(const gsl_rng *r)
+{
+    mt_state st;
+    if (gsl_rng_size(r) != sizeof st)
+        return 0;
+    memcpy(&st, gsl_rng_state(r), sizeof st);
+    if (st.mti < 0 || st.mti > MT_N)
+        return 0;
+    unsigned long any = st.mt[0] & 0x80000000UL;
+    for (int i = 0; i < MT_N; i++) {
+        if (st.mt[i] > 0xFFFFFFFFUL)
+            return 0;
+        if (i > 0)
+            any |= st.mt[i];
+    }
+    return any != 0;
+}
+
+static int all_finite(const double *x, size_t n)
+{
+    for (size_t i = 0; i < n; i++)
+        if (!vivp_finite(x[i]))
+            return 0;
+    return 1;
+}
+
+static int in_prior(const viv_mcmc *m, const double *x)
+{
+    return all_finite(x, (size_t)m->d) && vivp_prior_check(m, x) < 0;
+}
+
+/* The counters bounded by what `done` iterations can give (at most two
+ * stages, so two target runs, per iteration). */
+static const char *scalars_bad(const viv_mcmc *m, const viv_chain_scalars *s, long done)
+{
+    for (int i = 0; i < VIV_MCMC_NCOUNTS; i++)
+        if (s->counts[i] < 0 || s->counts[i] > 2 * done)
+            return "counters";
+    if (s->counts[VIV_MCMC_ACCEPTED1] > s->counts[VIV_MCMC_PROPOSED] ||
+        s->counts[VIV_MCMC_PROPOSED2] > s->counts[VIV_MCMC_PROPOSED] ||
+        s->counts[VIV_MCMC_ACCEPTED2] > s->counts[VIV_MCMC_PROPOSED2])
+        return "counters";
+    for (int i = 0; i < VIV_MCMC_NSCREEN; i++)
+        if (s->screen[i] < 0 || s->screen[i] > 2 * done)
+            return "screening counters";
+    if (s->nadapt < 0 || s->nadapt > done)
+        return "adaptation count";
+    if (!vivp_finite(s->logpost))
+        return "log-posterior";
+    /* without screening the sampler leaves -Inf there, unused */
+    if (m->screen && !vivp_finite(s->logpost_approx))
+        return "screening log-posterior";
+    return NULL;
+}
+
+/* The running covariance (a lower-triangular sum of squared deviations,
+ * the upper part zero) finite and, as the sampler uses it, factorable by
+ * vivp_cholesky_reg with the sampler's jitter rule; the proposal factor
+ * lower triangular with a positive diagonal.  `a` has 3 d*d doubles. */
+static const char *cov_bad(const viv_mcmc *m, const viv_chain *c, double *a)
+{
+    int d = m->d;
+    if (!all_finite(c->cov, (size_t)d * d) || !all_finite(c->mean, (size_t)d))
+        return "running covariance";
+    for (int i = 0; i < d; i++)
+        for (int j = 0; j < d; j++) {
+            double v = c->cov[i * d + j];
+            if (j > i ? v != 0 : i == j && v < 0)
+                return "running covariance";
+            if (j <= i)
+                a[i * d + j] = a[j * d + i] = v;
+        }
+    if (c->s.nadapt >= 2) {
+        /* A coordinate the chain never moved in has a zero row: positive
+         * semi-definite, and decoupled from the rest by a unit diagonal. */
+        for (int i = 0; i < d; i++) {
+            if (a[i * d + i] != 0)
+                continue;
+            for (int j = 0; j < d; j++)
+                if (a[i * d + j] != 0)
+                    return "running covariance (not positive semi-definite)";
+            a[i * d + i] = 1;
+        }
+        double *L = a + (size_t)d * d, *scratch = L + (size_t)d * d;
+        if (vivp_cholesky_reg(a, d, L, scratch) != 0)
+            return "running covariance (not positive semi-definite)";
+    }
+    for (int i = 0; i < d; i++)
+        for (int j = 0; j < d; j++) {
+            double v = c->chol[i * d + j];
+            if (!vivp_finite(v) || (j > i && v != 0) || (i == j && !(v > 0)))
+                return "proposal factor";
+        }
+    return NULL;
+}
+
+/* Every field of chain k read, then checked; on failure the field's name. */
+static const char *take_chain(const viv_mcmc *m, source *s, viv_chain *ck, long done, double *a)
 {
     size_t d = (size_t)m->d;
-    for (int k = 0; k < m->nchains; k++) {
-        viv_chain *ck = &c[k];
-        uint64_t rsize = 0;
-        if (take(s, &ck->s, sizeof ck->s) || take(s, ck->x, sizeof(double) * d) ||
-            take(s, ck->mean, sizeof(double) * d) || take(s, ck->cov, sizeof(double) * d * d) ||
-            take(s, ck->chol, sizeof(double) * d * d) || take(s, &rsize, sizeof rsize) ||
-            rsize != gsl_rng_size(ck->rng) || take(s, gsl_rng_state(ck->rng), rsize) ||
-            take(s, ck->samples, sizeof(double) * (d + 1) * (size_t)done))
-            return -1;
+    uint64_t rsize = 0;
+    if (take(s, &ck->s, sizeof ck->s) || take(s, ck->x, sizeof(double) * d) ||
+        take(s, ck->mean, sizeof(double) * d) || take(s, ck->cov, sizeof(double) * d * d) ||
+        take(s, ck->chol, sizeof(double) * d * d) || take(s, &rsize, sizeof rsize))
+        return "length";
+    if (rsize != gsl_rng_size(ck->rng))
+        return "random generator state size";
+    if (take(s, gsl_rng_state(ck->rng), rsize))
+        return "length";
+    if (take(s, ck->samples, sizeof(double) * (d + 1) * (size_t)done))
+        return "length";
+    const char *bad = scalars_bad(m, &ck->s, done);
+    if (bad)
+        return bad;
+    if (!in_prior(m, ck->x))
+        return "position (not finite or outside the prior)";
+    if ((bad = cov_bad(m, ck, a)) != NULL)
+        return bad;
+    if (!rng_ok(ck->rng))
+        return "random generator state";
+    for (long t = 0; t < done; t++) {
+        const double *row = ck->samples + (size_t)t * (d + 1);
+        if (!vivp_finite(row[0]) || !in_prior(m, row + 1))
+            return "samples (not finite or outside the prior)";
     }
-    return s->left == sizeof(uint64_t) ? 0 : -1;
+    return NULL;
+}
+
+/* The chains' state from the body (after the header) into c. */
+static int take_chains(viv_mcmc *m, const char *path, source *s, viv_chain *c, long done)
+{
+    size_t d = (size_t)m->d;
+    double *a = vivp_malloc(sizeof *a * 3 * d * d);
+    if (!a)
+        return vivp_fail(m->err, VIV_ENOMEM, "out of memory checking checkpoint %s", path);
+    for (int k = 0; k < m->nchains; k++) {
+        const char *bad = take_chain(m, s, &c[k], done, a);
+        if (bad) {
+            free(a);
+            return vivp_fail(m->err, VIV_EFORMAT, "checkpoint %s: chain %d: bad %s", path, k,
+                             bad);
+        }
+    }
+    free(a);
+    if (s->left != sizeof(uint64_t))
+        return vivp_fail(m->err, VIV_EFORMAT, "checkpoint %s: bad length", path);
+    return VIV_OK;
 }
 
 static int parse(viv_mcmc *m, const char *path, const unsigned char *buf, size_t len, viv_chain *c,
@@ -179,9 +322,10 @@ static int parse(viv_mcmc *m, const char *path, const unsigned char *buf, size_t
     if (hash != vivp_mcmc_config_hash(m))
         return vivp_fail(m->err, VIV_EINVAL,
                         "checkpoint %s was written by a different configuration", path);
-    if (*done < 1 || *done > m->nsamples || take_chains(m, &s, c, *done) != 0)
-        return vivp_fail(m->err, VIV_EFORMAT, "checkpoint %s is damaged", path);
-    return VIV_OK;
+    if (*done < 1 || *done > m->nsamples)
+        return vivp_fail(m->err, VIV_EFORMAT, "checkpoint %s: bad iteration count %ld", path,
+                         *done);
+    return take_chains(m, path, &s, c, *done);
 }
 
 int vivp_checkpoint_read(viv_mcmc *m, const char *path)
