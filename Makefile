@@ -228,6 +228,46 @@ check-sanitize:
 check-sanitize-slow:
 	$(MAKE_ASAN) check-unit-slow
 
+# ------------------------------------------------------------------ fuzzing
+# test/fuzz/ (test/fuzz/README.md): libFuzzer harnesses for the four file readers, parameter
+# files, data CSVs, surrogates and checkpoints, and variants (_sum) that append the checksum
+# the format defines, so that mutations reach the field checks behind it.  They are built
+# with clang in their own tree, $(B)/fuzz, the library under ASan + UBSan with libFuzzer's
+# coverage (OPENMP=0).  check-fuzz (in make check, about 20 s): every committed input
+# (corpus/<t>, regress/<t>) once, then a deterministic run of FUZZ_RUNS mutations per harness
+# (-seed=1).  make fuzz: each harness for FUZZ_SECONDS; a crash input lands in regress/<t>/.
+FUZZ_TARGETS := params csv sgc sgc_sum ckpt ckpt_sum
+FUZZ_SECONDS ?= 60
+FUZZ_RUNS ?= 3000
+FUZZ_SAN := -fsanitize=address,undefined -fno-sanitize-recover=all
+MAKE_FUZZ = +$(MAKE) --no-print-directory B=$(B)/fuzz CC=clang OPENMP=0 \
+    CFLAGS="$(CFLAGS) -O1 -g -fno-omit-frame-pointer -fsanitize=fuzzer-no-link $(FUZZ_SAN)" \
+    LDFLAGS="$(LDFLAGS) $(FUZZ_SAN)"
+FUZZ_BINS := $(addprefix $(B)/bin/fuzz_,$(FUZZ_TARGETS))
+FUZZ_LINK = $(CC) $(VIV_CPPFLAGS) -Itest/fuzz -std=c99 $(VIV_WARN) $(CFLAGS) -fsanitize=fuzzer \
+    $(FUZZ_SAN) $(LDFLAGS)
+.PHONY: fuzz fuzz-bins check-fuzz fuzz-seeds
+fuzz-bins: $(FUZZ_BINS)
+$(B)/bin/fuzz_%_sum: test/fuzz/fuzz_%.c test/fuzz/*.h $(STLIB)
+	@mkdir -p $(dir $@)
+	$(FUZZ_LINK) -DFUZZ_SUM -o $@ $< $(STLIB) $(LDLIBS_LIB)
+$(B)/bin/fuzz_%: test/fuzz/fuzz_%.c test/fuzz/*.h $(STLIB)
+	@mkdir -p $(dir $@)
+	$(FUZZ_LINK) -o $@ $< $(STLIB) $(LDLIBS_LIB)
+check-fuzz: deps-test
+	$(MAKE_FUZZ) fuzz-bins
+	sh test/fuzz/run.sh check $(B)/fuzz/bin $(FUZZ_TARGETS)
+fuzz: deps-test
+	$(MAKE_FUZZ) fuzz-bins
+	sh test/fuzz/run.sh fuzz $(B)/fuzz/bin $(B)/fuzz/work $(FUZZ_TARGETS)
+# The checkpoint seeds again (after a change of the format): test/fuzz/mkseeds.c.
+fuzz-seeds: $(STLIB)
+	@mkdir -p $(B)/bin test/fuzz/corpus/ckpt test/fuzz/corpus/ckpt_sum
+	$(CC) -Iinclude -Itest/fuzz $(CFLAGS) $(LDFLAGS) -o $(B)/bin/fuzz_mkseeds \
+	    test/fuzz/mkseeds.c $(STLIB) $(OMPFLAGS) $(LDLIBS_LIB)
+	cd $(B) && bin/fuzz_mkseeds $(abspath test/fuzz/corpus/ckpt) \
+	    $(abspath test/fuzz/corpus/ckpt_sum)
+
 # --------------------------------------------------------------- test tiers
 # make check: what every change must pass, under about 6 minutes on 2 cores: the unit,
 # CLI, docs and ABI tests, the fast sanitizer tier, and a smoke run of each heavier tier
@@ -238,7 +278,7 @@ check-sanitize-slow:
 # build on their own, beside the main build).
 CHECK := all tests check-sanitize check-clang check-unit check-cli check-study check-readme \
     check-install check-examples check-cxx check-abi check-docrefs check-fortran check-riser docs \
-    check-valgrind-smoke
+    check-valgrind-smoke check-fuzz
 CHECK_SLOW := all tests check-sanitize-slow check-unit-slow check-valgrind check-riser-slow
 
 # Both run their targets in parallel, one job per core (CHECK_JOBS), unless make was

@@ -35,6 +35,10 @@ present() {
     # clang's OpenMP runtime is a separate package (nothing to check without clang).
     libomp-dev) ! have clang || printf 'int main(void) { return 0; }\n' |
         clang -fopenmp -x c - -o /dev/null 2>/dev/null ;;
+    # libFuzzer's runtime (--no-install-recommends leaves it out of clang's install).
+    libclang-rt-14-dev) ! have clang ||
+        printf 'int LLVMFuzzerTestOneInput(const char *d, long n) { return 0; }\n' |
+            clang -fsanitize=fuzzer,address,undefined -x c - -o /dev/null 2>/dev/null ;;
     groff-base) have groff ;;
     binutils) have readelf ;;
     gnuplot-nox) have gnuplot ;;
