@@ -8,6 +8,7 @@
 #   make check-slow    the heavy tiers in full: the unit tests at VIV_TEST_TIER=slow, natively
 #                      and under ASan+UBSan, every test program under valgrind (.ci/run runs
 #                      check, check-slow, demo and docs)
+#   make fuzz          each libFuzzer harness of test/fuzz/ for FUZZ_SECONDS (60)
 #   make demo          the seed study into out/study/
 #   make bench         benchmarks against GSL
 #   make docs          API reference (Doxygen) into build/docs/; fails on a warning

@@ -33,6 +33,7 @@ check)
 fuzz)
     work=$1
     shift
+    found=""
     for t; do
         mkdir -p "$work/corpus/$t" "$here/regress/$t"
         echo "fuzz $t: ${FUZZ_SECONDS:-60} s"
@@ -40,8 +41,9 @@ fuzz)
             -artifact_prefix="$here/regress/$t/" "$work/corpus/$t" "$here/corpus/$t" \
             >"$work/$t.log" 2>&1 ||
             { tail -40 "$work/$t.log"; echo "fuzz $t: found a crash: see test/fuzz/regress/$t/"
-              exit 1; }
+              found="$found $t"; }
         grep -E '^stat::number_of_executed_units|^Done' "$work/$t.log" | tail -2
-    done ;;
+    done
+    [ -z "$found" ] || { echo "fuzz: crashes in$found"; exit 1; } ;;
 *) echo "usage: run.sh check|fuzz ..." >&2; exit 2 ;;
 esac
