@@ -347,6 +347,24 @@ static void test_trailing_bytes_are_refused(void **state)
     viv_mcmc_free(m);
 }
 
+static void test_file_longer_than_any_checkpoint_is_refused_unread(void **state)
+{
+    (void)state;
+    /* all 3000 samples' worth and more: refused on its length alone */
+    FILE *f = fopen(BAD, "wb");
+    assert_non_null(f);
+    static unsigned char zero[1 << 16];
+    memcpy(zero, good, 24);
+    for (int i = 0; i < 8; i++)
+        assert_int_equal(fwrite(zero, 1, sizeof zero, f), sizeof zero);
+    assert_int_equal(fclose(f), 0);
+    viv_mcmc *m = make();
+    assert_int_equal(viv_mcmc_resume(m, BAD), VIV_EFORMAT);
+    assert_non_null(strstr(viv_mcmc_errmsg(m), "bad length"));
+    assert_int_equal(viv_mcmc_iterations(m), 0);
+    viv_mcmc_free(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -373,6 +391,7 @@ int main(void)
         cmocka_unit_test(test_nan_proposal_factor_is_refused),
         cmocka_unit_test(test_zero_proposal_factor_diagonal_is_refused),
         cmocka_unit_test(test_trailing_bytes_are_refused),
+        cmocka_unit_test(test_file_longer_than_any_checkpoint_is_refused_unread),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

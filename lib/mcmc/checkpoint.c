@@ -115,14 +115,25 @@ static int take(source *s, void *dst, size_t n)
     return 0;
 }
 
-static int read_file(char *err, const char *path, unsigned char **buf, size_t *len)
+/* The longest checkpoint of m's configuration (all its samples done): a
+ * longer file is refused before it is read whole (a crafted or wrong path,
+ * /dev/zero, must not exhaust the memory). */
+static size_t longest(const viv_mcmc *m)
+{
+    size_t d = (size_t)m->d, rsize = sizeof(uint64_t) + gsl_rng_mt19937->size;
+    size_t chain = sizeof(viv_chain_scalars) + sizeof(double) * (2 * d + 2 * d * d) + rsize +
+                   sizeof(double) * (d + 1) * (size_t)m->nsamples;
+    return sizeof MAGIC + 3 * sizeof(uint64_t) + (size_t)m->nchains * chain;
+}
+
+static int read_file(char *err, const char *path, size_t most, unsigned char **buf, size_t *len)
 {
     FILE *f = fopen(path, "rb");
     if (!f)
         return vivp_fail(err, VIV_EIO, "cannot open checkpoint %s", path);
     size_t cap = 1 << 16, n = 0;
     unsigned char *b = vivp_malloc(cap);
-    while (b) {
+    while (b && n <= most) {
         n += fread(b + n, 1, cap - n, f);
         if (n < cap)
             break;
@@ -135,9 +146,11 @@ static int read_file(char *err, const char *path, unsigned char **buf, size_t *l
     fclose(f);
     if (!b)
         return vivp_fail(err, VIV_ENOMEM, "out of memory reading checkpoint %s", path);
-    if (bad) {
+    if (bad || n > most) {
         free(b);
-        return vivp_fail(err, VIV_EIO, "cannot read checkpoint %s", path);
+        return bad ? vivp_fail(err, VIV_EIO, "cannot read checkpoint %s", path)
+                   : vivp_fail(err, VIV_EFORMAT, "checkpoint %s: bad length (longer than %zu "
+                               "bytes, the most this configuration writes)", path, most);
     }
     *buf = b;
     *len = n;
@@ -187,18 +200,18 @@ static int in_prior(const viv_mcmc *m, const double *x)
 }
 
 /* The counters bounded by what `done` iterations can give (at most two
- * stages, so two target runs, per iteration). */
+ * stages, and with screening one exact run besides, per iteration). */
 static const char *scalars_bad(const viv_mcmc *m, const viv_chain_scalars *s, long done)
 {
     for (int i = 0; i < VIV_MCMC_NCOUNTS; i++)
-        if (s->counts[i] < 0 || s->counts[i] > 2 * done)
+        if (s->counts[i] < 0 || s->counts[i] > 3 * done)
             return "counters";
     if (s->counts[VIV_MCMC_ACCEPTED1] > s->counts[VIV_MCMC_PROPOSED] ||
         s->counts[VIV_MCMC_PROPOSED2] > s->counts[VIV_MCMC_PROPOSED] ||
         s->counts[VIV_MCMC_ACCEPTED2] > s->counts[VIV_MCMC_PROPOSED2])
         return "counters";
     for (int i = 0; i < VIV_MCMC_NSCREEN; i++)
-        if (s->screen[i] < 0 || s->screen[i] > 2 * done)
+        if (s->screen[i] < 0 || s->screen[i] > 3 * done)
             return "screening counters";
     if (s->nadapt < 0 || s->nadapt > done)
         return "adaptation count";
@@ -332,7 +345,7 @@ int vivp_checkpoint_read(viv_mcmc *m, const char *path)
 {
     unsigned char *buf = NULL;
     size_t len = 0;
-    int rc = read_file(m->err, path, &buf, &len);
+    int rc = read_file(m->err, path, longest(m), &buf, &len);
     if (rc != 0)
         return rc;
     viv_chain *c = vivp_chains_alloc(m);
