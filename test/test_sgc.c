@@ -938,6 +938,48 @@ static void test_inconsistent_files_are_rejected(void **state)
     assert_int_equal(load_text("viv-sgc-surrogate 1\nrule other\n"), VIV_EFORMAT);
 }
 
+/* Every count and index of a file with a valid checksum is checked before
+ * it is used (issue 10): counts out of range, node indices above the
+ * deepest level, inputs out of order, local points without their parents. */
+static void test_crafted_counts_and_indices_are_rejected(void **state)
+{
+    (void)state;
+    static const char *const bad[] = {
+        "viv-sgc-surrogate 1\nrule clenshaw-curtis\ndim 0\noutputs 1\n",
+        "viv-sgc-surrogate 1\nrule clenshaw-curtis\ndim 33\noutputs 1\n",
+        "viv-sgc-surrogate 1\nrule clenshaw-curtis\ndim 1\noutputs 0\n",
+        "viv-sgc-surrogate 1\nrule clenshaw-curtis\ndim 1\noutputs 1025\n",
+        "viv-sgc-surrogate 1\nrule clenshaw-curtis\ndim -1\noutputs 1\n",
+        "viv-sgc-surrogate 1\nrule clenshaw-curtis\ndim 1\noutputs 1\ninput 1 identity\n"
+        "points 1\n0 1\n",
+        "viv-sgc-surrogate 1\nrule clenshaw-curtis\ndim 2\noutputs 1\ninput 0 identity\n"
+        "points 1\n0 0 1\n", /* one input line short */
+        "viv-sgc-surrogate 1\nrule clenshaw-curtis\ndim 1\noutputs 1\ninput 0 identity\n"
+        "points 0\n",
+        "viv-sgc-surrogate 1\nrule clenshaw-curtis\ndim 1\noutputs 1\ninput 0 identity\n"
+        "points -3\n0 1\n",
+        "viv-sgc-surrogate 1\nrule clenshaw-curtis\ndim 1\noutputs 1\ninput 0 identity\n"
+        "points 4\n0 1\n1 2\n2 3\n", /* fewer lines than points */
+        "viv-sgc-surrogate 1\nrule clenshaw-curtis\ndim 1\noutputs 1\ninput 0 identity\n"
+        "points 1\n4294967295 1\n", /* node index above the deepest level */
+        "viv-sgc-surrogate 1\nrule clenshaw-curtis\ndim 1\noutputs 1\ninput 0 identity\n"
+        "points 1\n1025 1\n",
+        "viv-sgc-surrogate 1\nrule local-linear\ndim 1\noutputs 1\ninput 0 identity\n"
+        "points 1\n-1 1\n",
+        "viv-sgc-surrogate 1\nrule local-linear\ndim 1\noutputs 1\ninput 0 identity\n"
+        "points 2\n0 1\n5 2\n", /* a local point without its parent */
+        "viv-sgc-surrogate 1\nrule local-linear\ndim 1\noutputs 2\ninput 0 identity\n"
+        "points 1\n0 1\n", /* one value short */
+        "viv-sgc-surrogate 1\nrule local-linear\ndim 1\noutputs 1\ninput 0 identity\n"
+        "points 1\n0 1 2\n", /* one value too many */
+        "viv-sgc-surrogate 1\nrule clenshaw-curtis\ndim 1\noutputs 1\n"
+        "input 0 linear 1 0\npoints 1\n0 1\n", /* a map of slope 0 */
+    };
+    for (size_t k = 0; k < sizeof bad / sizeof *bad; k++)
+        if (load_text(bad[k]) != VIV_EFORMAT)
+            fail_msg("case %zu was not refused: %s", k, bad[k]);
+}
+
 /* ------------------------------------------------------------ bad input */
 
 static void test_bad_dimension_is_rejected(void **state)
@@ -1322,6 +1364,7 @@ int main(void)
         cmocka_unit_test(test_surrogate_file_round_trip_is_identical),
         cmocka_unit_test(test_corrupted_or_truncated_files_are_rejected),
         cmocka_unit_test(test_inconsistent_files_are_rejected),
+        cmocka_unit_test(test_crafted_counts_and_indices_are_rejected),
         cmocka_unit_test(test_bad_dimension_is_rejected),
         cmocka_unit_test(test_bad_level_and_rule_are_rejected),
         cmocka_unit_test(test_over_budget_grid_is_refused_with_its_count),
