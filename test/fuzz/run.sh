@@ -27,7 +27,7 @@ check)
         "$bin/fuzz_$t" $opts -seed=1 -runs="${FUZZ_RUNS:-3000}" "$tmp/new-$t" $dirs \
             >"$tmp/$t.log" 2>&1 ||
             { cat "$tmp/$t.log"; echo "fuzz $t: the deterministic run (-seed=1) fails"; exit 1; }
-        echo "fuzz $t: $(ls $dirs | wc -l) inputs replayed, $(grep -o 'Done [0-9]* runs' \
+        echo "fuzz $t: $(find $dirs -type f | wc -l) inputs replayed, $(grep -o 'Done [0-9]* runs' \
             "$tmp/$t.log" | tail -1)"
     done ;;
 fuzz)
