@@ -1,5 +1,6 @@
 /* One host step of every strip: input checks, the interpolated motion,
- * RK4 sub-steps of the wakes, the forces at the end; trial and commit. */
+ * fifth-order Runge-Kutta sub-steps of the wakes, the forces at the end;
+ * trial and commit. */
 #include <float.h>
 #include <math.h>
 #include <stdio.h>
@@ -134,25 +135,64 @@ static STRIPS_INLINE void stage(const strip_step *k, double th, const double wak
                    dw);
 }
 
-/* m classical RK4 sub-steps of the wake over the host step. */
+/* The fifth-order solution of the Dormand-Prince 5(4) pair (the
+ * library's DOPRI5, lib/integrate), used as a fixed-step scheme: six
+ * stages, no error estimate, no step control.  The wake's driving terms
+ * are polynomials in the step fraction, evaluated exactly at every stage's
+ * time, so each sub-step is the DOPRI5 step the host-written path takes. */
+#define DP_C2 (1.0 / 5.0)
+#define DP_C3 (3.0 / 10.0)
+#define DP_C4 (4.0 / 5.0)
+#define DP_C5 (8.0 / 9.0)
+#define DP_A21 (1.0 / 5.0)
+#define DP_A31 (3.0 / 40.0)
+#define DP_A32 (9.0 / 40.0)
+#define DP_A41 (44.0 / 45.0)
+#define DP_A42 (-56.0 / 15.0)
+#define DP_A43 (32.0 / 9.0)
+#define DP_A51 (19372.0 / 6561.0)
+#define DP_A52 (-25360.0 / 2187.0)
+#define DP_A53 (64448.0 / 6561.0)
+#define DP_A54 (-212.0 / 729.0)
+#define DP_A61 (9017.0 / 3168.0)
+#define DP_A62 (-355.0 / 33.0)
+#define DP_A63 (46732.0 / 5247.0)
+#define DP_A64 (49.0 / 176.0)
+#define DP_A65 (-5103.0 / 18656.0)
+#define DP_B1 (35.0 / 384.0)
+#define DP_B3 (500.0 / 1113.0)
+#define DP_B4 (125.0 / 192.0)
+#define DP_B5 (-2187.0 / 6784.0)
+#define DP_B6 (11.0 / 84.0)
+
+/* m fixed fifth-order Runge-Kutta sub-steps of the wake over the host step. */
 static STRIPS_INLINE void integrate_wake(const strip_step *k, long m, double wake[4], int coupling)
 {
     double h = k->dt / (double)m, dth = 1.0 / (double)m;
-    double k1[4], k2[4], k3[4], k4[4], y[4];
+    double k1[4], k2[4], k3[4], k4[4], k5[4], k6[4], y[4];
     for (long j = 0; j < m; j++) {
         double th = (double)j * dth;
         stage(k, th, wake, k1, coupling);
         for (int c = 0; c < 4; c++)
-            y[c] = wake[c] + 0.5 * h * k1[c];
-        stage(k, th + 0.5 * dth, y, k2, coupling);
+            y[c] = wake[c] + h * (DP_A21 * k1[c]);
+        stage(k, th + DP_C2 * dth, y, k2, coupling);
         for (int c = 0; c < 4; c++)
-            y[c] = wake[c] + 0.5 * h * k2[c];
-        stage(k, th + 0.5 * dth, y, k3, coupling);
+            y[c] = wake[c] + h * (DP_A31 * k1[c] + DP_A32 * k2[c]);
+        stage(k, th + DP_C3 * dth, y, k3, coupling);
         for (int c = 0; c < 4; c++)
-            y[c] = wake[c] + h * k3[c];
-        stage(k, th + dth, y, k4, coupling);
+            y[c] = wake[c] + h * (DP_A41 * k1[c] + DP_A42 * k2[c] + DP_A43 * k3[c]);
+        stage(k, th + DP_C4 * dth, y, k4, coupling);
         for (int c = 0; c < 4; c++)
-            wake[c] += h / 6.0 * (k1[c] + 2.0 * k2[c] + 2.0 * k3[c] + k4[c]);
+            y[c] = wake[c] +
+                   h * (DP_A51 * k1[c] + DP_A52 * k2[c] + DP_A53 * k3[c] + DP_A54 * k4[c]);
+        stage(k, th + DP_C5 * dth, y, k5, coupling);
+        for (int c = 0; c < 4; c++)
+            y[c] = wake[c] + h * (DP_A61 * k1[c] + DP_A62 * k2[c] + DP_A63 * k3[c] +
+                                  DP_A64 * k4[c] + DP_A65 * k5[c]);
+        stage(k, th + dth, y, k6, coupling);
+        for (int c = 0; c < 4; c++)
+            wake[c] += h * (DP_B1 * k1[c] + DP_B3 * k3[c] + DP_B4 * k4[c] + DP_B5 * k5[c] +
+                            DP_B6 * k6[c]);
     }
 }
 
