@@ -135,35 +135,42 @@ static STRIPS_INLINE void stage(const strip_step *k, double th, const double wak
                    dw);
 }
 
-/* The fifth-order solution of the Dormand-Prince 5(4) pair (the
- * library's DOPRI5, lib/integrate), used as a fixed-step scheme: six
- * stages, no error estimate, no step control.  The wake's driving terms
- * are polynomials in the step fraction, evaluated exactly at every stage's
- * time, so each sub-step is the DOPRI5 step the host-written path takes. */
-#define DP_C2 (1.0 / 5.0)
-#define DP_C3 (3.0 / 10.0)
-#define DP_C4 (4.0 / 5.0)
-#define DP_C5 (8.0 / 9.0)
-#define DP_A21 (1.0 / 5.0)
-#define DP_A31 (3.0 / 40.0)
-#define DP_A32 (9.0 / 40.0)
-#define DP_A41 (44.0 / 45.0)
-#define DP_A42 (-56.0 / 15.0)
-#define DP_A43 (32.0 / 9.0)
-#define DP_A51 (19372.0 / 6561.0)
-#define DP_A52 (-25360.0 / 2187.0)
-#define DP_A53 (64448.0 / 6561.0)
-#define DP_A54 (-212.0 / 729.0)
-#define DP_A61 (9017.0 / 3168.0)
-#define DP_A62 (-355.0 / 33.0)
-#define DP_A63 (46732.0 / 5247.0)
-#define DP_A64 (49.0 / 176.0)
-#define DP_A65 (-5103.0 / 18656.0)
-#define DP_B1 (35.0 / 384.0)
-#define DP_B3 (500.0 / 1113.0)
-#define DP_B4 (125.0 / 192.0)
-#define DP_B5 (-2187.0 / 6784.0)
-#define DP_B6 (11.0 / 84.0)
+/* The fifth-order solution of Tsitouras' 5(4) pair (Ch. Tsitouras,
+ * "Runge-Kutta pairs of order 5(4) satisfying only the first column
+ * simplifying assumption", Comput. Math. Appl. 62 (2011) 770-775), used
+ * as a fixed-step scheme: six stages, no error estimate, no step control.
+ * Its error constants are smaller than those of Dormand-Prince's fifth-
+ * order solution (the library's DOPRI5): on the benchmark's case, one
+ * sub-step per 1 ms host step gives a force error of 2.3e-9 against
+ * DOPRI5's 3.3e-9 for the same step (docs/strips.md, "How fast").  The
+ * wake's driving terms are polynomials in the step fraction, evaluated
+ * exactly at every stage's time.  The first column is set from the row
+ * sums (c_i = sum_j a_ij), as in the paper. */
+#define TS_C2 0.161
+#define TS_C3 0.327
+#define TS_C4 0.9
+#define TS_C5 0.9800255409045097
+#define TS_A21 0.161
+#define TS_A32 0.3354806554923570
+#define TS_A31 (TS_C3 - TS_A32)
+#define TS_A42 (-6.359448489975075)
+#define TS_A43 4.362295432869581
+#define TS_A41 (TS_C4 - TS_A42 - TS_A43)
+#define TS_A52 (-11.74888356406283)
+#define TS_A53 7.495539342889836
+#define TS_A54 (-0.09249506636175525)
+#define TS_A51 (TS_C5 - TS_A52 - TS_A53 - TS_A54)
+#define TS_A62 (-12.92096931784711)
+#define TS_A63 8.159367898576159
+#define TS_A64 (-0.071584973281401)
+#define TS_A65 (-0.02826905039406838)
+#define TS_A61 (1.0 - TS_A62 - TS_A63 - TS_A64 - TS_A65)
+#define TS_B1 0.09646076681806523
+#define TS_B2 0.01
+#define TS_B3 0.4798896504144996
+#define TS_B4 1.379008574103742
+#define TS_B5 (-3.290069515436081)
+#define TS_B6 2.324710524099774
 
 /* m fixed fifth-order Runge-Kutta sub-steps of the wake over the host step. */
 static STRIPS_INLINE void integrate_wake(const strip_step *k, long m, double wake[4], int coupling)
@@ -174,25 +181,25 @@ static STRIPS_INLINE void integrate_wake(const strip_step *k, long m, double wak
         double th = (double)j * dth;
         stage(k, th, wake, k1, coupling);
         for (int c = 0; c < 4; c++)
-            y[c] = wake[c] + h * (DP_A21 * k1[c]);
-        stage(k, th + DP_C2 * dth, y, k2, coupling);
+            y[c] = wake[c] + h * (TS_A21 * k1[c]);
+        stage(k, th + TS_C2 * dth, y, k2, coupling);
         for (int c = 0; c < 4; c++)
-            y[c] = wake[c] + h * (DP_A31 * k1[c] + DP_A32 * k2[c]);
-        stage(k, th + DP_C3 * dth, y, k3, coupling);
+            y[c] = wake[c] + h * (TS_A31 * k1[c] + TS_A32 * k2[c]);
+        stage(k, th + TS_C3 * dth, y, k3, coupling);
         for (int c = 0; c < 4; c++)
-            y[c] = wake[c] + h * (DP_A41 * k1[c] + DP_A42 * k2[c] + DP_A43 * k3[c]);
-        stage(k, th + DP_C4 * dth, y, k4, coupling);
+            y[c] = wake[c] + h * (TS_A41 * k1[c] + TS_A42 * k2[c] + TS_A43 * k3[c]);
+        stage(k, th + TS_C4 * dth, y, k4, coupling);
         for (int c = 0; c < 4; c++)
             y[c] = wake[c] +
-                   h * (DP_A51 * k1[c] + DP_A52 * k2[c] + DP_A53 * k3[c] + DP_A54 * k4[c]);
-        stage(k, th + DP_C5 * dth, y, k5, coupling);
+                   h * (TS_A51 * k1[c] + TS_A52 * k2[c] + TS_A53 * k3[c] + TS_A54 * k4[c]);
+        stage(k, th + TS_C5 * dth, y, k5, coupling);
         for (int c = 0; c < 4; c++)
-            y[c] = wake[c] + h * (DP_A61 * k1[c] + DP_A62 * k2[c] + DP_A63 * k3[c] +
-                                  DP_A64 * k4[c] + DP_A65 * k5[c]);
+            y[c] = wake[c] + h * (TS_A61 * k1[c] + TS_A62 * k2[c] + TS_A63 * k3[c] +
+                                  TS_A64 * k4[c] + TS_A65 * k5[c]);
         stage(k, th + dth, y, k6, coupling);
         for (int c = 0; c < 4; c++)
-            wake[c] += h * (DP_B1 * k1[c] + DP_B3 * k3[c] + DP_B4 * k4[c] + DP_B5 * k5[c] +
-                            DP_B6 * k6[c]);
+            wake[c] += h * (TS_B1 * k1[c] + TS_B2 * k2[c] + TS_B3 * k3[c] + TS_B4 * k4[c] + TS_B5 * k5[c] +
+                            TS_B6 * k6[c]);
     }
 }
 

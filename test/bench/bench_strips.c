@@ -526,7 +526,7 @@ int main(void)
         pick_rtol = tols[ntol - 1];
         pick_err = tol_err[ntol - 1];
     }
-    printf("Matched: the integrator at rtol = atol = %.1e, error %.2e (strips %.2e).\n",
+    printf("Matched: the integrator at rtol = atol = %.1e, error %.4e (strips %.4e).\n",
            pick_rtol, pick_err, strips_err);
 
     /* The integrator's step is at most the host's (the host knows the
