@@ -198,8 +198,8 @@ static STRIPS_INLINE void integrate_wake(const strip_step *k, long m, double wak
                                   TS_A64 * k4[c] + TS_A65 * k5[c]);
         stage(k, th + dth, y, k6, coupling);
         for (int c = 0; c < 4; c++)
-            wake[c] += h * (TS_B1 * k1[c] + TS_B2 * k2[c] + TS_B3 * k3[c] + TS_B4 * k4[c] + TS_B5 * k5[c] +
-                            TS_B6 * k6[c]);
+            wake[c] += h * (TS_B1 * k1[c] + TS_B2 * k2[c] + TS_B3 * k3[c] + TS_B4 * k4[c] +
+                            TS_B5 * k5[c] + TS_B6 * k6[c]);
     }
 }
 

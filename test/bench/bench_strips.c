@@ -15,13 +15,14 @@
  *     against the integrator at rtol 1e-12).  Both paths integrate the same
  *     problem: the wake driven by the motion interpolated between the host's
  *     steps (acceleration linear in each step).  The integrator's tolerance
- *     is searched for the error of the strips.
- *     The integrator cannot be loosened to the strips' error: its step is
- *     at most the host's (the motion beyond t + dt is not known yet), and
- *     one DOPRI5 step of 1 ms is already far more accurate than the
- *     strips at their default sub-steps.  So the strips'
- *     sub-steps are also raised until their error is at most the
- *     integrator's loosest: equal accuracy from both sides.
+ *     is searched from 1e-3 to 1e-11.  Its step is at most the host's (the
+ *     motion beyond t + dt is not known yet), so its error cannot exceed
+ *     that of one DOPRI5 step per host step, whatever the tolerance: its
+ *     loosest tolerance is its cheapest, and the one it is timed at.  The
+ *     strips at their default sub-steps are compared with it: equal
+ *     accuracy when their error is at most the integrator's there.  Only
+ *     if it is not are the strips' sub-steps raised until it is (a further
+ *     row, "tighter strips").
  *  2. Cost per strip per host step, at 1e4 and 1e6 strips, 1 and 2
  *     threads, and of the host-written path at the matched tolerance.  Only
  *     the library's calls are timed, not the filling of the host's arrays.
@@ -500,9 +501,9 @@ int main(void)
     snprintf(c[0], 48, "strips (default)");
     snprintf(c[1], 48, "-");
     snprintf(c[2], 48, "%.2e", strips_err);
-    snprintf(c[3], 48, "%.0f", 4 * strips_sub);
+    snprintf(c[3], 48, "%.0f", 6 * strips_sub);
     bench_row(tcols, NTC, cells);
-    double pick_rtol = NAN, pick_err = NAN, tol_err[MAXTOL], tols[MAXTOL];
+    double tol_err[MAXTOL], tols[MAXTOL];
     int ntol = 0;
     for (double rtol = RTOL_MAX; rtol >= RTOL_MIN * 0.99 && ntol < MAXTOL; rtol /= RTOL_STEP) {
         history(m, 0, rtol, F, &work);
@@ -515,28 +516,22 @@ int main(void)
         bench_row(tcols, NTC, cells);
         ntol++;
     }
-    /* The loosest tolerance whose error is at most the strips' (the
-     * cheapest host path at least as accurate). */
-    for (int k = 0; k < ntol && isnan(pick_rtol); k++)
-        if (tol_err[k] <= strips_err) {
-            pick_rtol = tols[k];
-            pick_err = tol_err[k];
-        }
-    if (isnan(pick_rtol)) {
-        pick_rtol = tols[ntol - 1];
-        pick_err = tol_err[ntol - 1];
-    }
-    printf("Matched: the integrator at rtol = atol = %.1e, error %.4e (strips %.4e).\n",
-           pick_rtol, pick_err, strips_err);
+    /* The integrator at its loosest tolerance, its cheapest: its step is
+     * at most the host's (the host knows the motion only up to the end of
+     * its step), so no tolerance makes it less accurate than one DOPRI5
+     * step per host step.  Equal accuracy: the strips' error at most its. */
+    double pick_rtol = tols[0], pick_err = tol_err[0];
+    int equal = strips_err <= pick_err;
+    printf("The integrator at its loosest tolerance, rtol = atol = %.1e: error %.4e; the strips "
+           "(default): %.4e, %s.\n",
+           pick_rtol, pick_err, strips_err,
+           equal ? "at least as accurate" : "less accurate: their sub-steps are raised below");
 
-    /* The integrator's step is at most the host's (the host knows the
-     * motion only up to the end of its step), so its error cannot be
-     * loosened to the strips'.  The other way round: the strips' sub-steps
-     * per period raised until their error is at most the integrator's at
-     * its loosest tolerance. */
+    /* Only if the default strips are less accurate: their sub-steps per
+     * period raised until their error is at most the integrator's. */
     int tight_n = 0;
     double tight_err = NAN, tight_sub = NAN;
-    for (int msub = 2; msub <= 32 && !tight_n; msub++) {
+    for (int msub = 2; msub <= 32 && !tight_n && !equal; msub++) {
         /* the most sub-steps per period that give msub per host step */
         int nsub = (int)floor(msub * 2 * PI / (DT * om) * (1 - 1e-9));
         history(m, nsub, 0, F, &work);
@@ -544,7 +539,7 @@ int main(void)
         snprintf(c[0], 48, "strips, %d/period", nsub);
         snprintf(c[1], 48, "-");
         snprintf(c[2], 48, "%.2e", e);
-        snprintf(c[3], 48, "%.0f", 4.0 * (double)work / ((double)NACC_STEPS * NACC));
+        snprintf(c[3], 48, "%.0f", 6.0 * (double)work / ((double)NACC_STEPS * NACC));
         bench_row(tcols, NTC, cells);
         if (e <= pick_err) {
             tight_n = nsub;
@@ -552,9 +547,10 @@ int main(void)
             tight_sub = (double)work / ((double)NACC_STEPS * NACC);
         }
     }
-    printf("At the integrator's error: the strips at %d sub-steps per period (%.0f per host "
-           "step), error %.2e.\n",
-           tight_n, tight_sub, tight_err);
+    if (tight_n)
+        printf("At the integrator's error: the strips at %d sub-steps per period (%.0f per host "
+               "step), error %.2e.\n",
+               tight_n, tight_sub, tight_err);
 
     /* 2. cost */
     static const bench_col cols[] = {{"path", -27}, {"strips", 7}, {"thr", 3},
@@ -614,9 +610,9 @@ int main(void)
             }
         }
     }
-    printf("(substeps: RK4 sub-steps per host step of the strips (viv_strips_get_substeps, the "
-           "largest over the strips);\nfor the integrator, DOPRI5 steps per host step "
-           "(rhs evaluations / 6).)\n"
+    printf("(substeps: fifth-order Runge-Kutta sub-steps (6 stages) per host step of the "
+           "strips (viv_strips_get_substeps,\nthe largest over the strips); for the "
+           "integrator, DOPRI5 steps per host step (rhs evaluations / 6).)\n"
            "Goals: <= 150 ns per strip-step on one thread (aim 100); host path / strips >= 3 "
            "at equal accuracy.\nLoad average (1 min) at the end: %.2f on 2 cores.\n"
            "bench_strips: %.0f s\n",
