@@ -109,10 +109,44 @@ static inline double hermite(double p0, double m0, double p1, double m1, double 
 #define STRIPS_INLINE inline
 #endif
 
-/* d/dt of the wake at step fraction th.  `coupling` is a constant at each
- * call site (the loop is instantiated per coupling), so the switch folds. */
-static STRIPS_INLINE void stage(const strip_step *k, double th, const double wake[4], double dw[4],
-                         int coupling)
+/* Two lanes, (drag, lift): the two wake oscillators have the same form,
+ * so each stage and each Runge-Kutta combination is computed for both at
+ * once.  Under GCC and clang a vector of two doubles (one SSE2 or NEON
+ * register: half the instructions); elsewhere a struct.  Each lane does
+ * exactly the scalar operations in the scalar order, so the results are
+ * the same to the bit either way. */
+#if defined(__GNUC__) && !defined(STRIPS_SCALAR_LANES)
+typedef double lane2 __attribute__((vector_size(16)));
+static STRIPS_INLINE lane2 l2(double a, double b) { return (lane2){a, b}; }
+static STRIPS_INLINE lane2 l2_add(lane2 a, lane2 b) { return a + b; }
+static STRIPS_INLINE lane2 l2_sub(lane2 a, lane2 b) { return a - b; }
+static STRIPS_INLINE lane2 l2_mul(lane2 a, lane2 b) { return a * b; }
+static STRIPS_INLINE double l2_get(lane2 a, int c) { return a[c]; }
+#else /* STRIPS_SCALAR_LANES: this path on GCC too, to test it */
+typedef struct {
+    double v[2];
+} lane2;
+static STRIPS_INLINE lane2 l2(double a, double b)
+{
+    lane2 r = {{a, b}};
+    return r;
+}
+static STRIPS_INLINE lane2 l2_add(lane2 a, lane2 b) { return l2(a.v[0] + b.v[0], a.v[1] + b.v[1]); }
+static STRIPS_INLINE lane2 l2_sub(lane2 a, lane2 b) { return l2(a.v[0] - b.v[0], a.v[1] - b.v[1]); }
+static STRIPS_INLINE lane2 l2_mul(lane2 a, lane2 b) { return l2(a.v[0] * b.v[0], a.v[1] * b.v[1]); }
+static STRIPS_INLINE double l2_get(lane2 a, int c) { return a.v[c]; }
+#endif
+static STRIPS_INLINE lane2 l2_s(double a) { return l2(a, a); }
+
+/* The wake of one strip in lanes: p = (w, q), r = (w', q'). */
+typedef struct {
+    lane2 p, r;
+} wake2;
+
+/* d/dt of the wake at step fraction th: model_wake_rhs() (model_kernels.h)
+ * lane by lane, term for term.  `coupling` is a constant at each call site
+ * (the loop is instantiated per coupling), so the switch folds. */
+static STRIPS_INLINE wake2 stage(const strip_step *k, double th, wake2 y, int coupling)
 {
     double om = k->om0 + th * k->dom;
     double cx, cy;
@@ -131,8 +165,14 @@ static STRIPS_INLINE void stage(const strip_step *k, double th, const double wak
         break;
     }
     double om2 = om * om;
-    model_wake_rhs(2.0 * k->ex * om, 4.0 * om2, k->ey * om, om2, k->axd, k->ayd, wake, cx, cy,
-                   dw);
+    /* -(2 ex W, ey W) (p^2 - 1) r - (4 W^2, W^2) p + (Ax/D, Ay/D) (cx, cy) */
+    lane2 neg_e = l2(-(2.0 * k->ex * om), -(k->ey * om)), o2 = l2(4.0 * om2, om2);
+    lane2 p = y.p, r = y.r;
+    wake2 d;
+    d.p = r;
+    d.r = l2_add(l2_sub(l2_mul(l2_mul(neg_e, l2_sub(l2_mul(p, p), l2_s(1.0))), r), l2_mul(o2, p)),
+                 l2_mul(l2(k->axd, k->ayd), l2(cx, cy)));
+    return d;
 }
 
 /* The fifth-order solution of Tsitouras' 5(4) pair (Ch. Tsitouras,
@@ -172,35 +212,75 @@ static STRIPS_INLINE void stage(const strip_step *k, double th, const double wak
 #define TS_B5 (-3.290069515436081)
 #define TS_B6 2.324710524099774
 
-/* m fixed fifth-order Runge-Kutta sub-steps of the wake over the host step. */
-static STRIPS_INLINE void integrate_wake(const strip_step *k, long m, double wake[4], int coupling)
+/* y + h (sum of b_i k_i), one lane pair at a time. */
+#define RK_COMBINE(FIELD, EXPR) l2_add(wake->FIELD, l2_mul(hv, (EXPR)))
+#define KT(c, K) l2_mul(l2_s(c), K)
+
+/* One fixed fifth-order Runge-Kutta sub-step of length h = dth dt of
+ * the wake, from step fraction th. */
+static STRIPS_INLINE void rk_substep(const strip_step *k, double th, double dth, double h,
+                                     wake2 *wake, int coupling)
 {
-    double h = k->dt / (double)m, dth = 1.0 / (double)m;
-    double k1[4], k2[4], k3[4], k4[4], k5[4], k6[4], y[4];
-    for (long j = 0; j < m; j++) {
-        double th = (double)j * dth;
-        stage(k, th, wake, k1, coupling);
-        for (int c = 0; c < 4; c++)
-            y[c] = wake[c] + h * (TS_A21 * k1[c]);
-        stage(k, th + TS_C2 * dth, y, k2, coupling);
-        for (int c = 0; c < 4; c++)
-            y[c] = wake[c] + h * (TS_A31 * k1[c] + TS_A32 * k2[c]);
-        stage(k, th + TS_C3 * dth, y, k3, coupling);
-        for (int c = 0; c < 4; c++)
-            y[c] = wake[c] + h * (TS_A41 * k1[c] + TS_A42 * k2[c] + TS_A43 * k3[c]);
-        stage(k, th + TS_C4 * dth, y, k4, coupling);
-        for (int c = 0; c < 4; c++)
-            y[c] = wake[c] +
-                   h * (TS_A51 * k1[c] + TS_A52 * k2[c] + TS_A53 * k3[c] + TS_A54 * k4[c]);
-        stage(k, th + TS_C5 * dth, y, k5, coupling);
-        for (int c = 0; c < 4; c++)
-            y[c] = wake[c] + h * (TS_A61 * k1[c] + TS_A62 * k2[c] + TS_A63 * k3[c] +
-                                  TS_A64 * k4[c] + TS_A65 * k5[c]);
-        stage(k, th + dth, y, k6, coupling);
-        for (int c = 0; c < 4; c++)
-            wake[c] += h * (TS_B1 * k1[c] + TS_B2 * k2[c] + TS_B3 * k3[c] + TS_B4 * k4[c] +
-                            TS_B5 * k5[c] + TS_B6 * k6[c]);
+    lane2 hv = l2_s(h);
+    wake2 k1, k2, k3, k4, k5, k6, y;
+    k1 = stage(k, th, *wake, coupling);
+#define ROW2(F) RK_COMBINE(F, KT(TS_A21, k1.F))
+    y.p = ROW2(p);
+    y.r = ROW2(r);
+    k2 = stage(k, th + TS_C2 * dth, y, coupling);
+#define ROW3(F) RK_COMBINE(F, l2_add(KT(TS_A31, k1.F), KT(TS_A32, k2.F)))
+    y.p = ROW3(p);
+    y.r = ROW3(r);
+    k3 = stage(k, th + TS_C3 * dth, y, coupling);
+#define ROW4(F) RK_COMBINE(F, l2_add(l2_add(KT(TS_A41, k1.F), KT(TS_A42, k2.F)), KT(TS_A43, k3.F)))
+    y.p = ROW4(p);
+    y.r = ROW4(r);
+    k4 = stage(k, th + TS_C4 * dth, y, coupling);
+#define ROW5(F)                                                                                    \
+    RK_COMBINE(F, l2_add(l2_add(l2_add(KT(TS_A51, k1.F), KT(TS_A52, k2.F)), KT(TS_A53, k3.F)),     \
+                         KT(TS_A54, k4.F)))
+    y.p = ROW5(p);
+    y.r = ROW5(r);
+    k5 = stage(k, th + TS_C5 * dth, y, coupling);
+#define ROW6(F)                                                                                    \
+    RK_COMBINE(F, l2_add(l2_add(l2_add(l2_add(KT(TS_A61, k1.F), KT(TS_A62, k2.F)),                \
+                                       KT(TS_A63, k3.F)),                                          \
+                                KT(TS_A64, k4.F)),                                                 \
+                         KT(TS_A65, k5.F)))
+    y.p = ROW6(p);
+    y.r = ROW6(r);
+    k6 = stage(k, th + dth, y, coupling);
+#define ROWB(F)                                                                                    \
+    RK_COMBINE(F, l2_add(l2_add(l2_add(l2_add(l2_add(KT(TS_B1, k1.F), KT(TS_B2, k2.F)),           \
+                                              KT(TS_B3, k3.F)),                                    \
+                                       KT(TS_B4, k4.F)),                                           \
+                                KT(TS_B5, k5.F)),                                                  \
+                         KT(TS_B6, k6.F)))
+    wake2 out;
+    out.p = ROWB(p);
+    out.r = ROWB(r);
+    *wake = out;
+#undef ROW2
+#undef ROW3
+#undef ROW4
+#undef ROW5
+#undef ROW6
+#undef ROWB
+}
+
+/* m fixed fifth-order Runge-Kutta sub-steps of the wake over the host
+ * step.  One sub-step (the usual case) is written out on its own, with
+ * the stage fractions constants: the same arithmetic as the loop's first
+ * pass (th = 0, dth = 1, h = dt exactly), fewer instructions. */
+static STRIPS_INLINE void integrate_wake(const strip_step *k, long m, wake2 *wake, int coupling)
+{
+    if (m == 1) {
+        rk_substep(k, 0.0, 1.0, k->dt, wake, coupling);
+        return;
     }
+    double h = k->dt / (double)m, dth = 1.0 / (double)m;
+    for (long j = 0; j < m; j++)
+        rk_substep(k, (double)j * dth, dth, h, wake, coupling);
 }
 
 /* What one trial needs besides the handle. */
@@ -218,7 +298,7 @@ static STRIPS_INLINE long advance_strip(viv_strips *s, const trial_args *g, size
     double *const *cur = s->cur, *const *tri = s->tri;
     strip_frame f;
     strip_frame_make(g->axis + 3 * i, g->flow + 3 * i, s->still_speed, &f);
-    double wake[4] = {cur[F_W][i], cur[F_WD][i], cur[F_Q][i], cur[F_QD][i]};
+    wake2 wake = {l2(cur[F_W][i], cur[F_Q][i]), l2(cur[F_WD][i], cur[F_QD][i])};
     long m = 0;
     tri[F_UN][i] = f.un;
     if (!f.active) {
@@ -265,22 +345,26 @@ static STRIPS_INLINE long advance_strip(viv_strips *s, const trial_args *g, size
         k.axd = s->der[SD_AXD][i];
         k.ayd = s->der[SD_AYD][i];
         k.dt = g->dt;
-        double need = ceil(g->dt * fmax(k.om0, om1) * g->per_rad);
-        m = need < 1 ? 1 : need > 1e9 ? 1000000000L : (long)need;
-        integrate_wake(&k, m, wake, coupling);
+        double need = g->dt * fmax(k.om0, om1) * g->per_rad;
+        if (need <= 1) /* the usual case, without ceil() */
+            m = 1;
+        else
+            m = (need = ceil(need)) > 1e9 ? 1000000000L : (long)need;
+        integrate_wake(&k, m, &wake, coupling);
         tri[F_D1][i] = k.d1[0];
         tri[F_D2][i] = k.d1[1];
         tri[F_V1][i] = k.v1[0];
         tri[F_V2][i] = k.v1[1];
         tri[F_A1][i] = k.a1[0];
         tri[F_A2][i] = k.a1[1];
-        strip_force_flow(s, i, &f, wake[0], wake[2], k.v1, g->ramp, g->force + 3 * i);
+        strip_force_flow(s, i, &f, l2_get(wake.p, 0), l2_get(wake.p, 1), k.v1, g->ramp,
+                         g->force + 3 * i);
         *om_end = om1;
     }
-    tri[F_W][i] = wake[0];
-    tri[F_WD][i] = wake[1];
-    tri[F_Q][i] = wake[2];
-    tri[F_QD][i] = wake[3];
+    tri[F_W][i] = l2_get(wake.p, 0);
+    tri[F_WD][i] = l2_get(wake.r, 0);
+    tri[F_Q][i] = l2_get(wake.p, 1);
+    tri[F_QD][i] = l2_get(wake.r, 1);
     return m;
 }
 
