@@ -49,6 +49,40 @@ static inline int strip_finite(const double *axis, const double *flow, const dou
     return z == 0 && a2 >= DBL_MIN && a2 <= DBL_MAX;
 }
 
+/* x * 0 over len values, two running sums (lanes that GCC may keep in
+ * one register): 0 when every value is finite, NaN otherwise. */
+static double zero_sum(const double *p, size_t len)
+{
+    double z0 = 0, z1 = 0;
+    size_t j = 0;
+    for (; j + 1 < len; j += 2) {
+        z0 += p[j] * 0.0;
+        z1 += p[j + 1] * 0.0;
+    }
+    if (j < len)
+        z0 += p[j] * 0.0;
+    return z0 + z1;
+}
+
+/* 1 when every input of every strip is finite and every axis can be
+ * normalised: the one-thread fast path of the check, array by array
+ * without a branch per strip.  When it fails, the loop over the strips
+ * finds the first bad one. */
+static int all_good(const double *axis, const double *flow, const double *x, const double *v,
+                    const double *a, size_t n)
+{
+    double z = zero_sum(axis, 3 * n) + zero_sum(flow, 3 * n) + zero_sum(x, 3 * n) +
+               zero_sum(v, 3 * n) + (a ? zero_sum(a, 3 * n) : 0.0);
+    if (z != 0)
+        return 0;
+    int ok = 1;
+    for (size_t i = 0; i < n; i++) {
+        double a2 = dot3(axis + 3 * i, axis + 3 * i);
+        ok &= (a2 >= DBL_MIN) & (a2 <= DBL_MAX);
+    }
+    return ok;
+}
+
 int vivp_strips_check_motion(viv_strips *s, const char *fn, size_t n, const double *axis,
                              const double *flow, const double *x, const double *v,
                              const double *a)
@@ -62,6 +96,8 @@ int vivp_strips_check_motion(viv_strips *s, const char *fn, size_t n, const doub
             return vivp_fail(s->err, VIV_EINVAL, "%s: %s is NULL", fn, field_names[f]);
     size_t bad = n;
     int nt = vivp_strips_threads(s);
+    if (nt == 1 && all_good(axis, flow, x, v, a, n))
+        return VIV_OK;
     if (nt > 1) {
 #pragma omp parallel for num_threads(nt) schedule(static) reduction(min : bad)
         for (size_t i = 0; i < n; i++)
@@ -149,29 +185,31 @@ typedef struct {
 static STRIPS_INLINE wake2 stage(const strip_step *k, double th, wake2 y, int coupling)
 {
     double om = k->om0 + th * k->dom;
-    double cx, cy;
+    lane2 c;
     switch (coupling) {
     case VIV_COUPLING_VELOCITY:
-        cx = om * hermite(k->v0[0], k->a0[0] * k->dt, k->v1[0], k->a1[0] * k->dt, th);
-        cy = om * hermite(k->v0[1], k->a0[1] * k->dt, k->v1[1], k->a1[1] * k->dt, th);
+        c = l2(om * hermite(k->v0[0], k->a0[0] * k->dt, k->v1[0], k->a1[0] * k->dt, th),
+               om * hermite(k->v0[1], k->a0[1] * k->dt, k->v1[1], k->a1[1] * k->dt, th));
         break;
     case VIV_COUPLING_DISPLACEMENT:
-        cx = om * om * hermite(k->d0[0], k->v0[0] * k->dt, k->d1[0], k->v1[0] * k->dt, th);
-        cy = om * om * hermite(k->d0[1], k->v0[1] * k->dt, k->d1[1], k->v1[1] * k->dt, th);
+        c = l2(om * om * hermite(k->d0[0], k->v0[0] * k->dt, k->d1[0], k->v1[0] * k->dt, th),
+               om * om * hermite(k->d0[1], k->v0[1] * k->dt, k->d1[1], k->v1[1] * k->dt, th));
         break;
-    default:
-        cx = k->a0[0] + th * (k->a1[0] - k->a0[0]);
-        cy = k->a0[1] + th * (k->a1[1] - k->a0[1]);
+    default: /* a0 + th (a1 - a0) */
+        c = l2_add(l2(k->a0[0], k->a0[1]),
+                   l2_mul(l2_s(th), l2(k->a1[0] - k->a0[0], k->a1[1] - k->a0[1])));
         break;
     }
     double om2 = om * om;
-    /* -(2 ex W, ey W) (p^2 - 1) r - (4 W^2, W^2) p + (Ax/D, Ay/D) (cx, cy) */
-    lane2 neg_e = l2(-(2.0 * k->ex * om), -(k->ey * om)), o2 = l2(4.0 * om2, om2);
+    /* -(2 ex W, ey W) (p^2 - 1) r - (4 W^2, W^2) p + (Ax/D, Ay/D) c.  The
+     * products are regrouped exactly: -(2 ex W) = (2 ex)(-W), 4 W^2 = W^2 4. */
+    lane2 neg_e = l2_mul(l2(2.0 * k->ex, k->ey), l2_s(-om));
+    lane2 o2 = l2_mul(l2_s(om2), l2(4.0, 1.0));
     lane2 p = y.p, r = y.r;
     wake2 d;
     d.p = r;
     d.r = l2_add(l2_sub(l2_mul(l2_mul(neg_e, l2_sub(l2_mul(p, p), l2_s(1.0))), r), l2_mul(o2, p)),
-                 l2_mul(l2(k->axd, k->ayd), l2(cx, cy)));
+                 l2_mul(l2(k->axd, k->ayd), c));
     return d;
 }
 
