@@ -253,7 +253,8 @@ static void newmark_host_reproduces_the_model(void **state)
             }
         }
         /* Newmark (average acceleration) is second order; the strips'
-         * interpolation (linear acceleration) and RK4 are no worse. */
+         * interpolation (linear acceleration) and fifth-order Runge-Kutta
+         * are no worse. */
         double p = log_slope(dts + NDT - 3, err + NDT - 3, 3);
         printf("  %4.1f  order of the larger error, three finest steps: %.2f\n", urs[u], p);
         if (!(p > 1.7 && p < 2.5))

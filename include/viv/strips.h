@@ -62,11 +62,16 @@
  *    velocity; `W` linearly.  Without an acceleration (explicit hosts, `a`
  *    NULL) the acceleration over the step is the constant
  *    `(v(t+dt) - v(t)) / dt` in each local component;
- *  - the wake is integrated by classical fourth-order Runge-Kutta in `m`
- *    equal sub-steps, `m` the smallest with `dt / m <= 2 pi / (W N)` for
+ *  - the wake is integrated in `m` equal sub-steps of a fixed-step
+ *    fifth-order Runge-Kutta scheme (the fifth-order solution of
+ *    Tsitouras' 5(4) pair, six stages, no step control; the motion's
+ *    interpolants are evaluated exactly at every stage), `m` the smallest
+ *    with `dt / m <= 2 pi / (W N)` for
  *    the larger `W` of the two ends and `N` sub-steps per shedding period
  *    (viv_strips_set_substeps(), default 100; the drag wake oscillates at
- *    twice the shedding rate, so it gets `N / 2` per own period).  The host
+ *    twice the shedding rate, so it gets `N / 2` per own period).  A
+ *    riser's host step (below 1/100 of the shedding period) thus takes one
+ *    sub-step, as accurate as one DOPRI5 step (docs/strips.md).  The host
  *    obeys no step rule: a coarse `dt` costs more sub-steps, and the force
  *    is only as good as the motion interpolated between the host's steps;
  *  - if the step starts in still water and ends in flow, the start's local
