@@ -9,6 +9,48 @@
 #include "frame.h"
 #include "strips_impl.h"
 
+/* Inlined by force: the per-coupling copies of the loop below exist only
+ * so that `coupling` is a constant in each, which folds the switch in
+ * stage() only if the strip's step and its stages are inlined into them.
+ * GCC's size heuristics kept stage() and advance_strip() out of line,
+ * with the coupling a run-time argument: forced, a strip-step takes 15 %
+ * fewer instructions and about 9 % less time (92-95 ns -> 84-87 ns, 10^4
+ * strips, one thread), with bit-identical forces (docs/strips.md). */
+#if defined(__GNUC__)
+#define STRIPS_INLINE inline __attribute__((always_inline))
+#else
+#define STRIPS_INLINE inline
+#endif
+
+/* Two lanes, (drag, lift): the two wake oscillators have the same form,
+ * so each stage and each Runge-Kutta combination is computed for both at
+ * once.  Under GCC and clang a vector of two doubles (one SSE2 or NEON
+ * register: half the instructions); elsewhere a struct.  Each lane does
+ * exactly the scalar operations in the scalar order, so the results are
+ * the same to the bit either way. */
+#if defined(__GNUC__) && !defined(STRIPS_SCALAR_LANES)
+typedef double lane2 __attribute__((vector_size(16)));
+static STRIPS_INLINE lane2 l2(double a, double b) { return (lane2){a, b}; }
+static STRIPS_INLINE lane2 l2_add(lane2 a, lane2 b) { return a + b; }
+static STRIPS_INLINE lane2 l2_sub(lane2 a, lane2 b) { return a - b; }
+static STRIPS_INLINE lane2 l2_mul(lane2 a, lane2 b) { return a * b; }
+static STRIPS_INLINE double l2_get(lane2 a, int c) { return a[c]; }
+#else /* STRIPS_SCALAR_LANES: this path on GCC too, to test it */
+typedef struct {
+    double v[2];
+} lane2;
+static STRIPS_INLINE lane2 l2(double a, double b)
+{
+    lane2 r = {{a, b}};
+    return r;
+}
+static STRIPS_INLINE lane2 l2_add(lane2 a, lane2 b) { return l2(a.v[0] + b.v[0], a.v[1] + b.v[1]); }
+static STRIPS_INLINE lane2 l2_sub(lane2 a, lane2 b) { return l2(a.v[0] - b.v[0], a.v[1] - b.v[1]); }
+static STRIPS_INLINE lane2 l2_mul(lane2 a, lane2 b) { return l2(a.v[0] * b.v[0], a.v[1] * b.v[1]); }
+static STRIPS_INLINE double l2_get(lane2 a, int c) { return a.v[c]; }
+#endif
+static STRIPS_INLINE lane2 l2_s(double a) { return l2(a, a); }
+
 static const char *const field_names[5] = {"axis", "flow", "displacement", "velocity",
                                            "acceleration"};
 
@@ -49,19 +91,16 @@ static inline int strip_finite(const double *axis, const double *flow, const dou
     return z == 0 && a2 >= DBL_MIN && a2 <= DBL_MAX;
 }
 
-/* x * 0 over len values, two running sums (lanes that GCC may keep in
- * one register): 0 when every value is finite, NaN otherwise. */
+/* x * 0 summed over len values, in two lanes: 0 when every value is
+ * finite, NaN otherwise. */
 static double zero_sum(const double *p, size_t len)
 {
-    double z0 = 0, z1 = 0;
+    lane2 z = l2_s(0.0), zero = l2_s(0.0);
     size_t j = 0;
-    for (; j + 1 < len; j += 2) {
-        z0 += p[j] * 0.0;
-        z1 += p[j + 1] * 0.0;
-    }
-    if (j < len)
-        z0 += p[j] * 0.0;
-    return z0 + z1;
+    for (; j + 1 < len; j += 2)
+        z = l2_add(z, l2_mul(l2(p[j], p[j + 1]), zero));
+    double t = l2_get(z, 0) + l2_get(z, 1);
+    return j < len ? t + p[j] * 0.0 : t;
 }
 
 /* 1 when every input of every strip is finite and every axis can be
@@ -131,48 +170,6 @@ static inline double hermite(double p0, double m0, double p1, double m1, double 
     return (2 * t3 - 3 * t2 + 1) * p0 + (t3 - 2 * t2 + th) * m0 + (3 * t2 - 2 * t3) * p1 +
            (t3 - t2) * m1;
 }
-
-/* Inlined by force: the per-coupling copies of the loop below exist only
- * so that `coupling` is a constant in each, which folds the switch in
- * stage() only if the strip's step and its stages are inlined into them.
- * GCC's size heuristics kept stage() and advance_strip() out of line,
- * with the coupling a run-time argument: forced, a strip-step takes 15 %
- * fewer instructions and about 9 % less time (92-95 ns -> 84-87 ns, 10^4
- * strips, one thread), with bit-identical forces (docs/strips.md). */
-#if defined(__GNUC__)
-#define STRIPS_INLINE inline __attribute__((always_inline))
-#else
-#define STRIPS_INLINE inline
-#endif
-
-/* Two lanes, (drag, lift): the two wake oscillators have the same form,
- * so each stage and each Runge-Kutta combination is computed for both at
- * once.  Under GCC and clang a vector of two doubles (one SSE2 or NEON
- * register: half the instructions); elsewhere a struct.  Each lane does
- * exactly the scalar operations in the scalar order, so the results are
- * the same to the bit either way. */
-#if defined(__GNUC__) && !defined(STRIPS_SCALAR_LANES)
-typedef double lane2 __attribute__((vector_size(16)));
-static STRIPS_INLINE lane2 l2(double a, double b) { return (lane2){a, b}; }
-static STRIPS_INLINE lane2 l2_add(lane2 a, lane2 b) { return a + b; }
-static STRIPS_INLINE lane2 l2_sub(lane2 a, lane2 b) { return a - b; }
-static STRIPS_INLINE lane2 l2_mul(lane2 a, lane2 b) { return a * b; }
-static STRIPS_INLINE double l2_get(lane2 a, int c) { return a[c]; }
-#else /* STRIPS_SCALAR_LANES: this path on GCC too, to test it */
-typedef struct {
-    double v[2];
-} lane2;
-static STRIPS_INLINE lane2 l2(double a, double b)
-{
-    lane2 r = {{a, b}};
-    return r;
-}
-static STRIPS_INLINE lane2 l2_add(lane2 a, lane2 b) { return l2(a.v[0] + b.v[0], a.v[1] + b.v[1]); }
-static STRIPS_INLINE lane2 l2_sub(lane2 a, lane2 b) { return l2(a.v[0] - b.v[0], a.v[1] - b.v[1]); }
-static STRIPS_INLINE lane2 l2_mul(lane2 a, lane2 b) { return l2(a.v[0] * b.v[0], a.v[1] * b.v[1]); }
-static STRIPS_INLINE double l2_get(lane2 a, int c) { return a.v[c]; }
-#endif
-static STRIPS_INLINE lane2 l2_s(double a) { return l2(a, a); }
 
 /* The wake of one strip in lanes: p = (w, q), r = (w', q'). */
 typedef struct {
