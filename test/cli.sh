@@ -46,6 +46,8 @@ grep -q sweep "$T/out" && grep -q simulate "$T/out" && grep -q params "$T/out" |
 expect_exit 0 "" help
 expect_exit 0 "" help sweep
 grep -q -- '--continuation' "$T/out" || fail "viv help sweep does not show --continuation"
+expect_exit 0 "" synth --help
+grep -q -- '--t-end S .*(default 10)' "$T/out" || fail "viv synth --help does not show its own --t-end default, 10"
 for cmd in sweep simulate params synth calibrate sgc surrogate study; do
     expect_exit 0 "" "$cmd" --help
     grep -q "^usage: viv $cmd" "$T/out" || fail "viv $cmd --help has no usage line"

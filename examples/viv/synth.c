@@ -69,7 +69,10 @@ static int synth(const viv_cli_command *cmd, int argc, char **argv)
         {NULL, 0, NULL, NULL, NULL, NULL, NULL},
     };
     viv_cli_model_init(&m);
-    m.t_end = 10; /* synth's own default (docs/cli.md) */
+    m.t_end = 10; /* synth's own default (docs/cli.md), and its help line says so */
+    for (viv_cli_option *opt = m.options; opt->name; opt++)
+        if (strcmp(opt->name, "--t-end") == 0)
+            opt->help = "simulated time [s] (default 10)";
     viv_cli_output_init(&o, NULL);
     const viv_cli_option *const tables[] = {m.options, own, o.options, NULL};
     int rc = viv_cli_parse(cmd, argc, argv, tables, 0, NULL);
