@@ -1,16 +1,19 @@
 # libviv — one plain GNU make file.
 #
 #   make               library (shared + static) and build/bin/viv
-#   make check         the tests of every change, about 4 minutes on 2 cores (4 CPU-minutes;
-#                      it runs its targets in parallel itself, with -Werror): unit, CLI,
-#                      study --quick, README/tutorial, examples, install, ABI, C++, docs,
-#                      clang, the fast tier under ASan+UBSan, a smoke run of valgrind
-#   make check-slow    the heavy tiers in full: the unit tests at VIV_TEST_TIER=slow, natively
-#                      and under ASan+UBSan, every test program under valgrind (.ci/run runs
-#                      check, check-slow, demo and docs)
+#   make check         the tests of every change, about 3-4 minutes on 2 cores (it runs its
+#                      targets in parallel itself, with -Werror): unit, CLI, study --quick,
+#                      README/tutorial, examples, install, ABI, C++, citations, Fortran,
+#                      riser, docs, clang, the fast tier under ASan+UBSan and TSan, the
+#                      allocation-failure runs, the fuzz corpus, a smoke run of valgrind
+#   make check-slow    the heavy tiers in full: the slow tier natively, under ASan+UBSan and
+#                      TSan, every test program under valgrind, the riser's convergence
+#                      (.ci/run runs check, check-slow, demo, demo-riser and docs)
 #   make fuzz          each libFuzzer harness of test/fuzz/ for FUZZ_SECONDS (60)
 #   make demo          the seed study into out/study/
-#   make bench         benchmarks against GSL
+#   make demo-riser    the Delta Flume riser's nine cases into out/riser/
+#   make bench         benchmarks: the integrator against GSL, the strips against one
+#                      integrator per strip
 #   make docs          API reference (Doxygen) into build/docs/; fails on a warning
 #   make install PREFIX=/usr/local DESTDIR= [LIBDIR= BINDIR= INCDIR= MANDIR=]
 #   make uninstall
@@ -118,7 +121,7 @@ VIV_SRC := $(sort $(wildcard examples/viv/*.c examples/viv/study/*.c))
 # The tool compiles the library's atomic file writer in too (examples/viv/cli.h says why).
 VIV_OBJ := $(VIV_SRC:%.c=$(B)/obj/%.o) $(B)/obj/lib/common/atomic_write.o
 
-$(B)/obj/examples/viv/%.o: examples/viv/%.c $(FLAGS_STAMP)
+$(B)/obj/examples/viv/%.o: examples/viv/%.c $(FLAGS_STAMP) | deps-lib
 	@mkdir -p $(dir $@)
 	$(COMPILE) -Iexamples/viv -Iexamples/viv/study $(CFLAGS) -c $< -o $@
 
@@ -160,7 +163,7 @@ $(B)/bench/%: test/bench/%.c $(SHLIB) $(FLAGS_STAMP)
 	@mkdir -p $(dir $@)
 	$(COMPILE) -Itest/bench $(CFLAGS) $(LDFLAGS) -o $@ $< $(LINK_VIV) $(LDLIBS)
 
-# test_oom (issue 10, allocation failures) links the static library, to reach the test-only
+# test_oom (allocation failures, docs/conventions.md "Test tiers") links the static library, to reach the test-only
 # hook vivp_alloc_fail_at, which the shared library does not export, and the tool's messages
 # (options.o), to check how the tool maps an allocation failure to its exit status.
 $(B)/test/test_oom: test/test_oom.c $(STLIB) $(B)/obj/examples/viv/options.o $(FLAGS_STAMP) \
@@ -237,7 +240,7 @@ check-install: all
 check-clang:
 	+$(MAKE) --no-print-directory B=$(B)/clang CC=clang WERROR=1 all tests
 
-# ------------------------------------------------------------ sanitizers (issue 10)
+# ------------------------------------------------------------ sanitizers over threaded code
 # check-sanitize (make check): the fast tier again, built with ASan + UBSan with OpenMP on
 # (gcc's libgomp, which ASan handles), so the threaded paths -- parallel sweep, chains,
 # collocation, strips -- are sanitized too, and the CLI tests on the instrumented viv.
@@ -359,7 +362,7 @@ check-slow: deps-test
 RISER_SRC := $(sort $(wildcard examples/riser/*.c))
 RISER_OBJ := $(RISER_SRC:%.c=$(B)/obj/%.o)
 
-$(B)/obj/examples/riser/%.o: examples/riser/%.c $(FLAGS_STAMP)
+$(B)/obj/examples/riser/%.o: examples/riser/%.c $(FLAGS_STAMP) | deps-lib
 	@mkdir -p $(dir $@)
 	$(COMPILE) -Iexamples/riser $(CFLAGS) -c $< -o $@
 
@@ -457,6 +460,8 @@ uninstall:
 # ------------------------------------------------------------ dependencies
 # Installs what is missing (apt-get as root or via sudo) or names the command; the
 # packages are listed in mk/packages.txt, which .ci/run installs too.
+# Everything the three sections need.
+deps: deps-lib deps-test deps-demo
 deps-lib:
 	@sh mk/deps.sh lib
 deps-test:
@@ -468,5 +473,6 @@ clean:
 	rm -rf $(B)
 
 # The header dependencies -MMD wrote (none before the first build).
--include $(LIB_OBJ:.o=.d) $(VIV_OBJ:.o=.d) $(RISER_OBJ:.o=.d) $(TEST_BIN:=.d) $(BENCH_BIN:=.d) \
+-include $(LIB_OBJ:.o=.d) $(VIV_OBJ:.o=.d) $(RISER_OBJ:.o=.d) $(B)/test/riser_fe.d $(TEST_BIN:=.d) \
+    $(BENCH_BIN:=.d) \
     $(addsuffix .d,$(addprefix $(B)/bin/,$(EXAMPLE_PROGS)))

@@ -293,7 +293,7 @@ awk -v m="$cl0" 'BEGIN { exit !(m > 0.28 && m < 0.32) }' || fail "measures calib
 expect_exit 2 "own U_r" calibrate --observe measures --data "$T/measures.csv" --ur 6 --param CL0:0.15:0.6
 printf 't,x_d,y_d\n0,1,2\n0.02,1\n' >"$T/ragged.csv"
 expect_exit 1 "ragged.csv:3" calibrate --data "$T/ragged.csv" --ur 6.4 --param CD0:0.06:0.24 --out "$T/cal"
-# The smaller defects of issue 10: a duplicate --param, a subnormal number, a directory as
+# Small defects that once slipped through: a duplicate --param, a subnormal number, a directory as
 # --params, a UTF-8 byte-order mark, a NUL byte, checkpoints and --out.
 expect_exit 2 "CL0 is given twice" calibrate $CAL --param CL0:0.1:0.5 --out "$T/cal"
 expect_exit 0 "" sweep --ur 1e-320 $FAST

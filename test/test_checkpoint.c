@@ -1,4 +1,4 @@
-/* Crafted MCMC checkpoints (issue 10, item 1): a file whose checksum is
+/* Crafted MCMC checkpoints: a file whose checksum is
  * recomputed after a field is changed gets past the checksum, so every field
  * must be checked on its own.  Each case changes one field of a valid
  * checkpoint, recomputes the FNV-1a checksum as the format defines it
@@ -173,7 +173,7 @@ static void test_valid_checkpoint_with_recomputed_checksum_resumes(void **state)
 static void test_generator_index_above_624_is_refused(void **state)
 {
     (void)state;
-    int mti = 100000; /* the segfault inside GSL of issue 10 */
+    int mti = 100000; /* once a segfault inside GSL (mt19937 indexed out of its state) */
     craft(OFF_MTI(1), &mti, sizeof mti);
     assert_refused("random generator state");
 }

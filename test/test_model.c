@@ -549,7 +549,7 @@ static void test_malformed_param_files_name_the_line(void **state)
     assert_int_equal(viv_model_write_params(m, "/nonexistent/dir/params"), VIV_EIO);
 }
 
-/* What spreadsheet programs and damaged files bring (issue 10): a UTF-8
+/* What spreadsheet programs and damaged files bring: a UTF-8
  * byte-order mark is skipped, a subnormal value is the number it is, a NUL
  * byte is named at its line and column, a directory is VIV_EIO. */
 static void test_param_file_skips_a_byte_order_mark(void **state)

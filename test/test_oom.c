@@ -1,4 +1,4 @@
-/* Allocation failures (issue 10): every public call that allocates is run
+/* Allocation failures: every public call that allocates is run
  * with its N-th allocation failing, for N = 1, 2, ... until the call
  * completes without reaching the failure.  Each run must either succeed
  * with the normal result, to the bit, or return VIV_ENOMEM with a message

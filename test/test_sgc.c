@@ -939,7 +939,7 @@ static void test_inconsistent_files_are_rejected(void **state)
 }
 
 /* Every count and index of a file with a valid checksum is checked before
- * it is used (issue 10): counts out of range, node indices above the
+ * it is used: counts out of range, node indices above the
  * deepest level, inputs out of order, local points without their parents. */
 static void test_crafted_counts_and_indices_are_rejected(void **state)
 {

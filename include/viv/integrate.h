@@ -57,12 +57,14 @@ typedef struct viv_integrator viv_integrator;
  * no `hmax`, 10^7 steps at most, adaptive.
  */
 VIV_API int viv_integrator_new(viv_integrator **out, int n);
+/** Free an integrator.  NULL is allowed. */
 VIV_API void viv_integrator_free(viv_integrator *ig);
 /** The message of the last error ("" if none); names the time of a failure. */
 VIV_API const char *viv_integrator_errmsg(const viv_integrator *ig);
 
 /** @name Configuration */
 /**@{*/
+/** The right-hand side `f` (with its `user` pointer) to integrate; required before a run. */
 VIV_API int viv_integrator_set_rhs(viv_integrator *ig, viv_rhs_fn f, void *user);
 /** `rtol > 0`, `atol >= 0` (scalar for every component). */
 VIV_API int viv_integrator_set_tolerances(viv_integrator *ig, double rtol, double atol);
@@ -169,6 +171,7 @@ typedef struct viv_response viv_response;
  * #VIV_RESPONSE_WINDOW_DEFAULT, OpenMP's default number of threads.
  */
 VIV_API int viv_response_new(viv_response **out);
+/** Free a response handle.  NULL is allowed. */
 VIV_API void viv_response_free(viv_response *r);
 /** The message of the last error on this handle ("" if none).  Never NULL. */
 VIV_API const char *viv_response_errmsg(const viv_response *r);
@@ -236,7 +239,9 @@ VIV_API int viv_response_continuation(viv_response *r, const viv_model *model, c
 /**
  * The time history from the model's initial state, sampled on the dense
  * output at `times[0..n-1]` (non-decreasing, `>= 0`): `states` gets
- * `n * VIV_MODEL_NSTATE` values, row by row.
+ * `n * VIV_MODEL_NSTATE` values, row by row.  A run refused before it
+ * starts (VIV_EINVAL, VIV_EBUDGET) writes nothing; one that fails once
+ * started leaves every value of `states` NaN.
  */
 VIV_API int viv_response_sample(viv_response *r, const viv_model *model, const double *times,
                                 size_t n, double *states);

@@ -93,6 +93,7 @@ VIV_API int viv_model_write_params(const viv_model *model, const char *path);
 
 /** @name Coupling, flow and initial state */
 /**@{*/
+/** Set the coupling, a `viv_coupling` value (VIV_EINVAL for any other). */
 VIV_API int viv_model_set_coupling(viv_model *model, int coupling);
 /**
  * The coupling in use (a `viv_coupling` value) into `*coupling`; VIV_EINVAL
@@ -115,10 +116,12 @@ VIV_API const char *viv_coupling_name(int coupling);
 VIV_API int viv_model_set_ur(viv_model *model, double ur);
 /** Set the flow speed `U >= 0` [m/s] (stored as `U_r` for the current parameters). */
 VIV_API int viv_model_set_flow_speed(viv_model *model, double speed);
+/** The reduced velocity `U_r` into `*ur`. */
 VIV_API int viv_model_get_ur(const viv_model *model, double *ur);
 
 /** Set the initial state (8 finite values). */
 VIV_API int viv_model_set_initial_state(viv_model *model, const double state[VIV_MODEL_NSTATE]);
+/** The initial state into `state` (8 values). */
 VIV_API int viv_model_get_initial_state(const viv_model *model, double state[VIV_MODEL_NSTATE]);
 /**@}*/
 

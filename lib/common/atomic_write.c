@@ -205,6 +205,11 @@ int vivp_atomic_commit(vivp_atomic_file *a)
         e = errno;
     else if (ferror(a->fp))
         e = EIO;
+    /* On disk before the rename, so that a crash leaves the old file or the
+     * whole new one, never an empty one (a checkpoint above all).  A device
+     * or FIFO written in place (no temporary) may not support it. */
+    else if (a->tmp && fsync(fileno(a->fp)) != 0)
+        e = errno;
     if (fclose(a->fp) != 0 && !e)
         e = errno;
     if (!e && a->tmp && rename(a->tmp, a->path) != 0)

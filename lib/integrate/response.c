@@ -292,5 +292,10 @@ int viv_response_sample(viv_response *r, const viv_model *model, const double *t
     r->main.nfev = 0;
     rc = vivp_worker_sample(&r->main, r, model, times, n, states, r->err);
     r->nfev = r->main.nfev;
+    /* The header's promise: no partial history from a run that failed once
+     * started (a refusal before the start, VIV_EBUDGET, wrote nothing). */
+    if (rc < 0 && rc != VIV_EBUDGET)
+        for (size_t i = 0; i < n * VIV_MODEL_NSTATE; i++)
+            states[i] = NAN;
     return rc;
 }

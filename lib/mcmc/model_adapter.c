@@ -366,6 +366,8 @@ static int predict(const viv_mcmc_obs *o, obs_ws *w, const double *theta, double
         rc = viv_model_set_ur(w->model, o->x[i]);
         if (rc == 0)
             rc = viv_response_compute(w->resp, w->model, out, NULL);
+        if (rc != 0)
+            break;
         pred[3 * i + 0] = out[VIV_AX_D];
         pred[3 * i + 1] = out[VIV_AY_D];
         pred[3 * i + 2] = out[VIV_FY_FN];
@@ -381,6 +383,9 @@ int viv_mcmc_obs_predict(viv_mcmc_obs *o, const double *theta, double *pred)
         return vivp_fail(o->err, VIV_EINVAL, "predict needs theta, pred, data and parameters");
     int rc = predict(o, &o->main, theta, pred);
     if (rc != 0) {
+        size_t npred = o->observe == VIV_MCMC_OBS_SERIES ? 2 * o->n : 3 * o->n;
+        for (size_t i = 0; i < npred; i++) /* the header's promise: all NaN on failure */
+            pred[i] = NAN;
         const char *why = viv_response_errmsg(o->main.resp);
         return vivp_fail(o->err, rc, "model run failed: %s",
                         *why ? why : viv_model_errmsg(o->main.model));

@@ -1,7 +1,10 @@
 /* The model's two formulas, fluid force and wake oscillators, as inline
- * kernels on plain numbers.  lib/model (the 2-DOF cylinder) and lib/strips
- * (many strips inside a host's time loop) both compute through them, so
- * that one strip on a rigid cylinder is the seed's model term for term. */
+ * kernels on plain numbers.  lib/model (the 2-DOF cylinder) computes both
+ * through them and lib/strips its force, so that one strip on a rigid
+ * cylinder has the seed's force term for term; the strips' wake is the
+ * same equations written in vector lanes (lib/strips/advance.c, stage()),
+ * kept equal by test_strips (start_force_is_the_models_force and the
+ * Newmark equivalence with viv_response_compute). */
 #ifndef VIV_MODEL_KERNELS_H
 #define VIV_MODEL_KERNELS_H
 
