@@ -57,6 +57,13 @@ void *vivp_realloc(void *p, size_t size);
  * how many allocations were counted since the previous call. */
 long vivp_alloc_fail_at(long n);
 
+/* Write a whole file through the one atomic writer (atomic_write.c):
+ * `writer(fp, ctx)` fills it (nonzero is a failure).  A failure is
+ * VIV_ENOMEM or VIV_EIO, "cannot write PATH: reason", into err (NULL for a
+ * const handle) and the thread's last error (write_file.c). */
+int vivp_write_file(char *err, const char *path, int (*writer)(FILE *fp, const void *ctx),
+                    const void *ctx);
+
 /* 1 when x is neither NaN nor infinite. */
 static inline int vivp_finite(double x) { return isfinite(x); }
 

@@ -20,7 +20,7 @@ static uint64_t fnv(uint64_t h, const void *p, size_t n)
 }
 #define FNV_INIT 0xCBF29CE484222325ULL
 
-uint64_t vivp_mcmc_config_hash(const viv_mcmc *m)
+static uint64_t config_hash(const viv_mcmc *m)
 {
     int d = m->d;
     uint64_t h = fnv(FNV_INIT, &d, sizeof d);
@@ -71,7 +71,7 @@ static int ckpt_writer(FILE *f, const void *ctx)
     const viv_mcmc *m = ctx;
     size_t d = (size_t)m->d;
     sink s = {f, FNV_INIT, 0};
-    uint64_t hash = vivp_mcmc_config_hash(m);
+    uint64_t hash = config_hash(m);
     long done = m->done;
     put(&s, MAGIC, sizeof MAGIC);
     put(&s, &hash, sizeof hash);
@@ -95,7 +95,7 @@ static int ckpt_writer(FILE *f, const void *ctx)
 
 int vivp_checkpoint_write(viv_mcmc *m)
 {
-    return vivp_write_atomic(m->err, m->ckpt_path, ckpt_writer, m);
+    return vivp_write_file(m->err, m->ckpt_path, ckpt_writer, m);
 }
 
 /* ---------------------------------------------------------------- reading */
@@ -332,7 +332,7 @@ static int parse(viv_mcmc *m, const char *path, const unsigned char *buf, size_t
         return vivp_fail(m->err, VIV_EFORMAT, "checkpoint %s is truncated or damaged", path);
     take(&s, &hash, sizeof hash);
     take(&s, done, sizeof *done);
-    if (hash != vivp_mcmc_config_hash(m))
+    if (hash != config_hash(m))
         return vivp_fail(m->err, VIV_EINVAL,
                         "checkpoint %s was written by a different configuration", path);
     if (*done < 1 || *done > m->nsamples)

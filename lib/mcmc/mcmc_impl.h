@@ -130,7 +130,6 @@ void vivp_chol_apply(const double *L, int d, double scale, const double *x, cons
 
 /* sampler.c: one iteration of chain c; the new state is stored as row `it`. */
 void vivp_mcmc_step(const viv_mcmc *m, viv_chain *c, int chain, long it);
-void vivp_mcmc_adapt(const viv_mcmc *m, viv_chain *c, long it);
 int vivp_mcmc_adaptive(const viv_mcmc *m);
 void vivp_mcmc_cov0(const viv_mcmc *m, double *cov); /* the initial proposal covariance */
 
@@ -148,12 +147,8 @@ double vivp_diag_geweke(const double *x, size_t n, size_t stride);
 /* output.c */
 int vivp_output_open(viv_mcmc *m, FILE **f);
 int vivp_output_rows(viv_mcmc *m, FILE *f, long from, long to);
-/* `writer` into `path` through common/atomic_write.h; a failure is worded into err. */
-int vivp_write_atomic(char *err, const char *path, int (*writer)(FILE *, const void *),
-                     const void *ctx);
 
 /* checkpoint.c */
-uint64_t vivp_mcmc_config_hash(const viv_mcmc *m);
 int vivp_checkpoint_write(viv_mcmc *m);
 int vivp_checkpoint_read(viv_mcmc *m, const char *path);
 

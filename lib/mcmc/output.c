@@ -5,7 +5,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "common/atomic_write.h"
 #include "mcmc_impl.h"
 
 static int write_header(const viv_mcmc *m, FILE *f)
@@ -51,15 +50,6 @@ int vivp_output_rows(viv_mcmc *m, FILE *f, long from, long to)
     return VIV_OK;
 }
 
-int vivp_write_atomic(char *err, const char *path, int (*writer)(FILE *, const void *),
-                     const void *ctx)
-{
-    if (vivp_atomic_write(path, writer, ctx) != 0)
-        return vivp_fail(err, errno == ENOMEM ? VIV_ENOMEM : VIV_EIO, "cannot write %s: %s", path,
-                        strerror(errno));
-    return VIV_OK;
-}
-
 static int chains_writer(FILE *f, const void *ctx)
 {
     const viv_mcmc *m = ctx;
@@ -76,5 +66,5 @@ int viv_mcmc_write_chains(const viv_mcmc *m, const char *path)
         return vivp_fail_null(NULL, __func__, m ? "path" : "m");
     if (!m->chains)
         return vivp_fail(NULL, VIV_ESTATE, "no samples: run the sampler first");
-    return vivp_write_atomic(NULL, path, chains_writer, m); /* const: viv_last_errmsg() only */
+    return vivp_write_file(NULL, path, chains_writer, m); /* const: viv_last_errmsg() only */
 }

@@ -127,7 +127,7 @@ static double cov0_diag(const viv_mcmc *m, int i)
 
 /* Haario 2001: C = 2.38^2/d (Cov(x_0 .. x_it) + eps diag(C_0)); a factor
  * that fails even with jitter keeps the previous proposal. */
-void vivp_mcmc_adapt(const viv_mcmc *m, viv_chain *c, long it)
+static void adapt(const viv_mcmc *m, viv_chain *c, long it)
 {
     int d = m->d;
     if (!vivp_mcmc_adaptive(m))
@@ -213,5 +213,5 @@ void vivp_mcmc_step(const viv_mcmc *m, viv_chain *c, int chain, long it)
     double *row = c->samples + (size_t)it * (d + 1);
     row[0] = c->s.logpost;
     copy(row + 1, c->x, d);
-    vivp_mcmc_adapt(m, c, it);
+    adapt(m, c, it);
 }

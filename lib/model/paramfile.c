@@ -4,7 +4,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "common/atomic_write.h"
 #include "model_impl.h"
 
 static char *trim(char *s)
@@ -97,25 +96,24 @@ int viv_model_read_params(viv_model *model, const char *path)
     return VIV_OK;
 }
 
-int viv_model_write_params(const viv_model *model, const char *path)
+static int params_writer(FILE *f, const void *ctx)
 {
-    if (!model)
-        return vivp_fail_null(NULL, __func__, "model");
-    char *err = NULL; /* a const handle: the message goes to viv_last_errmsg() only */
-    if (!path)
-        return vivp_fail(err, VIV_EINVAL, "parameter file path is NULL");
-    vivp_atomic_file a;
-    if (vivp_atomic_open(&a, path) != 0)
-        return vivp_fail(err, errno == ENOMEM ? VIV_ENOMEM : VIV_EIO, "cannot write %s: %s", path,
-                        strerror(errno));
-    FILE *f = a.fp;
+    const viv_model *model = ctx;
     fprintf(f, "# libviv %s model parameters\n", viv_version_string());
     for (int i = 0; i < P_COUNT; i++) {
         const char *name, *unit;
         viv_model_param_info(i, &name, &unit, NULL, NULL, NULL, NULL);
         fprintf(f, "%-5s = %.17g  # %s\n", name, model->p[i], unit);
     }
-    if (vivp_atomic_commit(&a) != 0)
-        return vivp_fail(err, VIV_EIO, "cannot write %s: %s", path, strerror(errno));
-    return VIV_OK;
+    return 0;
+}
+
+int viv_model_write_params(const viv_model *model, const char *path)
+{
+    if (!model)
+        return vivp_fail_null(NULL, __func__, "model");
+    /* A const handle: the message goes to viv_last_errmsg() only. */
+    if (!path)
+        return vivp_fail(NULL, VIV_EINVAL, "parameter file path is NULL");
+    return vivp_write_file(NULL, path, params_writer, model);
 }

@@ -20,7 +20,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "common/atomic_write.h"
 #include "sgc_impl.h"
 
 #define MAGIC "viv-sgc-surrogate"
@@ -81,19 +80,10 @@ static void put_map(text *t, int i, const sgc_map *m)
         put(t, "input %d %s\n", i, m->kind == SGC_MAP_CUSTOM ? "custom" : "identity");
 }
 
-static int write_file(viv_sgc *s, const char *path, const text *t)
+static int text_writer(FILE *f, const void *ctx)
 {
-    vivp_atomic_file a;
-    int ok = vivp_atomic_open(&a, path) == 0;
-    if (ok && fwrite(t->p, 1, t->len, a.fp) != t->len) {
-        vivp_atomic_abort(&a);
-        ok = 0;
-    }
-    if (ok)
-        ok = vivp_atomic_commit(&a) == 0;
-    return ok ? VIV_OK
-              : vivp_fail(s->err, errno == ENOMEM ? VIV_ENOMEM : VIV_EIO, "cannot write %s: %s",
-                          path, strerror(errno));
+    const text *t = ctx;
+    return fwrite(t->p, 1, t->len, f) != t->len;
 }
 
 int viv_sgc_save(viv_sgc *s, const char *path)
@@ -122,7 +112,7 @@ int viv_sgc_save(viv_sgc *s, const char *path)
     if (!t.failed)
         put(&t, "checksum %016" PRIx64 "\n", fnv1a(t.p, t.len));
     rc = t.failed ? vivp_fail(s->err, VIV_ENOMEM, "out of memory for the file text")
-                  : write_file(s, path, &t);
+                  : vivp_write_file(s->err, path, text_writer, &t);
     free(t.p);
     return rc;
 }

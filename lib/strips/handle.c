@@ -32,10 +32,11 @@ static int param_index(const char *name)
     return -1;
 }
 
-void vivp_strips_derive(viv_strips *s, size_t lo, size_t hi)
+/* Recompute the derived constants of every strip from its parameters. */
+static void derive(viv_strips *s)
 {
     double *const *p = s->par;
-    for (size_t i = lo; i < hi; i++) {
+    for (size_t i = 0; i < s->n; i++) {
         double d = p[SP_D][i];
         s->der[SD_WPU][i] = 2.0 * VIV_PI * p[SP_ST][i] / d;
         s->der[SD_AXD][i] = p[SP_AX][i] / d;
@@ -70,7 +71,7 @@ static void take_model(viv_strips *s, const viv_model *m)
     }
     s->coupling = m->coupling;
     memcpy(s->wake0, m->s0 + 4, sizeof s->wake0);
-    vivp_strips_derive(s, 0, s->n);
+    derive(s);
 }
 
 int viv_strips_new(viv_strips **out, size_t n, const viv_model *model)
@@ -200,7 +201,7 @@ int viv_strips_set_param(viv_strips *s, const char *name, size_t n, const double
     if (rc)
         return rc;
     memcpy(s->par[k], values, n * sizeof *values);
-    vivp_strips_derive(s, 0, n);
+    derive(s);
     return VIV_OK;
 }
 
@@ -217,7 +218,7 @@ int viv_strips_fill_param(viv_strips *s, const char *name, double value)
         return vivp_fail(s->err, VIV_EINVAL, "viv_strips_fill_param: %s", msg);
     for (size_t i = 0; i < s->n; i++)
         s->par[k][i] = value;
-    vivp_strips_derive(s, 0, s->n);
+    derive(s);
     return VIV_OK;
 }
 
@@ -254,7 +255,7 @@ int viv_strips_set_geometry(viv_strips *s, size_t n, const double *diameter,
         memcpy(s->par[SP_D], diameter, n * sizeof *diameter);
     if (length)
         memcpy(s->par[SP_L], length, n * sizeof *length);
-    vivp_strips_derive(s, 0, n);
+    derive(s);
     return VIV_OK;
 }
 

@@ -54,8 +54,6 @@ struct viv_strips {
     char err[VIV_ERRMSG_SIZE];
 };
 
-/* Recompute the derived constants of strips [lo, hi). */
-void vivp_strips_derive(viv_strips *s, size_t lo, size_t hi);
 
 /* Threads for a loop over the strips. */
 int vivp_strips_threads(const viv_strips *s);
