@@ -87,12 +87,12 @@ EXAMPLES := $(B)/bin/viv $(addprefix $(B)/bin/,$(EXAMPLE_PROGS))
 
 .PHONY: all tests deps-lib deps-test check check-slow check-docrefs check-fortran check-riser \
         check-riser-slow demo-riser check-unit check-unit-slow check-fast \
-        check-cli check-study check-abi check-install check-cxx check-readme check-examples \
+        check-cli check-mpi-cli check-study check-abi check-install check-cxx check-readme check-examples \
         check-sanitize check-sanitize-slow check-sanitize-serial check-tsan check-tsan-slow \
         check-valgrind check-valgrind-smoke check-clang demo \
         bench docs install uninstall abi-baseline clean deps deps-demo
 
-all: deps-lib $(SHLIB) $(STLIB) $(EXAMPLES) $(B)/bin/riser
+all: deps-lib $(SHLIB) $(STLIB) $(EXAMPLES) $(B)/bin/riser $(VIV_MPI_BIN)
 
 # ---------------------------------------------------------------- library
 $(B)/obj/lib/%.o: lib/%.c $(FLAGS_STAMP) | deps-lib
@@ -133,6 +133,24 @@ $(B)/bin/viv: $(VIV_OBJ) $(SHLIB)
 	@mkdir -p $(dir $@)
 	$(LINK) $(VIV_RPATH) -o $@ $(VIV_OBJ) -L$(B)/lib -lviv $(LDLIBS_LIB) $(LDLIBS)
 
+# viv-mpi (docs/cli.md, "Running under MPI"): the same sources compiled with the MPI compiler
+# and -DVIV_CLI_MPI (examples/viv/dist.c, the tool's one layer over MPI, then calls
+# libviv_mpi), into objects of their own, linked with libviv_mpi and libviv; the rpath as
+# viv's.  Built (by all) only when $(MPICC) is on the PATH; the plain viv has no MPI
+# dependency.
+MPICC ?= mpicc
+HAVE_MPICC := $(if $(shell command -v $(MPICC) 2>/dev/null),1)
+VIV_MPI_BIN := $(if $(HAVE_MPICC),$(B)/bin/viv-mpi)
+VIV_MPI_OBJ := $(VIV_SRC:%.c=$(B)/obj-mpi/%.o) $(B)/obj/lib/common/atomic_write.o
+VIV_MPI_LIBS = -L$(B)/lib -lviv_mpi -lviv $(LDLIBS_LIB) $(LDLIBS)
+$(B)/obj-mpi/examples/viv/%.o: examples/viv/%.c $(FLAGS_STAMP) | deps-lib
+	@mkdir -p $(dir $@)
+	$(MPICC) $(VIV_CPPFLAGS) $(CPPFLAGS) $(VIV_CFLAGS) $(DEPFLAGS) -DVIV_CLI_MPI \
+	    -Iexamples/viv -Iexamples/viv/study $(CFLAGS) -c $< -o $@
+$(B)/bin/viv-mpi: $(VIV_MPI_OBJ) $(SHLIB) $(MPI_SHLIB)
+	@mkdir -p $(dir $@)
+	$(MPICC) $(OMPFLAGS) $(CFLAGS) $(LDFLAGS) $(VIV_RPATH) -o $@ $(VIV_MPI_OBJ) $(VIV_MPI_LIBS)
+
 # The examples (the README's among them), each from its one source file.
 $(addprefix $(B)/bin/,$(EXAMPLE_PROGS)): $(B)/bin/%: examples/%.c $(SHLIB) $(FLAGS_STAMP)
 	@mkdir -p $(dir $@)
@@ -166,11 +184,13 @@ $(B)/bench/%: test/bench/%.c $(SHLIB) $(FLAGS_STAMP)
 # test_oom (allocation failures, docs/conventions.md "Test tiers") links the static library, to reach the test-only
 # hook vivp_alloc_fail_at, which the shared library does not export, and the tool's messages
 # (options.o), to check how the tool maps an allocation failure to its exit status.
-$(B)/test/test_oom: test/test_oom.c $(STLIB) $(B)/obj/examples/viv/options.o $(FLAGS_STAMP) \
-    | deps-test
+# (options.o asks dist.o, the serial one, which rank speaks.)
+$(B)/test/test_oom: test/test_oom.c $(STLIB) $(B)/obj/examples/viv/options.o \
+    $(B)/obj/examples/viv/dist.o $(FLAGS_STAMP) | deps-test
 	@mkdir -p $(dir $@)
 	$(COMPILE) -Itest -Iexamples/viv $(CFLAGS) $(LDFLAGS) -o $@ $< \
-	    $(B)/obj/examples/viv/options.o $(STLIB) $(OMPFLAGS) $(LDLIBS_LIB) -lcmocka $(LDLIBS)
+	    $(B)/obj/examples/viv/options.o $(B)/obj/examples/viv/dist.o $(STLIB) $(OMPFLAGS) \
+	    $(LDLIBS_LIB) -lcmocka $(LDLIBS)
 
 tests: $(TEST_BIN)
 
@@ -200,6 +220,17 @@ check-valgrind-smoke: $(addprefix valgrind-,$(VALGRIND_SMOKE))
 
 check-cli: $(B)/bin/viv
 	sh test/cli.sh $(B)/bin/viv
+
+# viv-mpi against viv (test/mpi_cli.sh, docs/cli.md "Running under MPI"): under mpirun -n 1,
+# 2 and 3, a sweep, an adaptive collocation, a 4-chain calibration, its resume after a kill
+# and the study --quick, byte for byte; only rank 0 prints.
+ifeq ($(HAVE_MPICC),1)
+check-mpi-cli: $(B)/bin/viv $(B)/bin/viv-mpi
+	sh test/mpi_cli.sh $(B)/bin/viv $(B)/bin/viv-mpi
+else
+check-mpi-cli:
+	@echo "check-mpi-cli: skipped, no $(MPICC) on the PATH"
+endif
 
 # viv study --quick end to end (the sanitizer build runs it too, in cli.sh): the smoke run
 # of make demo.
@@ -424,7 +455,7 @@ INSTALLED = $(LIBDIR)/libviv.so.$(VERSION) $(LIBDIR)/$(SONAME) $(LIBDIR)/libviv.
     $(LIBDIR)/libviv.a $(LIBDIR)/pkgconfig/viv.pc $(LIBDIR)/cmake/viv/vivConfig.cmake \
     $(LIBDIR)/cmake/viv/vivConfigVersion.cmake $(INCDIR)/viv.h \
     $(addprefix $(INCDIR)/viv/,$(notdir $(wildcard include/viv/*.h))) $(INCDIR)/viv/viv.f90 \
-    $(BINDIR)/viv \
+    $(BINDIR)/viv $(if $(HAVE_MPICC),$(BINDIR)/viv-mpi) \
     $(MANDIR)/man1/viv.1 $(MANDIR)/man3/libviv.3
 
 # viv is copied as built when BINDIR -> LIBDIR is ../lib, as in $(B).  Otherwise (say
@@ -435,6 +466,10 @@ INSTALLED = $(LIBDIR)/libviv.so.$(VERSION) $(LIBDIR)/$(SONAME) $(LIBDIR)/libviv.
 VIV_COPY = install -m 755 $(B)/bin/viv $(DESTDIR)$(BINDIR)/viv
 VIV_RELINK = $(LINK) -Wl,-rpath,'$$ORIGIN/$(BIN_TO_LIB)' -o $(DESTDIR)$(BINDIR)/viv $(VIV_OBJ) \
     -L$(B)/lib -lviv $(LDLIBS_LIB) $(LDLIBS)
+# viv-mpi, when built, likewise.
+VIV_MPI_COPY = install -m 755 $(B)/bin/viv-mpi $(DESTDIR)$(BINDIR)/viv-mpi
+VIV_MPI_RELINK = $(MPICC) $(OMPFLAGS) $(CFLAGS) $(LDFLAGS) -Wl,-rpath,'$$ORIGIN/$(BIN_TO_LIB)' \
+    -o $(DESTDIR)$(BINDIR)/viv-mpi $(VIV_MPI_OBJ) $(VIV_MPI_LIBS)
 install: all
 	install -d $(DESTDIR)$(LIBDIR)/pkgconfig $(DESTDIR)$(LIBDIR)/cmake/viv \
 	    $(DESTDIR)$(INCDIR)/viv $(DESTDIR)$(BINDIR) $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man3
@@ -450,6 +485,7 @@ install: all
 	$(SUBST) pkgconfig/vivConfig.cmake.in > $(DESTDIR)$(LIBDIR)/cmake/viv/vivConfig.cmake
 	$(SUBST) pkgconfig/vivConfigVersion.cmake.in > $(DESTDIR)$(LIBDIR)/cmake/viv/vivConfigVersion.cmake
 	$(if $(filter ../lib,$(BIN_TO_LIB)),$(VIV_COPY),$(VIV_RELINK))
+	$(if $(HAVE_MPICC),$(if $(filter ../lib,$(BIN_TO_LIB)),$(VIV_MPI_COPY),$(VIV_MPI_RELINK)))
 	install -m 644 docs/viv.1 $(DESTDIR)$(MANDIR)/man1/
 	install -m 644 docs/libviv.3 $(DESTDIR)$(MANDIR)/man3/
 
@@ -473,6 +509,6 @@ clean:
 	rm -rf $(B)
 
 # The header dependencies -MMD wrote (none before the first build).
--include $(LIB_OBJ:.o=.d) $(VIV_OBJ:.o=.d) $(RISER_OBJ:.o=.d) $(B)/test/riser_fe.d $(TEST_BIN:=.d) \
+-include $(LIB_OBJ:.o=.d) $(VIV_OBJ:.o=.d) $(VIV_MPI_OBJ:.o=.d) $(RISER_OBJ:.o=.d) $(B)/test/riser_fe.d $(TEST_BIN:=.d) \
     $(BENCH_BIN:=.d) \
     $(addsuffix .d,$(addprefix $(B)/bin/,$(EXAMPLE_PROGS)))

@@ -253,33 +253,37 @@ static int run_calibration(const char *cmd, calib_args *a, viv_mcmc *m)
     viv_cli_progress_start(&bar, &a->output, "calibrate", (size_t)a->samples);
     viv_mcmc_set_progress(m, progress_cb, &bar);
     catch_signals(1);
-    int st = a->resume ? viv_mcmc_resume(m, a->resume) : viv_mcmc_run(m);
+    int st = a->resume ? viv_cli_dist_mcmc_resume(m, a->resume) : viv_cli_dist_mcmc_run(m);
     catch_signals(0);
     viv_cli_progress_end(&bar);
     /* Refused before it starts, the options asking for too much memory (the one
      * VIV_EBUDGET that names the memory limit; a target's VIV_EBUDGET is exit 1). */
-    if (st == VIV_EBUDGET && strstr(viv_mcmc_errmsg(m), "memory limit"))
+    const char *why = viv_cli_dist_errmsg(viv_mcmc_errmsg(m));
+    if (st == VIV_EBUDGET && strstr(why, "memory limit"))
         return viv_cli_usage_error(cmd, "%s: %s; raise it with --memory-limit GIB",
-                                   a->resume ? "resume" : "run", viv_mcmc_errmsg(m));
+                                   a->resume ? "resume" : "run", why);
     if (st < 0)
-        return viv_cli_fail(cmd, "%s: %s", a->resume ? "resume" : "run", viv_mcmc_errmsg(m));
+        return viv_cli_fail(cmd, "%s: %s", a->resume ? "resume" : "run", why);
     /* Stopped by a signal: the iterations done so far, consistently. */
     long done = st == VIV_STOPPED ? viv_mcmc_iterations(m) : a->samples;
-    if (viv_mcmc_write_chains(m, chains)) /* a const call: its message is the thread's */
+    /* A const call: its message is the thread's.  viv-mpi: rank 0 writes, every rank holds
+     * every chain. */
+    if (viv_cli_dist_agree(viv_cli_is_root() && viv_mcmc_write_chains(m, chains)))
         return viv_cli_fail(cmd, "%s", viv_last_errmsg());
-    remove(stream);
+    if (viv_cli_is_root())
+        remove(stream);
     char summary[4096];
     rc = dir_file(cmd, a->out, "summary.csv", summary, sizeof summary);
     if (rc == VIV_CLI_OK && done - a->burn >= 4)
         rc = write_table(cmd, a->out, "summary.csv", m, a->burn, write_summary);
-    else if (rc == VIV_CLI_OK)
+    else if (rc == VIV_CLI_OK && viv_cli_is_root())
         remove(summary); /* not enough after burn-in: no summary rather than an old one */
     if (rc == VIV_CLI_OK)
         rc = write_table(cmd, a->out, "diagnostics.csv", m, a->burn, diagnostics_writer);
     if (rc == VIV_CLI_OK && st == VIV_STOPPED) {
-        fprintf(stderr, "viv %s: stopped by signal %d after %ld of %ld iterations%s%s\n", cmd,
-                (int)stop_signal, done, a->samples, ckpt_path(a) ? "; resume from " : "",
-                ckpt_path(a) ? ckpt_path(a) : "");
+        viv_cli_note(cmd, "stopped by signal %d after %ld of %ld iterations%s%s",
+                     (int)stop_signal, done, a->samples, ckpt_path(a) ? "; resume from " : "",
+                     ckpt_path(a) ? ckpt_path(a) : "");
         rc = 128 + (int)stop_signal;
     }
     return rc;
@@ -310,12 +314,13 @@ static int check_args(const char *cmd, calib_args *a)
     return check_checkpoint_path(cmd, a);
 }
 
-/* The --out directory, once the data were read and validated. */
+/* The --out directory, once the data were read and validated (viv-mpi: by rank 0). */
 static int make_out_dir(const char *cmd, const calib_args *a)
 {
-    if (mkdir(a->out, 0777) != 0 && errno != EEXIST)
-        return viv_cli_fail(cmd, "cannot create --out '%s': %s", a->out, strerror(errno));
-    return VIV_CLI_OK;
+    int rc = VIV_CLI_OK;
+    if (viv_cli_is_root() && mkdir(a->out, 0777) != 0 && errno != EEXIST)
+        rc = viv_cli_fail(cmd, "cannot create --out '%s': %s", a->out, strerror(errno));
+    return viv_cli_dist_agree(rc);
 }
 
 static int calibrate(const viv_cli_command *cmd, int argc, char **argv)

@@ -26,6 +26,9 @@
  * library's hidden symbols. */
 #include "../../lib/common/atomic_write.h"
 
+/* The layer over MPI of viv-mpi (the serial calls in viv): dist.h. */
+#include "dist.h"
+
 /** Exit codes (docs/cli.md). */
 enum { VIV_CLI_OK = 0, VIV_CLI_FAIL = 1, VIV_CLI_USAGE = 2 };
 
@@ -121,6 +124,23 @@ int viv_cli_fail(const char *cmd, const char *fmt, ...)
     __attribute__((format(printf, 2, 3)))
 #endif
     ;
+
+/** Print `viv CMD: <formatted message>` to stderr (a warning or a note, no status). */
+void viv_cli_note(const char *cmd, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+
+/** printf() to standard output (the tool's reports besides CSV: `viv study`'s lines). */
+void viv_cli_printf(const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 1, 2)))
+#endif
+    ;
+
+/* Every message, help text and report above is printed by the root rank only
+ * (viv_cli_is_root(): always in viv, rank 0 in viv-mpi). */
 
 /** Parse a whole string as a finite double; 0 or -1. */
 int viv_cli_to_double(const char *s, double *v);

@@ -1,6 +1,7 @@
 /*
  * viv: the libviv command line tool (docs/cli.md), over the public API only.
- * Each command lives in its own file; this one only dispatches.
+ * Each command lives in its own file; this one only dispatches.  The same
+ * sources make viv-mpi (docs/cli.md, "Running under MPI"; dist.h).
  */
 #include <stdio.h>
 #include <string.h>
@@ -30,6 +31,8 @@ static const viv_cli_command *find_command(const char *name)
 
 static void print_usage(FILE *fp)
 {
+    if (!viv_cli_is_root()) /* viv-mpi: rank 0 speaks */
+        return;
     fprintf(fp, "usage: viv COMMAND [options]    (viv COMMAND --help for its options)\n"
                 "       viv help [COMMAND] | viv --help | viv --version\n\n"
                 "Vortex-induced vibration of a cylinder (libviv %s): CSV on standard output.\n\n"
@@ -64,7 +67,7 @@ static int help(int argc, char **argv)
     return cmd->run(cmd, 2, args) == VIV_CLI_OK ? VIV_CLI_OK : VIV_CLI_USAGE;
 }
 
-int main(int argc, char **argv)
+static int run(int argc, char **argv)
 {
     if (argc < 2) {
         print_usage(stderr);
@@ -73,8 +76,8 @@ int main(int argc, char **argv)
     const char *name = argv[1];
     if (strcmp(name, "--version") == 0) {
         /* The program's headers, then the library it runs with. */
-        printf("viv %d.%d.%d (libviv %s)\n", VIV_VERSION_MAJOR, VIV_VERSION_MINOR,
-               VIV_VERSION_PATCH, viv_version_string());
+        viv_cli_printf("viv %d.%d.%d (libviv %s)\n", VIV_VERSION_MAJOR, VIV_VERSION_MINOR,
+                       VIV_VERSION_PATCH, viv_version_string());
         return VIV_CLI_OK;
     }
     if (strcmp(name, "help") == 0 || strcmp(name, "--help") == 0 || strcmp(name, "-h") == 0)
@@ -83,4 +86,13 @@ int main(int argc, char **argv)
     if (!cmd)
         return unknown_command(name);
     return cmd->run(cmd, argc - 1, argv + 1);
+}
+
+/* viv-mpi starts and ends MPI around the command, and every rank exits with the same
+ * status (dist.h); in viv these do nothing. */
+int main(int argc, char **argv)
+{
+    if (viv_cli_dist_init(&argc, &argv) != VIV_CLI_OK)
+        return VIV_CLI_FAIL;
+    return viv_cli_dist_finish(run(argc, argv));
 }

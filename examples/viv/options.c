@@ -9,11 +9,38 @@
 
 /* ---------------------------------------------------------------- messages */
 
+/* Only the root rank speaks (viv-mpi: rank 0; every rank has the same to say). */
 static void vmessage(const char *cmd, const char *fmt, va_list ap)
 {
+    if (!viv_cli_is_root())
+        return;
     fprintf(stderr, "viv%s%s: ", cmd ? " " : "", cmd ? cmd : "");
     vfprintf(stderr, fmt, ap);
     fputc('\n', stderr);
+}
+
+static void try_help(const char *cmd)
+{
+    if (viv_cli_is_root())
+        fprintf(stderr, "Try 'viv %s%s--help'.\n", cmd ? cmd : "", cmd ? " " : "");
+}
+
+void viv_cli_note(const char *cmd, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vmessage(cmd, fmt, ap);
+    va_end(ap);
+}
+
+void viv_cli_printf(const char *fmt, ...)
+{
+    if (!viv_cli_is_root())
+        return;
+    va_list ap;
+    va_start(ap, fmt);
+    vprintf(fmt, ap);
+    va_end(ap);
 }
 
 int viv_cli_usage_error(const char *cmd, const char *fmt, ...)
@@ -22,7 +49,7 @@ int viv_cli_usage_error(const char *cmd, const char *fmt, ...)
     va_start(ap, fmt);
     vmessage(cmd, fmt, ap);
     va_end(ap);
-    fprintf(stderr, "Try 'viv %s%s--help'.\n", cmd ? cmd : "", cmd ? " " : "");
+    try_help(cmd);
     return VIV_CLI_USAGE;
 }
 
@@ -43,7 +70,7 @@ int viv_cli_refused(const char *cmd, int status, const char *fmt, ...)
     va_end(ap);
     if (viv_cli_exit_status(status) == VIV_CLI_FAIL)
         return VIV_CLI_FAIL;
-    fprintf(stderr, "Try 'viv %s%s--help'.\n", cmd ? cmd : "", cmd ? " " : "");
+    try_help(cmd);
     return VIV_CLI_USAGE;
 }
 
@@ -98,6 +125,8 @@ static const char *choice_list(const char *const *choices, char *buf, size_t siz
 
 static void print_help(const viv_cli_command *cmd, const viv_cli_option *const *tables)
 {
+    if (!viv_cli_is_root())
+        return;
     printf("usage: viv %s %s\n\n%s\n\noptions:\n", cmd->name, cmd->usage, cmd->summary);
     for (size_t t = 0; tables[t]; t++)
         for (const viv_cli_option *o = tables[t]; o->name; o++) {

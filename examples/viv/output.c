@@ -24,8 +24,19 @@ void viv_cli_output_init(viv_cli_output *o, const char *path)
     memcpy(o->options, table, sizeof table);
 }
 
-int viv_cli_output_open(const char *cmd, viv_cli_output *o)
+/* What the other ranks of viv-mpi write to: nothing (only the root writes; the others run
+ * the same writers, into this). */
+static FILE *sink_open(void)
 {
+    return fopen("/dev/null", "w");
+}
+
+static int output_open(const char *cmd, viv_cli_output *o)
+{
+    if (!viv_cli_is_root()) {
+        o->fp = sink_open();
+        return o->fp ? VIV_CLI_OK : VIV_CLI_FAIL;
+    }
     if (!o->path) {
         o->fp = stdout;
         return VIV_CLI_OK;
@@ -36,10 +47,28 @@ int viv_cli_output_open(const char *cmd, viv_cli_output *o)
     return VIV_CLI_OK;
 }
 
-int viv_cli_output_close(const char *cmd, viv_cli_output *o, int status)
+/* Under viv-mpi every rank opens (the root for real) and agrees on the root's status, so
+ * that either every rank has an open output or none has. */
+int viv_cli_output_open(const char *cmd, viv_cli_output *o)
 {
-    if (!o->fp)
+    int rc = viv_cli_dist_agree(output_open(cmd, o));
+    if (rc != VIV_CLI_OK && o->fp) { /* open here, failed elsewhere */
+        if (!viv_cli_is_root())
+            fclose(o->fp);
+        else if (o->fp != stdout)
+            vivp_atomic_abort(&o->file);
+        o->fp = NULL;
+    }
+    return rc;
+}
+
+static int output_close(const char *cmd, viv_cli_output *o, int status)
+{
+    if (!viv_cli_is_root()) {
+        fclose(o->fp);
+        o->fp = NULL;
         return status;
+    }
     if (o->fp == stdout) {
         o->fp = NULL;
         if (fflush(stdout) != 0 && status == VIV_CLI_OK)
@@ -57,6 +86,15 @@ int viv_cli_output_close(const char *cmd, viv_cli_output *o, int status)
                               strerror(errno));
     free(dest);
     return status;
+}
+
+/* Every rank closes (an output open on one rank is open on all: viv_cli_output_open) and
+ * ends with the root's status. */
+int viv_cli_output_close(const char *cmd, viv_cli_output *o, int status)
+{
+    if (!o->fp)
+        return status;
+    return viv_cli_dist_agree(output_close(cmd, o, status));
 }
 
 void viv_cli_csv_number(FILE *fp, double v, int first)
@@ -91,7 +129,7 @@ static void progress_draw(const viv_cli_progress *p)
 void viv_cli_progress_start(viv_cli_progress *p, const viv_cli_output *o, const char *label,
                             size_t total)
 {
-    p->on = !o->quiet && (o->progress || isatty(STDERR_FILENO));
+    p->on = viv_cli_is_root() && !o->quiet && (o->progress || isatty(STDERR_FILENO));
     p->total = total;
     p->done = 0;
     p->label = label;
@@ -120,14 +158,21 @@ void viv_cli_progress_end(viv_cli_progress *p)
 /* Enough chunks for a bar that moves, few enough to keep the threads busy. */
 #define SWEEP_CHUNKS 40
 
+/* Under viv-mpi a chunk is at least SWEEP_PER_RANK runs per rank, so that every chunk keeps
+ * the ranks busy. */
+#define SWEEP_PER_RANK 8
+
 int viv_cli_sweep(const char *cmd, viv_response *r, const viv_model *model, const double *ur,
                   size_t n, double *out, viv_cli_progress *bar)
 {
-    size_t chunk = n / SWEEP_CHUNKS + 1;
+    size_t chunk = n / SWEEP_CHUNKS + 1, least = SWEEP_PER_RANK * (size_t)viv_cli_dist_ranks();
+    if (viv_cli_dist_active() && chunk < least)
+        chunk = least;
     for (size_t i = 0; i < n; i += chunk) {
         size_t k = n - i < chunk ? n - i : chunk;
-        if (viv_response_sweep(r, model, ur + i, k, out + i * VIV_NMEASURES))
-            return viv_cli_fail(cmd, "sweep failed: %s", viv_response_errmsg(r));
+        if (viv_cli_dist_sweep(r, model, ur + i, k, out + i * VIV_NMEASURES))
+            return viv_cli_fail(cmd, "sweep failed: %s",
+                                viv_cli_dist_errmsg(viv_response_errmsg(r)));
         viv_cli_progress_add(bar, k);
     }
     return VIV_CLI_OK;

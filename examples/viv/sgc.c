@@ -96,8 +96,10 @@ static int run_sgc(const char *cmd, viv_cli_model *m, const viv_uq *uq, const ch
         rc = viv_uq_at(cmd, uq, m->model, m->response, m->ur[i], &res[i], save ? &grid : NULL);
         if (rc == VIV_CLI_OK)
             viv_uq_report_stop(cmd, &res[i]);
-        if (rc == VIV_CLI_OK && save && viv_sgc_save(grid, save))
+        if (rc == VIV_CLI_OK && save && viv_cli_is_root() && viv_sgc_save(grid, save))
             rc = viv_cli_fail(cmd, "--save: %s", viv_sgc_errmsg(grid));
+        if (save) /* viv-mpi: rank 0 saved it */
+            rc = viv_cli_dist_agree(rc);
         viv_sgc_grid_free(grid);
         viv_cli_progress_add(&bar, 1);
     }

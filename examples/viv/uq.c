@@ -52,9 +52,8 @@ static void collect(viv_sgc *s, viv_uq_result *res)
 void viv_uq_report_stop(const char *cmd, const viv_uq_result *res)
 {
     if (res->status == VIV_SGC_MAX_LEVEL || res->status == VIV_SGC_BUDGET)
-        fprintf(stderr, "viv %s: at ur = %g the adaptive run stopped at the %s before reaching "
-                        "--tol\n",
-                cmd, res->ur, res->status == VIV_SGC_BUDGET ? "budget" : "maximum level");
+        viv_cli_note(cmd, "at ur = %g the adaptive run stopped at the %s before reaching --tol",
+                     res->ur, res->status == VIV_SGC_BUDGET ? "budget" : "maximum level");
 }
 
 int viv_uq_at(const char *cmd, const viv_uq *uq, const viv_model *model,
@@ -73,8 +72,9 @@ int viv_uq_at(const char *cmd, const viv_uq *uq, const viv_model *model,
         rc = viv_cli_fail(cmd, "%s", err);
     if (rc == VIV_CLI_OK)
         rc = setup_grid(cmd, uq, m, budget, &s);
-    if (rc == VIV_CLI_OK && viv_sgc_run(s, viv_sgc_model_point, ctx, VIV_SGC_THREAD_SAFE))
-        rc = viv_cli_fail(cmd, "at ur = %g: %s", ur, viv_sgc_errmsg(s));
+    if (rc == VIV_CLI_OK &&
+        viv_cli_dist_sgc_run(s, viv_sgc_model_point, ctx, VIV_SGC_THREAD_SAFE))
+        rc = viv_cli_fail(cmd, "at ur = %g: %s", ur, viv_cli_dist_errmsg(viv_sgc_errmsg(s)));
     if (rc == VIV_CLI_OK) {
         res->ur = ur;
         collect(s, res);

@@ -248,6 +248,35 @@ static void by_cost(const double *ur, size_t n, size_t *order)
     }
 }
 
+/*
+ * viv-mpi: the batch's samplers over the ranks, the costliest point first, each chain a task
+ * (viv_mpi_mcmc_run_many: no progress callbacks, so the bar moves once, at the end, and the
+ * points have no time of their own: nan); a single point is one viv_mpi_mcmc_run, with its
+ * bar and its time.  On a failure the message is printed here, and every status is set.
+ */
+static int calibrate_spread(job *jobs, const double *ur, const size_t *order, size_t n,
+                            viv_cli_progress *bar, int *status, double *secs)
+{
+    viv_mcmc *m[VIV_STUDY_MAX_POINTS];
+    for (size_t k = 0; k < n; k++)
+        m[k] = jobs[order[k]].m;
+    double t0 = seconds_now();
+    int st = n == 1 ? viv_cli_dist_mcmc_run(m[0]) : viv_cli_dist_mcmc_run_many(m, (int)n);
+    for (size_t i = 0; i < n; i++) {
+        status[i] = st;
+        secs[i] = n == 1 ? seconds_now() - t0 : NAN;
+    }
+    if (st != VIV_OK && n == 1)
+        return viv_cli_fail("study", "calibration at U_r = %g: %s", ur[0],
+                            viv_cli_dist_errmsg(viv_mcmc_errmsg(m[0])));
+    if (st != VIV_OK)
+        return viv_cli_fail("study", "calibration at %zu points: %s", n,
+                            viv_cli_dist_errmsg(NULL));
+    if (n > 1)
+        viv_cli_progress_add(bar, bar->total);
+    return VIV_CLI_OK;
+}
+
 /* Calibrate the n points ur into the next cache slots: one point per
  * thread when there are enough points to go round, else each point's
  * chains in parallel.  The samples never depend on the thread count. */
@@ -264,7 +293,7 @@ static int calibrate_batch(const viv_study *st, const double *ur, size_t n)
         snprintf(label, sizeof label, "calibration U_r = %g", ur[0]);
     else
         snprintf(label, sizeof label, "calibration at %zu points", n);
-    int rc = VIV_CLI_OK, outer = (int)n >= max_threads() && n > 1;
+    int rc = VIV_CLI_OK, outer = (int)n >= max_threads() && n > 1 && !viv_cli_dist_active();
     size_t made = 0;
     for (; made < n && rc == VIV_CLI_OK; made++) {
         viv_study_calib_default(&c, st, ur[made]);
@@ -283,12 +312,16 @@ static int calibrate_batch(const viv_study *st, const double *ur, size_t n)
     double secs[VIV_STUDY_MAX_POINTS];
     viv_cli_progress_start(&bar, st->out, label, n * (size_t)c.samples);
     long nn = (long)n;
+    if (viv_cli_dist_active())
+        rc = calibrate_spread(jobs, ur, order, n, &bar, status, secs);
+    else {
 #pragma omp parallel for schedule(dynamic, 1) if (outer)
-    for (long k = 0; k < nn; k++) {
-        size_t i = order[k];
-        double t0 = seconds_now();
-        status[i] = viv_mcmc_run(jobs[i].m);
-        secs[i] = seconds_now() - t0;
+        for (long k = 0; k < nn; k++) {
+            size_t i = order[k];
+            double t0 = seconds_now();
+            status[i] = viv_mcmc_run(jobs[i].m);
+            secs[i] = seconds_now() - t0;
+        }
     }
     viv_cli_progress_end(&bar);
     for (size_t i = 0; i < n; i++) {

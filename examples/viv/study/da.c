@@ -111,8 +111,11 @@ static int make_screen(const viv_study *st, int chains, screen_ctx *sc, size_t *
         rc = viv_cli_fail("study", "surrogate: %s", viv_sgc_errmsg(g));
     if (rc == VIV_CLI_OK)
         rc = build_surrogate(g, npts);
-    if (rc == VIV_CLI_OK && viv_sgc_save(g, path))
+    /* viv-mpi: every rank built the same grid; rank 0 saves it and every rank loads it (the
+     * output directory is shared). */
+    if (rc == VIV_CLI_OK && viv_cli_is_root() && viv_sgc_save(g, path))
         rc = viv_cli_fail("study", "surrogate: %s", viv_sgc_errmsg(g));
+    rc = viv_cli_dist_agree(rc);
     viv_sgc_grid_free(g);
     for (int k = 0; rc == VIV_CLI_OK && k < chains; k++)
         if (viv_sgc_load(&sc->g[k], path, err, sizeof err))
@@ -183,8 +186,9 @@ static int calibrate(const viv_study *st, const viv_study_calib *c, screen_ctx *
         viv_cli_progress_start(&bar, st->out, "delayed acceptance",
                                (size_t)c->samples);
         viv_mcmc_set_progress(m, progress_cb, &bar);
-        if (viv_mcmc_run(m))
-            rc = viv_cli_fail("study", "delayed acceptance: %s", viv_mcmc_errmsg(m));
+        if (viv_cli_dist_mcmc_run(m))
+            rc = viv_cli_fail("study", "delayed acceptance: %s",
+                              viv_cli_dist_errmsg(viv_mcmc_errmsg(m)));
         viv_cli_progress_end(&bar);
     }
     viv_mcmc_obs_free(obs);
@@ -238,16 +242,18 @@ static void rows(FILE *fp, const void *data)
                           (double)total(c->da, -1) / pass};
         fprintf(fp, "%s,", names[i]);
         viv_cli_csv_row(fp, row, 15);
-        printf("  delayed acceptance %s: mean %.5g (exact %.5g, z = %+.2f), sd %.3g (exact "
-               "%.3g, z = %+.2f)%s\n",
-               names[i], d[VIV_MCMC_MEAN], e[VIV_MCMC_MEAN], zm, d[VIV_MCMC_SD], e[VIV_MCMC_SD],
-               zs, fabs(zm) < 3 && fabs(zs) < 3 ? "" : "  NOT within 3 MC errors");
+        viv_cli_printf("  delayed acceptance %s: mean %.5g (exact %.5g, z = %+.2f), sd %.3g "
+                       "(exact %.3g, z = %+.2f)%s\n",
+                       names[i], d[VIV_MCMC_MEAN], e[VIV_MCMC_MEAN], zm, d[VIV_MCMC_SD],
+                       e[VIV_MCMC_SD], zs,
+                       fabs(zm) < 3 && fabs(zs) < 3 ? "" : "  NOT within 3 MC errors");
     }
-    printf("  delayed acceptance: %ld exact model runs against %ld (%.0f %% saved; %.0f %% with "
-           "the surrogate's %zu), exact stage keeps %.0f %% of the screened moves\n",
-           rd, re, 100.0 * (1.0 - (double)rd / (double)re),
-           100.0 * (1.0 - (double)(rd + (long)c->npts) / (double)re), c->npts,
-           100.0 * (double)total(c->da, -1) / pass);
+    viv_cli_printf("  delayed acceptance: %ld exact model runs against %ld (%.0f %% saved; "
+                   "%.0f %% with the surrogate's %zu), exact stage keeps %.0f %% of the "
+                   "screened moves\n",
+                   rd, re, 100.0 * (1.0 - (double)rd / (double)re),
+                   100.0 * (1.0 - (double)(rd + (long)c->npts) / (double)re), c->npts,
+                   100.0 * (double)total(c->da, -1) / pass);
 }
 
 static int run(const viv_study *st, const viv_study_part *part)

@@ -106,8 +106,9 @@ static int run(const viv_study *st, const viv_study_part *part)
     viv_uq_result res[UR_MAX];
     viv_cli_progress bar;
     viv_cli_progress_start(&bar, st->out, "figure 4b", (size_t)n);
-    /* One U_r per thread (inside, viv_sgc_run's batches then run serially). */
-#pragma omp parallel for schedule(dynamic, 1) reduction(| : failed)
+    /* One U_r per thread (inside, viv_sgc_run's batches then run serially); under viv-mpi
+     * one U_r after the other, each collocation's points spread over the ranks. */
+#pragma omp parallel for schedule(dynamic, 1) reduction(| : failed) if (!viv_cli_dist_active())
     for (int i = 0; i < n; i++) {
         failed |= screen_at(&uq, 1.0 + i * step, &res[i]) != VIV_CLI_OK;
 #pragma omp critical(viv_study_fig4b_bar)

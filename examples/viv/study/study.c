@@ -40,7 +40,7 @@ static double now(void) { return clock_of(CLOCK_MONOTONIC); }
 static double cpu_now(void) { return clock_of(CLOCK_PROCESS_CPUTIME_ID); }
 
 /* mkdir -p */
-static int make_dir(const char *dir)
+static int make_dir_here(const char *dir)
 {
     char path[4096];
     if (snprintf(path, sizeof path, "%s", dir) >= (int)sizeof path)
@@ -61,6 +61,12 @@ static int make_dir(const char *dir)
     if (stat(dir, &sb) != 0 || !S_ISDIR(sb.st_mode))
         return viv_cli_fail(CMD, "--out '%s' is not a directory", dir);
     return VIV_CLI_OK;
+}
+
+/* viv-mpi: rank 0 makes it, every rank gets its status. */
+static int make_dir(const char *dir)
+{
+    return viv_cli_dist_agree(viv_cli_is_root() ? make_dir_here(dir) : VIV_CLI_OK);
 }
 
 /* Is there an executable `name` on PATH? */
@@ -113,8 +119,10 @@ int viv_study_write(const viv_study *st, const viv_study_part *part, const char 
     int rc = viv_study_open(st, part->file, &o);
     if (rc)
         return rc;
-    fprintf(o.fp, "%s\n", header);
-    rows(o.fp, data);
+    if (viv_cli_is_root()) { /* viv-mpi: the other ranks write nothing (and print nothing) */
+        fprintf(o.fp, "%s\n", header);
+        rows(o.fp, data);
+    }
     rc = viv_study_close(&o, VIV_CLI_OK);
     return rc || !plot ? rc : viv_study_plot(st, part->file, plot);
 }
@@ -131,7 +139,7 @@ static void gnuplot_string(FILE *fp, const char *s)
     fputc('\'', fp);
 }
 
-int viv_study_plot(const viv_study *st, const char *file, const char *script)
+static int plot_here(const viv_study *st, const char *file, const char *script)
 {
     if (!st->gnuplot)
         return VIV_CLI_OK;
@@ -173,6 +181,12 @@ int viv_study_plot(const viv_study *st, const char *file, const char *script)
     if (vivp_atomic_commit(&png_file))
         return viv_cli_fail(CMD, "cannot write '%s': %s", png, strerror(errno));
     return VIV_CLI_OK;
+}
+
+/* viv-mpi: rank 0 draws, every rank gets its status. */
+int viv_study_plot(const viv_study *st, const char *file, const char *script)
+{
+    return viv_cli_dist_agree(viv_cli_is_root() ? plot_here(st, file, script) : VIV_CLI_OK);
 }
 
 int viv_study_model(viv_model **model, viv_response **response)
@@ -311,9 +325,9 @@ static void print_checks(const viv_study_shared *sh)
 {
     for (int i = 0; i < VIV_STUDY_NCHECKS; i++) {
         const char *text, *verdict = check_line(sh, i, &text);
-        printf("%-7s %s\n", verdict, text);
+        viv_cli_printf("%-7s %s\n", verdict, text);
         if (sh->checks[i].done && !sh->checks[i].pass)
-            fprintf(stderr, "viv study: verification failed: %s\n", text);
+            viv_cli_note(CMD, "verification failed: %s", text);
     }
 }
 
@@ -349,16 +363,16 @@ static int study(const viv_cli_command *cmd, int argc, char **argv)
         }
         seconds[i] = now() - t0;
         cpu[i] = cpu_now() - c0;
-        printf("figure %-5s %-20s %7.2f s (CPU %.2f s)\n", parts[i]->figure, parts[i]->file,
-               seconds[i], cpu[i]);
+        viv_cli_printf("figure %-5s %-20s %7.2f s (CPU %.2f s)\n", parts[i]->figure,
+                       parts[i]->file, seconds[i], cpu[i]);
         fflush(stdout);
     }
     double total = now() - start, total_cpu = cpu_now() - start_cpu;
     if (rc == VIV_CLI_OK &&
         (rc = write_index(&st, seconds, cpu, total, total_cpu)) == VIV_CLI_OK) {
         print_checks(&shared);
-        printf("total %33.2f s (CPU %.2f s); wrote %s/index.md%s\n", total, total_cpu, st.dir,
-               st.gnuplot ? "" : " (gnuplot not found: plots skipped)");
+        viv_cli_printf("total %33.2f s (CPU %.2f s); wrote %s/index.md%s\n", total, total_cpu,
+                       st.dir, st.gnuplot ? "" : " (gnuplot not found: plots skipped)");
     }
     viv_study_shared_free(&shared);
     return rc;
