@@ -182,6 +182,9 @@ VIV_API const char *viv_response_errmsg(const viv_response *r);
  * continuation stopped.
  */
 VIV_API int viv_response_set_log(viv_response *r, viv_log_fn fn, void *user);
+/** The log callback and its `user` of viv_response_set_log() into `*fn`, `*user` (NULL when silent): a
+ * host can mute the handle for a while and restore it.  VIV_EINVAL for a NULL argument. */
+VIV_API int viv_response_get_log(const viv_response *r, viv_log_fn *fn, void **user);
 
 /** Integration tolerances, `rtol > 0`, `atol >= 0`. */
 VIV_API int viv_response_set_tolerances(viv_response *r, double rtol, double atol);

@@ -306,6 +306,9 @@ VIV_API int viv_mcmc_set_progress(viv_mcmc *m, viv_mcmc_progress_fn f, void *use
  * callback stopped the run.
  */
 VIV_API int viv_mcmc_set_log(viv_mcmc *m, viv_log_fn fn, void *user);
+/** The log callback and its `user` of viv_mcmc_set_log() into `*fn`, `*user` (NULL when silent): a
+ * host can mute the handle for a while and restore it.  VIV_EINVAL for a NULL argument. */
+VIV_API int viv_mcmc_get_log(const viv_mcmc *m, viv_log_fn *fn, void **user);
 /**@}*/
 
 /** @name Output and checkpoints */

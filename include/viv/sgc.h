@@ -275,6 +275,9 @@ VIV_API int viv_sgc_get_runs(const viv_sgc *s, size_t *runs);
  * silent.
  */
 VIV_API int viv_sgc_set_log(viv_sgc *s, viv_log_fn fn, void *user);
+/** The log callback and its `user` of viv_sgc_set_log() into `*fn`, `*user` (NULL when silent): a
+ * host can mute the handle for a while and restore it.  VIV_EINVAL for a NULL argument. */
+VIV_API int viv_sgc_get_log(const viv_sgc *s, viv_log_fn *fn, void **user);
 /**@}*/
 
 /**

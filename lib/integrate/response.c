@@ -57,6 +57,15 @@ int viv_response_set_log(viv_response *r, viv_log_fn fn, void *user)
     return VIV_OK;
 }
 
+int viv_response_get_log(const viv_response *r, viv_log_fn *fn, void **user)
+{
+    if (!r || !fn || !user)
+        return vivp_fail_null(NULL, __func__, !r ? "r" : !fn ? "fn" : "user");
+    *fn = r->log.fn;
+    *user = r->log.user;
+    return VIV_OK;
+}
+
 int viv_response_set_tolerances(viv_response *r, double rtol, double atol)
 {
     if (!r)

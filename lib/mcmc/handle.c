@@ -374,6 +374,15 @@ int viv_mcmc_set_log(viv_mcmc *m, viv_log_fn fn, void *user)
     return VIV_OK;
 }
 
+int viv_mcmc_get_log(const viv_mcmc *m, viv_log_fn *fn, void **user)
+{
+    if (!m || !fn || !user)
+        return vivp_fail_null(NULL, __func__, !m ? "m" : !fn ? "fn" : "user");
+    *fn = m->log.fn;
+    *user = m->log.user;
+    return VIV_OK;
+}
+
 /* Replace *dst by a copy of path (NULL clears). */
 static int set_path(viv_mcmc *m, char **dst, const char *path)
 {

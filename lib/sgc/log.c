@@ -9,6 +9,15 @@ int viv_sgc_set_log(viv_sgc *s, viv_log_fn fn, void *user)
     return VIV_OK;
 }
 
+int viv_sgc_get_log(const viv_sgc *s, viv_log_fn *fn, void **user)
+{
+    if (!s || !fn || !user)
+        return vivp_fail_null(NULL, __func__, !s ? "s" : !fn ? "fn" : "user");
+    *fn = s->log.fn;
+    *user = s->log.user;
+    return VIV_OK;
+}
+
 void vivp_sgc_log_stop(const viv_sgc *s)
 {
     switch (s->status) {
