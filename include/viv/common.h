@@ -97,6 +97,20 @@ VIV_API const char *viv_strerror(int code);
 VIV_API const char *viv_last_errmsg(void);
 
 /**
+ * Set the calling thread's last error (viv_last_errmsg()) to the message
+ * formatted from `fmt` as printf does, and return `status` (cut at 255
+ * bytes), so that `return viv_set_errmsg(VIV_EINVAL, "...", ...);` reads as
+ * one statement.  For host callbacks, whose message libviv quotes when
+ * they fail (viv_sgc_run(), viv_mcmc_loglik_fn), and for companion
+ * libraries (libviv_mpi).  A NULL `fmt` is VIV_EINVAL.
+ */
+VIV_API int viv_set_errmsg(int status, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+
+/**
  * Marks an export kept only for compatibility or for the library's own
  * tests: calling it warns at compile time (GCC, clang).
  */
