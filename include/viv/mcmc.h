@@ -258,6 +258,8 @@ VIV_API int viv_mcmc_get_chains(const viv_mcmc *m, int *chains);
 VIV_API int viv_mcmc_chains(const viv_mcmc *m);
 /** Iterations per chain, `>= 1` (the starting point is iteration 0). */
 VIV_API int viv_mcmc_set_samples(viv_mcmc *m, long samples);
+/** The iterations per chain of viv_mcmc_set_samples() into `*samples`; VIV_EINVAL for NULL. */
+VIV_API int viv_mcmc_get_samples(const viv_mcmc *m, long *samples);
 /**
  * Seed of the random streams: chain `k` uses a Mersenne twister seeded
  * from (`seed`, `k`), independent of the other chains and of threads.

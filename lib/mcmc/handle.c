@@ -301,6 +301,14 @@ int viv_mcmc_set_samples(viv_mcmc *m, long samples)
     return VIV_OK;
 }
 
+int viv_mcmc_get_samples(const viv_mcmc *m, long *samples)
+{
+    if (!m || !samples)
+        return vivp_fail_null(NULL, __func__, m ? "samples" : "m");
+    *samples = m->nsamples;
+    return VIV_OK;
+}
+
 int viv_mcmc_set_seed(viv_mcmc *m, unsigned long seed)
 {
     CHECK_HANDLE(m);
