@@ -71,7 +71,8 @@ $(shell mkdir -p $(B) && [ "$$(cat $(B)/flags 2>/dev/null)" = $(QUOTED_FLAGS) ] 
 endif
 FLAGS_STAMP := $(B)/flags
 
-LIB_SRC := $(sort $(wildcard lib/*/*.c))
+# lib/mpi/ is libviv_mpi's (mk/mpi.mk): libviv has no MPI in it.
+LIB_SRC := $(sort $(filter-out lib/mpi/%,$(wildcard lib/*/*.c)))
 LIB_OBJ := $(LIB_SRC:%.c=$(B)/obj/%.o)
 SONAME := libviv.so.$(VERSION_MAJOR)
 SHLIB := $(B)/lib/libviv.so.$(VERSION)
@@ -352,6 +353,9 @@ check: deps-test
 check-slow: deps-test
 	$(CHECK_MAKE) $(CHECK_SLOW)
 	@echo "make check-slow: all passed"
+
+# libviv_mpi, when an MPI compiler is found: it adds check-mpi to CHECK.
+include mk/mpi.mk
 
 # ------------------------------------------------------------------ riser
 # examples/riser/: the Delta Flume riser, an FE host over the public API (docs/riser.md).

@@ -1,9 +1,12 @@
 #!/bin/sh
-# ABI checks (docs/conventions.md, "ABI").  Usage: abi.sh SHLIB MAP BASELINE [HEADERS_DIR]
+# ABI checks (docs/conventions.md, "ABI").
+# Usage: abi.sh SHLIB MAP BASELINE [HEADERS_DIR [HEADER...]]
+# The headers (relative to HEADERS_DIR) are the library's public ones: by default libviv's,
+# viv.h and viv/*.h but viv/mpi.h, which is libviv_mpi's (abi.sh ... include viv/mpi.h).
 #  1. the exported functions (nm -D) and the names in the version script agree, both ways;
 #  2. every function declared in the public headers is marked VIV_API and is in the map,
 #     and each module's block of the map is in alphabetical order;
-#  3. the SONAME is libviv.so.<MAJOR> (libviv.so.0 for the 0.x series);
+#  3. the SONAME is <library>.so.<MAJOR> (libviv.so.0 for the 0.x series);
 #  4. abidiff against the committed baseline: incompatible changes or errors fail,
 #     additions are reported and accepted.
 set -u
@@ -11,6 +14,8 @@ SHLIB=${1:?usage: abi.sh SHLIB MAP BASELINE [HEADERS_DIR]}
 MAP=${2:?}
 BASELINE=${3:?}
 HEADERS=${4:-include}
+[ $# -gt 4 ] && shift 4 || set -- viv.h $(cd "$HEADERS" && ls viv/*.h | grep -v '^viv/mpi\.h$')
+PUBLIC=$(for h; do printf '%s ' "$HEADERS/$h"; done)
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 status=0
@@ -29,12 +34,12 @@ comm -13 "$T/nm" "$T/map" >"$T/missing"
 echo "abi: $(wc -l <"$T/nm" | tr -d ' ') exported functions, $(wc -l <"$T/map" | tr -d ' ') in the map"
 
 # Declarations in the headers: a line at column 0 naming viv_xxx( is a function declaration.
-for h in "$HEADERS"/viv.h "$HEADERS"/viv/*.h; do
+for h in $PUBLIC; do
     grep -E '^[A-Za-z_].*[ *]viv_[a-z0-9_]+\(' "$h" | grep -Ev '^(typedef|#)' |
         grep -Ev '^VIV_API ' | sed "s|^|$h: |"
 done >"$T/noapi"
 [ -s "$T/noapi" ] && bad "declared without VIV_API: $(cat "$T/noapi")"
-cat "$HEADERS"/viv.h "$HEADERS"/viv/*.h | grep -E '^VIV_API ' |
+cat $PUBLIC | grep -E '^VIV_API ' |
     sed -n 's/^[^(]*[ *]\(viv_[a-z0-9_]*\)(.*/\1/p' | sort -u >"$T/decl"
 comm -23 "$T/decl" "$T/map" >"$T/undeclared"
 [ -s "$T/undeclared" ] && bad "declared VIV_API but not in $MAP: $(tr '\n' ' ' <"$T/undeclared")"
@@ -52,7 +57,8 @@ done
 # SONAME from the major version in the header.
 major=$(sed -n 's/^#define VIV_VERSION_MAJOR //p' "$HEADERS/viv/common.h")
 soname=$(readelf -d "$SHLIB" | sed -n 's/.*(SONAME).*\[\(.*\)\]/\1/p')
-[ "$soname" = "libviv.so.$major" ] || bad "SONAME is '$soname', expected libviv.so.$major"
+lib=$(basename "$SHLIB" | sed 's/\.so.*//')
+[ "$soname" = "$lib.so.$major" ] || bad "SONAME is '$soname', expected $lib.so.$major"
 
 # abidiff exit status bits: 1 error, 2 usage error, 4 ABI change, 8 incompatible change.
 if [ ! -f "$BASELINE" ]; then

@@ -1,0 +1,156 @@
+/* viv_mpi_response_sweep: one task per U_r, each a one-row
+ * viv_response_sweep, which is the very run the serial sweep makes for
+ * that row (each row is independent of the others). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "mpi_impl.h"
+
+typedef struct {
+    viv_response *r;
+    const viv_model *model;
+    const double *ur;
+    double *out;
+    int *status;          /* rank 0: per row */
+    size_t first;         /* rank 0: the first failed row (n when none) */
+    int first_rank;
+    char first_msg[VIVP_MPI_MSG];
+} sweep_job;
+
+static int run_row(size_t t, const void *in, size_t in_size, vivp_mpi_buf *out, char *msg,
+                   vivp_mpi_farm *farm, void *user)
+{
+    (void)in, (void)in_size, (void)farm;
+    sweep_job *j = user;
+    if (vivp_mpi_buf_resize(out, sizeof(double) * VIV_NMEASURES) != VIV_OK)
+        return viv_set_errmsg(VIV_ENOMEM, "out of memory for a sweep row");
+    double row[VIV_NMEASURES];
+    int st = viv_response_sweep(j->r, j->model, j->ur + t, 1, row);
+    if (st)
+        snprintf(msg, VIVP_MPI_MSG, "%s", viv_response_errmsg(j->r));
+    memcpy(out->data, row, sizeof row);
+    return st;
+}
+
+static int take_row(size_t t, int rank, int status, const char *msg, const void *data,
+                    size_t size, void *user)
+{
+    sweep_job *j = user;
+    double *row = j->out + t * VIV_NMEASURES;
+    if (size == sizeof(double) * VIV_NMEASURES)
+        memcpy(row, data, size);
+    else
+        for (int k = 0; k < VIV_NMEASURES; k++)
+            row[k] = NAN;
+    j->status[t] = status;
+    if (status && t < j->first) {
+        j->first = t;
+        j->first_rank = rank;
+        snprintf(j->first_msg, sizeof j->first_msg, "%s", msg);
+    }
+    return VIV_OK;
+}
+
+/* This rank's arguments, and whether they are rank 0's. */
+static int check_args(MPI_Comm comm, const viv_response *r, const viv_model *model,
+                      const double *ur, size_t n, const double *out, char *msg)
+{
+    int rank;
+    MPI_Comm_rank(comm, &rank);
+    const char *fn = "viv_mpi_response_sweep";
+    int rc = VIV_OK;
+    if (!r || !model || (n && (!ur || !out)))
+        rc = viv_set_errmsg(VIV_EINVAL, "%s: %s is NULL on rank %d", fn,
+                            !r ? "r" : !model ? "model" : !ur ? "ur" : "out", rank);
+    for (size_t i = 0; rc == VIV_OK && i < n; i++)
+        if (!isfinite(ur[i]) || ur[i] < 0)
+            rc = viv_set_errmsg(VIV_EINVAL, "%s: ur[%zu] = %g is invalid: must be finite and >= 0",
+                                fn, i, ur[i]);
+    vivp_mpi_last_error(msg);
+    if ((rc = vivp_mpi_agree(comm, rc, msg)) != VIV_OK)
+        return rc;
+    /* Every rank sweeps rank 0's points: the same n and the same values. */
+    uint64_t n0 = n;
+    MPI_Bcast(&n0, 1, MPI_UINT64_T, 0, comm);
+    double *ur0 = n0 == n ? vivp_mpi_malloc(sizeof *ur0 * (n ? n : 1)) : NULL;
+    if (n0 != n)
+        rc = viv_set_errmsg(VIV_EINVAL, "%s: n = %zu on rank %d, %llu on rank 0", fn, n, rank,
+                            (unsigned long long)n0);
+    else if (!ur0)
+        rc = viv_set_errmsg(VIV_ENOMEM, "%s: out of memory on rank %d", fn, rank);
+    vivp_mpi_last_error(msg);
+    if ((rc = vivp_mpi_agree(comm, rc, msg)) != VIV_OK) {
+        free(ur0);
+        return rc;
+    }
+    if (n)
+        memcpy(ur0, ur, sizeof *ur0 * n);
+    vivp_mpi_bcast_doubles(comm, ur0, n);
+    if (n && memcmp(ur0, ur, sizeof *ur0 * n) != 0)
+        rc = viv_set_errmsg(VIV_EINVAL, "%s: ur on rank %d differs from rank 0's", fn, rank);
+    free(ur0);
+    vivp_mpi_last_error(msg);
+    return vivp_mpi_agree(comm, rc, msg);
+}
+
+int viv_mpi_response_sweep(viv_response *r, const viv_model *model, const double *ur, size_t n,
+                           double *out, MPI_Comm comm)
+{
+    MPI_Comm c;
+    int rc = vivp_mpi_open(comm, &c, __func__), rank, size;
+    if (rc)
+        return rc;
+    MPI_Comm_rank(c, &rank);
+    MPI_Comm_size(c, &size);
+    char msg[VIVP_MPI_MSG];
+    if ((rc = check_args(c, r, model, ur, n, out, msg)) != VIV_OK || n == 0) {
+        vivp_mpi_close(&c);
+        return rc;
+    }
+    if (size == 1) {
+        vivp_mpi_close(&c);
+        return viv_response_sweep(r, model, ur, n, out);
+    }
+    sweep_job j = {r, model, ur, out, NULL, n, 0, ""};
+    if (rank == 0 && !(j.status = vivp_mpi_malloc(sizeof *j.status * n)))
+        rc = viv_set_errmsg(VIV_ENOMEM, "%s: out of memory for %zu rows on rank 0", __func__, n);
+    vivp_mpi_last_error(msg);
+    if ((rc = vivp_mpi_agree(c, rc, msg)) != VIV_OK) {
+        vivp_mpi_close(&c);
+        return rc;
+    }
+    /* The runs log nothing (rank 0 logs the failed rows below, as the
+     * serial sweep does); each rank's callback is restored after. */
+    viv_log_fn log;
+    void *log_user;
+    viv_response_get_log(r, &log, &log_user);
+    viv_response_set_log(r, NULL, NULL);
+    for (size_t i = 0; rank == 0 && i < n; i++) {
+        j.status[i] = VIV_ENOMEM; /* a row no rank delivered */
+        for (int k = 0; k < VIV_NMEASURES; k++)
+            out[i * VIV_NMEASURES + k] = NAN;
+    }
+    vivp_mpi_tasks tasks = {NULL, run_row, take_row, &j};
+    rc = vivp_mpi_farm_run(c, n, &tasks, msg);
+    viv_response_set_log(r, log, log_user);
+    if (rank == 0) {
+        for (size_t i = 0; i < n; i++)
+            if (j.status[i] && log) {
+                char line[VIVP_MPI_MSG];
+                snprintf(line, sizeof line,
+                         "sweep: the run at U_r = %g (row %zu) failed (%s); its row is NaN", ur[i],
+                         i, viv_strerror(j.status[i]));
+                log(VIV_LOG_WARNING, line, log_user);
+            }
+        if (rc == VIV_OK && j.first < n) {
+            rc = j.status[j.first];
+            snprintf(msg, sizeof msg, "%.200s (on rank %d)", j.first_msg, j.first_rank);
+        }
+        free(j.status);
+    }
+    rc = vivp_mpi_decide(c, rc, msg);
+    vivp_mpi_bcast_doubles(c, out, n * VIV_NMEASURES);
+    vivp_mpi_close(&c);
+    return rc;
+}

@@ -1,0 +1,69 @@
+# libviv_mpi (include/viv/mpi.h, lib/mpi/, docs/mpi.md): the optional MPI companion library,
+# built when an MPI compiler wrapper ($(MPICC), default mpicc: Debian's libopenmpi-dev) is on
+# PATH.  It links libviv and MPI; libviv itself never sees MPI.  Included by the Makefile.
+#
+#   $(MPI_SHLIB), $(MPI_STLIB)   the library (part of make all when MPI is found)
+#   check-mpi                    its tests under mpirun -n 1, 2, 3 (test/mpi.sh), part of make
+#                                check when MPI is found; check-mpi-slow the heavier sizes
+#   check-abi-mpi                its ABI against abi/libviv_mpi.abi (abi-baseline-mpi)
+
+MPICC ?= mpicc
+HAVE_MPI := $(if $(shell command -v $(MPICC) 2>/dev/null),1)
+MPI_SRC := $(sort $(wildcard lib/mpi/*.c))
+MPI_OBJ := $(MPI_SRC:%.c=$(B)/obj/%.o)
+MPI_SONAME := libviv_mpi.so.$(VERSION_MAJOR)
+MPI_SHLIB := $(B)/lib/libviv_mpi.so.$(VERSION)
+MPI_STLIB := $(B)/lib/libviv_mpi.a
+# The wrapper around the build's own compiler (Open MPI reads OMPI_CC, MPICH MPICH_CC), so that
+# make check-clang builds libviv_mpi with clang too.
+MPI_CC = OMPI_CC=$(CC) MPICH_CC=$(CC) $(MPICC)
+MPI_LINK = $(MPI_CC) $(CFLAGS) $(LDFLAGS)
+# The MPI's own pkg-config module, for Requires: in viv-mpi.pc (none: the user's mpicc).
+MPI_PC := $(firstword $(foreach p,ompi-c mpich,$(shell pkg-config --exists $(p) 2>/dev/null && echo $(p))))
+
+ifeq ($(HAVE_MPI),1)
+all: $(MPI_SHLIB) $(MPI_STLIB)
+endif
+
+$(B)/obj/lib/mpi/%.o: lib/mpi/%.c $(FLAGS_STAMP) | deps-lib
+	@mkdir -p $(dir $@)
+	$(MPI_CC) $(VIV_CPPFLAGS) $(CPPFLAGS) $(VIV_CFLAGS) $(DEPFLAGS) -fPIC -fvisibility=hidden \
+	    -DVIV_BUILDING_LIBRARY -Ilib $(CFLAGS) -c $< -o $@
+
+$(MPI_SHLIB): $(MPI_OBJ) lib/libviv_mpi.map $(SHLIB)
+	@mkdir -p $(dir $@)
+	$(MPI_LINK) -shared -Wl,-soname,$(MPI_SONAME) -Wl,--version-script=lib/libviv_mpi.map \
+	    -Wl,--no-undefined -o $@ $(MPI_OBJ) -L$(B)/lib -lviv $(LDLIBS)
+	ln -sf libviv_mpi.so.$(VERSION) $(B)/lib/$(MPI_SONAME)
+	ln -sf $(MPI_SONAME) $(B)/lib/libviv_mpi.so
+
+$(MPI_STLIB): $(MPI_OBJ)
+	@mkdir -p $(dir $@)
+	rm -f $@ && ar rcs $@ $(MPI_OBJ)
+
+# test/test_mpi.c: one program, run on every rank by mpirun (test/mpi.sh).  It links both
+# static libraries, to reach the test-only allocation hooks of each (vivp_alloc_fail_at,
+# vivp_mpi_alloc_fail_at), with which it makes one rank run out of memory.
+$(B)/test/mpi/test_mpi: test/mpi/test_mpi.c $(MPI_STLIB) $(STLIB) $(FLAGS_STAMP) | deps-test
+	@mkdir -p $(dir $@)
+	$(MPI_CC) $(VIV_CPPFLAGS) $(CPPFLAGS) $(VIV_CFLAGS) $(DEPFLAGS) -Ilib -Itest $(CFLAGS) \
+	    $(LDFLAGS) -o $@ $< $(MPI_STLIB) $(STLIB) $(OMPFLAGS) $(LDLIBS_LIB) $(LDLIBS)
+
+.PHONY: check-mpi check-mpi-slow check-abi-mpi abi-baseline-mpi
+check-mpi: $(B)/test/mpi/test_mpi
+	sh test/mpi.sh $(B)/test/mpi/test_mpi
+check-mpi-slow: $(B)/test/mpi/test_mpi
+	VIV_TEST_TIER=slow sh test/mpi.sh $(B)/test/mpi/test_mpi
+
+check-abi-mpi: $(MPI_SHLIB)
+	sh test/abi.sh $(MPI_SHLIB) lib/libviv_mpi.map abi/libviv_mpi.abi include viv/mpi.h
+abi-baseline-mpi: $(MPI_SHLIB)
+	@mkdir -p abi
+	abidw --no-corpus-path --headers-dir include --out-file abi/libviv_mpi.abi $(MPI_SHLIB)
+
+ifeq ($(HAVE_MPI),1)
+CHECK += check-mpi check-abi-mpi
+CHECK_SLOW += check-mpi-slow
+endif
+
+-include $(MPI_OBJ:.o=.d) $(B)/test/mpi/test_mpi.d
