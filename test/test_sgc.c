@@ -731,6 +731,11 @@ static void test_ask_tell_matches_driver(void **state)
     double ma, mb, va, vb;
     assert_true(batches > 3);
     assert_int_equal(grid_size(a), grid_size(b));
+    size_t ra = 0, rb = 0; /* the host's runs count as the driver's */
+    assert_int_equal(viv_sgc_get_runs(a, &ra), VIV_OK);
+    assert_int_equal(viv_sgc_get_runs(b, &rb), VIV_OK);
+    assert_int_equal(ra, grid_size(a));
+    assert_int_equal(rb, ra);
     assert_int_equal(viv_sgc_mean(a, &ma), VIV_OK);
     assert_int_equal(viv_sgc_mean(b, &mb), VIV_OK);
     assert_int_equal(viv_sgc_variance(a, &va), VIV_OK);
@@ -785,6 +790,9 @@ static void check_round_trip(viv_sgc *s, const char *tag)
     assert_int_equal(viv_sgc_save(s, path), VIV_OK);
     viv_sgc *t;
     assert_int_equal(viv_sgc_load(&t, path, err, sizeof err), VIV_OK);
+    size_t runs = 1;
+    assert_int_equal(viv_sgc_get_runs(t, &runs), VIV_OK);
+    assert_int_equal(runs, 0); /* a loaded surrogate ran nothing */
     int d, m;
     assert_int_equal(viv_sgc_get_size(t, &d, &m), VIV_OK);
     enum { N = 500 };
@@ -1089,6 +1097,9 @@ static void test_callback_error_names_the_point(void **state)
     size_t n;
     assert_int_equal(viv_sgc_grid_needed(s, &n), VIV_OK);
     assert_int_equal(n, 13); /* nothing loaded */
+    size_t runs = 0;
+    assert_int_equal(viv_sgc_get_runs(s, &runs), VIV_OK);
+    assert_int_equal(runs, 13); /* but the failed batch's runs were made */
     assert_int_equal(viv_sgc_run(s, nonfinite_cb, NULL, 0), VIV_ENONFINITE);
     assert_non_null(strstr(viv_sgc_errmsg(s), "nan"));
     assert_non_null(strstr(viv_sgc_errmsg(s), "p = [0, -1]"));
@@ -1097,6 +1108,12 @@ static void test_callback_error_names_the_point(void **state)
         v[k] = k == 4 ? INFINITY : 1.0;
     assert_int_equal(viv_sgc_grid_load_values(s, v), VIV_ENONFINITE);
     assert_non_null(strstr(viv_sgc_errmsg(s), "point 4"));
+    assert_int_equal(viv_sgc_get_runs(s, &runs), VIV_OK);
+    assert_int_equal(runs, 26); /* values refused by load_values are not counted */
+    v[4] = 1.0;
+    assert_int_equal(viv_sgc_grid_load_values(s, v), VIV_OK);
+    assert_int_equal(viv_sgc_get_runs(s, &runs), VIV_OK);
+    assert_int_equal(runs, 39);
     assert_int_equal(viv_sgc_run(s, NULL, NULL, 0), VIV_EINVAL);
     assert_int_equal(viv_sgc_run(s, failing_cb, NULL, 4), VIV_EINVAL);
     viv_sgc_grid_free(s);

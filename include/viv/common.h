@@ -97,6 +97,27 @@ VIV_API const char *viv_strerror(int code);
 VIV_API const char *viv_last_errmsg(void);
 
 /**
+ * Marks a printf-like function (GCC, clang): argument `f` is the format,
+ * the variable arguments start at `a`, so that the compiler checks them.
+ */
+#if defined(__GNUC__)
+#define VIV_PRINTF_FORMAT(f, a) __attribute__((format(printf, f, a)))
+#else
+#define VIV_PRINTF_FORMAT(f, a)
+#endif
+
+/**
+ * Record a message (printf-like `fmt`, cut to the library's message size)
+ * as the calling thread's last error, read with viv_last_errmsg(), and
+ * return `status` unchanged: for a host's callback that fails without a
+ * libviv call of its own (a chain runner, viv_mcmc_set_runner()) and for
+ * companion libraries (libviv_mpi), so that `return viv_set_errmsg(VIV_EIO,
+ * "rank %d: ...", rank);` reports like the library's own failures.  The
+ * arguments may point at viv_last_errmsg().  Never fails.
+ */
+VIV_API int viv_set_errmsg(int status, const char *fmt, ...) VIV_PRINTF_FORMAT(2, 3);
+
+/**
  * Marks an export kept only for compatibility or for the library's own
  * tests: calling it warns at compile time (GCC, clang).
  */

@@ -264,7 +264,14 @@ VIV_API int viv_sgc_grid_weights(viv_sgc *s, double *weights);
  * Every failed point of the batch is also logged (viv_sgc_set_log()).
  */
 VIV_API int viv_sgc_run(viv_sgc *s, viv_sgc_fn fn, void *user, int flags);
-/** Model runs (callback calls) made by viv_sgc_run() since the grid was chosen. */
+/**
+ * Model runs since the grid was chosen into `*runs`: the points whose values
+ * viv_sgc_grid_load_values() loaded (viv_sgc_run() loads through it), plus
+ * every point of a viv_sgc_run() batch that failed (its callbacks ran, its
+ * values were not loaded), so that a host that evaluates the points itself
+ * (ask/tell, libviv_mpi) counts the same runs as viv_sgc_run().  A handle
+ * from viv_sgc_load() starts at 0.
+ */
 VIV_API int viv_sgc_get_runs(const viv_sgc *s, size_t *runs);
 /**
  * Log callback (NULL: silent, the default), called in the calling thread:

@@ -71,6 +71,17 @@ int vivp_fail(char *buf, int code, const char *fmt, ...)
     return code;
 }
 
+int viv_set_errmsg(int status, const char *fmt, ...)
+{
+    char msg[VIV_ERRMSG_SIZE]; /* formatted aside: an argument may be the last error */
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt ? fmt : "", ap);
+    va_end(ap);
+    memcpy(last_error, msg, sizeof msg);
+    return status;
+}
+
 int vivp_fail_null(char *buf, const char *fn, const char *what)
 {
     return vivp_fail(buf, VIV_EINVAL, "%s: %s is NULL", fn, what);

@@ -13,7 +13,7 @@ static int run_batch(viv_sgc *s, viv_sgc_fn fn, void *user, int nt)
     size_t n = s->np - s->nloaded, d = (size_t)s->dim, m = (size_t)s->nout;
     double *param = vivp_malloc(n * d * sizeof *param), *out = vivp_malloc(n * m * sizeof *out);
     int *status = vivp_malloc(n * sizeof *status);
-    int rc = VIV_OK;
+    int rc = VIV_OK, evaluated = 0;
     (void)nt; /* unused without OpenMP */
     if (!param || !out || !status) {
         rc = vivp_fail(s->err, VIV_ENOMEM, "out of memory for a batch of %zu points", n);
@@ -39,7 +39,7 @@ static int run_batch(viv_sgc *s, viv_sgc_fn fn, void *user, int nt)
             }
         }
     }
-    s->runs += n;
+    evaluated = 1;
     for (size_t k = 0; k < n; k++)
         if (status[k]) {
             char at[200];
@@ -70,8 +70,11 @@ static int run_batch(viv_sgc *s, viv_sgc_fn fn, void *user, int nt)
                 goto done;
             }
     }
-    rc = viv_sgc_grid_load_values(s, out);
+    rc = viv_sgc_grid_load_values(s, out); /* counts the batch's runs */
+    evaluated = 0;
 done:
+    if (evaluated) /* a failed batch's runs were made all the same */
+        s->runs += n;
     free(param);
     free(out);
     free(status);

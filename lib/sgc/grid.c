@@ -322,6 +322,7 @@ int viv_sgc_grid_load_values(viv_sgc *s, const double *values)
                             k % m, s->nloaded + k / m, at, values[k]);
         }
     memcpy(s->val + s->nloaded * m, values, n * m * sizeof *values);
+    s->runs += n; /* the host's runs count as viv_sgc_run's (driver.c) */
     for (size_t k = 0; k < n * m; k++)
         s->scale[k % m] = fmax(s->scale[k % m], fabs(values[k]));
     s->batch_first = s->nloaded;

@@ -436,6 +436,7 @@ static int read_points(viv_sgc *s, cursor *c, size_t np)
     if (rc == 0) {
         s->status = VIV_SGC_NEEDS_VALUES;
         rc = viv_sgc_grid_load_values(s, vals);
+        s->runs = 0; /* a loaded surrogate has made no model run */
         if (rc)
             vivp_fail(c->err, rc, "%s", s->err);
     }
