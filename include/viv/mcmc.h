@@ -327,6 +327,21 @@ VIV_API int viv_mcmc_set_output(viv_mcmc *m, const char *path);
  * same machine type and library version.
  */
 VIV_API int viv_mcmc_set_checkpoint(viv_mcmc *m, const char *path, long every);
+/**
+ * The sample stream's file name of viv_mcmc_set_output() (owned by the
+ * handle, valid until it is set again or the handle freed; NULL if none)
+ * into `*path`.
+ * @return 0, VIV_EINVAL (NULL `m` or `path`; `*path` is then unchanged).
+ */
+VIV_API int viv_mcmc_get_output(const viv_mcmc *m, const char **path);
+/**
+ * The checkpoint of viv_mcmc_set_checkpoint(): its file name (owned by the
+ * handle, as for viv_mcmc_get_output(); NULL if none) into `*path` and the
+ * interval last set (0 if viv_mcmc_set_checkpoint() was never called) into
+ * `*every`.
+ * @return 0, VIV_EINVAL (a NULL argument; the outputs are then unchanged).
+ */
+VIV_API int viv_mcmc_get_checkpoint(const viv_mcmc *m, const char **path, long *every);
 /**@}*/
 
 /** @name Running */
@@ -361,6 +376,105 @@ VIV_API int viv_mcmc_get_iterations(const viv_mcmc *m, long *iterations);
  * kept for compatibility.
  */
 VIV_API long viv_mcmc_iterations(const viv_mcmc *m);
+/**@}*/
+
+/** @name Moving chains between processes
+ * A host that advances the chains itself -- on other processes or machines
+ * (libviv_mpi), or in its own scheduler -- gets the numbers of viv_mcmc_run()
+ * to the bit: a chain is advanced by viv_mcmc_run_chain() on any handle of
+ * the same configuration, and its state and samples travel between handles
+ * as a blob (viv_mcmc_export_chain(), viv_mcmc_import_chain()).  A runner
+ * (viv_mcmc_set_runner()) puts that inside viv_mcmc_run() and
+ * viv_mcmc_resume(), which keep streaming, checkpoints and progress.  Each
+ * chain holds the samples of a range of iterations `[first, count)`
+ * (viv_mcmc_get_chain_iterations()); after a run every chain holds
+ * `[0, iterations)`.  The results calls need every chain to hold
+ * `[0, iterations)` and refuse with VIV_ESTATE, naming the chain, when one
+ * does not.  These calls, like every call on a handle, are made by one
+ * thread at a time. */
+/**@{*/
+/**
+ * Advances every chain over the iterations `[from, to)` for viv_mcmc_run()
+ * and viv_mcmc_resume() (one block: viv_mcmc_set_block()), in the thread
+ * that called them: when it returns 0, every chain of `m` must hold
+ * `[0, to)` -- advanced by viv_mcmc_run_chain() on `m`, or imported
+ * (viv_mcmc_import_chain()) after it was advanced elsewhere from its export.
+ * A nonzero return stops the run with that status and the calling thread's
+ * viv_last_errmsg() as its message (viv_set_errmsg()).  Iteration 0 is made
+ * by the run itself, before the first block.
+ */
+typedef int (*viv_mcmc_runner_fn)(viv_mcmc *m, long from, long to, void *user);
+/**
+ * Let `fn` advance the chains of viv_mcmc_run() and viv_mcmc_resume() block
+ * by block, instead of the OpenMP loop (NULL, the default: the loop).  After
+ * each call the run checks, in chain order, that no chain's target returned
+ * VIV_EBUDGET (else it stops with the error the loop would give,
+ * #viv_mcmc_loglik_fn) and that every chain holds `[0, to)` (else
+ * VIV_ESTATE naming the chain); a failed block is not kept, as in the loop.
+ * Then it streams, checkpoints and reports progress as usual: the output
+ * file, the checkpoint and every sample are those of a run without a
+ * runner, bit for bit, whatever advanced the chains.
+ * @return 0, VIV_EINVAL (NULL `m`).
+ */
+VIV_API int viv_mcmc_set_runner(viv_mcmc *m, viv_mcmc_runner_fn fn, void *user);
+/**
+ * Advance chain `chain` to `to` iterations (`1 <= to <= samples`,
+ * not fewer than it holds), in the calling thread, without output,
+ * checkpoint, progress or log: first iteration 0 (start, log-posterior) if
+ * the chain has none, exactly as viv_mcmc_run() makes it, then the same
+ * steps as the run.  A handle without run state (before any run, or after
+ * viv_mcmc_set_chains()) is first checked and prepared as a run is (the
+ * configuration, the memory limit, the target; every chain allocated with
+ * no iterations).  The chain then holds `[first, to)`; on every chain
+ * advanced from 0 to the end, the results are those of viv_mcmc_run().
+ * @return 0, VIV_EINVAL (NULL `m`, `chain` or `to` out of range), the
+ * errors of viv_mcmc_run() before it starts, VIV_ENONFINITE (the start), and
+ * VIV_EBUDGET when the chain's target returned it (#viv_mcmc_loglik_fn):
+ * the chain then takes no further step, here or on the handles it is
+ * exported to, and the message is the one the run would give.
+ */
+VIV_API int viv_mcmc_run_chain(viv_mcmc *m, int chain, long to);
+/**
+ * The iterations whose samples `m` holds of chain `chain`: `[*first,
+ * *count)`, the chain's state being that after iteration `*count - 1`
+ * (0, 0 before any run).
+ * @return 0, VIV_EINVAL (a NULL argument, `chain` out of range; the outputs
+ * are then unchanged).  The message is in viv_last_errmsg() only.
+ */
+VIV_API int viv_mcmc_get_chain_iterations(const viv_mcmc *m, int chain, long *first,
+                                          long *count);
+/**
+ * Export chain `chain` into `buf`: its complete state after its last
+ * iteration (what a checkpoint saves of it, its target's VIV_EBUDGET status
+ * and message, and its last failure reason for the log) and its samples
+ * `[from, count)`, `first <= from <= count` (viv_mcmc_get_chain_iterations();
+ * `from = count` sends the state alone).  `*needed` (may be NULL when `buf`
+ * is not) gets the size of the blob; with `buf` NULL nothing else is done.
+ * The blob is binary, tagged with the hash of the configuration (the
+ * checkpoint's) and closed by a checksum; it is for a handle of the same
+ * configuration on the same machine type and library version.
+ * @return 0, VIV_EINVAL (NULL `m`, `chain` or `from` out of range, `size`
+ * below `*needed`: nothing written), VIV_ESTATE (the chain has no
+ * iterations).  The message is in viv_last_errmsg() only.
+ */
+VIV_API int viv_mcmc_export_chain(const viv_mcmc *m, int chain, long from, void *buf,
+                                  size_t size, size_t *needed);
+/**
+ * Install the blob `buf` of `size` bytes (viv_mcmc_export_chain()) as chain
+ * `chain`: its state, and its samples `[from, count)` over the chain's;
+ * the chain then holds `[first', count)`, `first'` being the chain's own
+ * first (or `from`, if smaller) when `from` is not past what the chain
+ * held, else `from`.  A handle without run state is prepared as by
+ * viv_mcmc_run_chain().  Every field is checked first, by the checks of a
+ * checkpoint's (viv_mcmc_resume()).
+ * @return 0, VIV_EINVAL (NULL `m` or `buf`, `chain` out of range, a blob of
+ * another configuration or of another chain), VIV_EFORMAT (not a chain
+ * blob, truncated, damaged, or a field no chain of this configuration can
+ * hold, named in the message), VIV_ENOMEM, the errors of
+ * viv_mcmc_run_chain() preparing the handle; on failure the handle is
+ * unchanged.
+ */
+VIV_API int viv_mcmc_import_chain(viv_mcmc *m, int chain, const void *buf, size_t size);
 /**@}*/
 
 /** @name Results (after a run; `burn` leading iterations of every chain dropped) */

@@ -46,8 +46,50 @@ void vivp_chains_free(viv_mcmc *m)
 void vivp_chains_install(viv_mcmc *m, viv_chain *c, long done)
 {
     vivp_chains_free(m);
+    for (int k = 0; k < m->nchains; k++) {
+        c[k].first = 0;
+        c[k].count = done;
+    }
     m->chains = c;
     m->done = done;
+}
+
+void vivp_chains_update_done(viv_mcmc *m)
+{
+    long done = m->chains[0].count;
+    for (int k = 1; k < m->nchains; k++)
+        if (m->chains[k].count < done)
+            done = m->chains[k].count;
+    m->done = done;
+}
+
+int vivp_chains_require_held(const viv_mcmc *m)
+{
+    if (!m->chains)
+        return vivp_fail(NULL, VIV_ESTATE, "no samples: run the sampler first");
+    for (int k = 0; k < m->nchains; k++) {
+        const viv_chain *c = &m->chains[k];
+        if (c->count < 1)
+            return vivp_fail(NULL, VIV_ESTATE,
+                             "chain %d has no iterations yet: run or import it first", k);
+        if (c->first != 0)
+            return vivp_fail(NULL, VIV_ESTATE,
+                             "chain %d holds iterations %ld ... %ld only, not from 0: import its "
+                             "samples from iteration 0 first",
+                             k, c->first, c->count - 1);
+    }
+    return VIV_OK;
+}
+
+int vivp_chain_alloc_state(const viv_mcmc *m, viv_chain *c)
+{
+    size_t d = (size_t)m->d;
+    c->x = vivp_calloc(d, sizeof(double));
+    c->mean = vivp_calloc(d, sizeof(double));
+    c->cov = vivp_calloc(d * d, sizeof(double));
+    c->chol = vivp_calloc(d * d, sizeof(double));
+    c->rng = vivp_rng_new();
+    return c->x && c->mean && c->cov && c->chol && c->rng ? 0 : -1;
 }
 
 viv_chain *vivp_chains_alloc(const viv_mcmc *m)
@@ -58,14 +100,10 @@ viv_chain *vivp_chains_alloc(const viv_mcmc *m)
         return NULL;
     for (int k = 0; k < m->nchains; k++) {
         viv_chain *ck = &c[k];
-        ck->x = vivp_calloc(d, sizeof(double));
-        ck->mean = vivp_calloc(d, sizeof(double));
-        ck->cov = vivp_calloc(d * d, sizeof(double));
-        ck->chol = vivp_calloc(d * d, sizeof(double));
+        int bad = vivp_chain_alloc_state(m, ck);
         ck->work = vivp_calloc(work_size(m), sizeof(double));
         ck->samples = vivp_malloc(sizeof(double) * (d + 1) * (size_t)m->nsamples);
-        ck->rng = vivp_rng_new();
-        if (!ck->x || !ck->mean || !ck->cov || !ck->chol || !ck->work || !ck->samples || !ck->rng) {
+        if (bad || !ck->work || !ck->samples) {
             vivp_chains_destroy(c, m->nchains);
             return NULL;
         }
@@ -101,12 +139,14 @@ static int fatal_error(viv_mcmc *m, const viv_chain *c, int k)
                      c->fatal_msg[0] ? c->fatal_msg : viv_strerror(c->fatal));
 }
 
-/* Iteration 0 of chain k: its stream, start, log-posterior and proposal. */
-static int chain_init(viv_mcmc *m, viv_chain *c, int k, const double *L0)
+/* Iteration 0 of chain k: its stream, start and log-posterior; its
+ * proposal factor is the initial one already (prepare_chains).  The one
+ * initialisation of viv_mcmc_run (every chain, in the calling thread) and
+ * of viv_mcmc_run_chain (a chain without iterations). */
+static int chain_init(viv_mcmc *m, viv_chain *c, int k)
 {
     int d = m->d;
     gsl_rng_set(c->rng, chain_seed(m->seed, k));
-    memcpy(c->chol, L0, sizeof *L0 * d * d);
     int ok = 0;
     if (m->start_set[k]) {
         memcpy(c->x, m->starts + (size_t)k * d, sizeof *c->x * d);
@@ -156,9 +196,44 @@ static int check_config(viv_mcmc *m)
     return VIV_OK;
 }
 
-static int init_chains(viv_mcmc *m, viv_chain **out)
+/* VIV_EBUDGET when a run (or, with `resume`, a resume, which also holds
+ * the checkpoint file in memory) would need more than the memory limit:
+ * checked before anything is allocated.  In doubles, which cannot overflow. */
+static int check_memory(viv_mcmc *m, int resume)
+{
+    double d = m->d, values = (d + 1) * (double)m->nsamples * m->nchains;
+    double per_chain = 8 * (4 * d + 4 * d * d + (double)m->gauss.n) + 5120;
+    double bytes = 8 * values * (resume ? 2 : 1) + per_chain * m->nchains;
+    if (bytes <= (double)m->memory_limit)
+        return VIV_OK;
+    const double gib = 1073741824.0;
+    return vivp_fail(m->err, VIV_EBUDGET,
+                     "the %s needs about %.3g GiB (%d chains x %ld iterations x %d values x 8 "
+                     "bytes, every sample kept in memory%s), over the memory limit of %.3g GiB "
+                     "(viv_mcmc_set_memory_limit)",
+                     resume ? "resume" : "run", bytes / gib, m->nchains, m->nsamples, m->d + 1,
+                     resume ? ", twice while the checkpoint is read" : "",
+                     (double)m->memory_limit / gib);
+}
+
+/* The target's own preparation for this run (the VIV workspaces). */
+static int prepare_target(viv_mcmc *m)
+{
+    if (m->target == TARGET_GAUSSIAN && m->gauss.prepare)
+        return m->gauss.prepare(m, m->gauss.user);
+    return VIV_OK;
+}
+
+/* A run's chains before iteration 0: the configuration and the memory
+ * checked, the target prepared, every chain allocated with the initial
+ * proposal factor. */
+static int prepare_chains(viv_mcmc *m, viv_chain **out)
 {
     int d = m->d, rc = check_config(m);
+    if (rc == 0)
+        rc = check_memory(m, 0);
+    if (rc == 0)
+        rc = prepare_target(m);
     if (rc != 0)
         return rc;
     viv_chain *c = vivp_chains_alloc(m);
@@ -177,7 +252,7 @@ static int init_chains(viv_mcmc *m, viv_chain **out)
                  "the initial proposal covariance is not positive definite: regularised with a "
                  "diagonal jitter");
     for (int k = 0; k < m->nchains && rc == 0; k++)
-        rc = chain_init(m, &c[k], k, cov + d * d);
+        memcpy(c[k].chol, cov + d * d, sizeof *cov * d * d);
     free(cov);
     if (rc != 0) {
         vivp_chains_destroy(c, m->nchains);
@@ -185,6 +260,17 @@ static int init_chains(viv_mcmc *m, viv_chain **out)
     }
     *out = c;
     return VIV_OK;
+}
+
+int vivp_chains_ensure(viv_mcmc *m)
+{
+    viv_chain *c = NULL;
+    if (m->chains)
+        return VIV_OK;
+    int rc = prepare_chains(m, &c);
+    if (rc == 0)
+        vivp_chains_install(m, c, 0);
+    return rc;
 }
 
 static int thread_count(const viv_mcmc *m)
@@ -205,9 +291,13 @@ static void run_block(viv_mcmc *m, long from, long to)
     int nt = thread_count(m);
     (void)nt;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
-    for (int k = 0; k < m->nchains; k++)
-        for (long it = from; it < to && !m->chains[k].fatal; it++)
-            vivp_mcmc_step(m, &m->chains[k], k, it);
+    for (int k = 0; k < m->nchains; k++) {
+        viv_chain *c = &m->chains[k];
+        long it = from;
+        for (; it < to && !c->fatal; it++)
+            vivp_mcmc_step(m, c, k, it);
+        c->count = it;
+    }
 }
 
 /* The first chain (in index order, whatever the threads) whose target
@@ -217,6 +307,33 @@ static int first_fatal(viv_mcmc *m)
     for (int k = 0; k < m->nchains; k++)
         if (m->chains[k].fatal)
             return fatal_error(m, &m->chains[k], k);
+    return VIV_OK;
+}
+
+/* The block [from, to) through the host's runner: its error as it is, or
+ * the first fatal chain's as the threads would give it, or VIV_ESTATE
+ * when a chain does not hold [0, to) after it. */
+static int run_block_by_runner(viv_mcmc *m, long from, long to)
+{
+    vivp_clear_errmsg();
+    int rc = m->runner(m, from, to, m->runner_user);
+    m->done = from; /* whatever run_chain and import_chain made of it */
+    if (rc != 0) {
+        const char *why = viv_last_errmsg();
+        return *why ? vivp_fail(m->err, rc, "%s", why)
+                    : vivp_fail(m->err, rc, "the chain runner failed on iterations %ld ... %ld: %s",
+                                from, to - 1, viv_strerror(rc));
+    }
+    if ((rc = first_fatal(m)) != 0)
+        return rc;
+    for (int k = 0; k < m->nchains; k++) {
+        const viv_chain *c = &m->chains[k];
+        if (c->first != 0 || c->count != to)
+            return vivp_fail(m->err, VIV_ESTATE,
+                             "chain %d: the chain runner left iterations %ld ... %ld, not 0 ... %ld "
+                             "(every chain must reach %ld in the block %ld ... %ld)",
+                             k, c->first, c->count - 1, to - 1, to, from, to - 1);
+    }
     return VIV_OK;
 }
 
@@ -264,8 +381,13 @@ static int run_blocks(viv_mcmc *m, FILE *out)
             to = m->nsamples;
         long failed0, nonfinite0;
         count_failures(m, &failed0, &nonfinite0);
-        run_block(m, from, to);
-        if ((rc = first_fatal(m)) != 0)
+        if (m->runner)
+            rc = run_block_by_runner(m, from, to);
+        else {
+            run_block(m, from, to);
+            rc = first_fatal(m);
+        }
+        if (rc != 0)
             break; /* the block is not kept: done stays at its start */
         log_failures(m, from, to, failed0, nonfinite0);
         m->done = to;
@@ -301,48 +423,18 @@ static int continue_run(viv_mcmc *m)
     return rc;
 }
 
-/* VIV_EBUDGET when a run (or, with `resume`, a resume, which also holds
- * the checkpoint file in memory) would need more than the memory limit:
- * checked before anything is allocated.  In doubles, which cannot overflow. */
-static int check_memory(viv_mcmc *m, int resume)
-{
-    double d = m->d, values = (d + 1) * (double)m->nsamples * m->nchains;
-    double per_chain = 8 * (4 * d + 4 * d * d + (double)m->gauss.n) + 5120;
-    double bytes = 8 * values * (resume ? 2 : 1) + per_chain * m->nchains;
-    if (bytes <= (double)m->memory_limit)
-        return VIV_OK;
-    const double gib = 1073741824.0;
-    return vivp_fail(m->err, VIV_EBUDGET,
-                     "the %s needs about %.3g GiB (%d chains x %ld iterations x %d values x 8 "
-                     "bytes, every sample kept in memory%s), over the memory limit of %.3g GiB "
-                     "(viv_mcmc_set_memory_limit)",
-                     resume ? "resume" : "run", bytes / gib, m->nchains, m->nsamples, m->d + 1,
-                     resume ? ", twice while the checkpoint is read" : "",
-                     (double)m->memory_limit / gib);
-}
-
-/* The target's own preparation for this run (the VIV workspaces). */
-static int prepare_target(viv_mcmc *m)
-{
-    if (m->target == TARGET_GAUSSIAN && m->gauss.prepare)
-        return m->gauss.prepare(m, m->gauss.user);
-    return VIV_OK;
-}
-
 int viv_mcmc_run(viv_mcmc *m)
 {
     if (!m)
         return vivp_fail_null(NULL, __func__, "m");
     viv_chain *c = NULL;
-    int rc = check_config(m);
-    if (rc == 0)
-        rc = check_memory(m, 0);
-    if (rc == 0)
-        rc = prepare_target(m);
-    if (rc == 0)
-        rc = init_chains(m, &c);
-    if (rc != 0)
+    int rc = prepare_chains(m, &c);
+    for (int k = 0; k < m->nchains && rc == 0; k++)
+        rc = chain_init(m, &c[k], k);
+    if (rc != 0) {
+        vivp_chains_destroy(c, m->nchains);
         return rc;
+    }
     vivp_chains_install(m, c, 1);
     return continue_run(m);
 }
@@ -359,4 +451,49 @@ int viv_mcmc_resume(viv_mcmc *m, const char *path)
     if (rc == 0)
         rc = vivp_checkpoint_read(m, path);
     return rc == 0 ? continue_run(m) : rc;
+}
+
+int viv_mcmc_set_runner(viv_mcmc *m, viv_mcmc_runner_fn fn, void *user)
+{
+    if (!m)
+        return vivp_fail_null(NULL, __func__, "m");
+    m->runner = fn;
+    m->runner_user = fn ? user : NULL;
+    return VIV_OK;
+}
+
+/* One chain on its own, the calling thread: iteration 0 as viv_mcmc_run
+ * makes it, then the same steps as the parallel loop, so that the chain is
+ * the same to the bit whoever advances it. */
+int viv_mcmc_run_chain(viv_mcmc *m, int chain, long to)
+{
+    if (!m)
+        return vivp_fail_null(NULL, __func__, "m");
+    if (chain < 0 || chain >= m->nchains)
+        return vivp_fail(m->err, VIV_EINVAL, "%s: chain %d outside 0..%d", __func__, chain,
+                         m->nchains - 1);
+    if (to < 1 || to > m->nsamples)
+        return vivp_fail(m->err, VIV_EINVAL, "%s: to = %ld outside 1..%ld", __func__, to,
+                         m->nsamples);
+    int rc = vivp_chains_ensure(m);
+    if (rc != 0)
+        return rc;
+    viv_chain *c = &m->chains[chain];
+    if (c->fatal)
+        return fatal_error(m, c, chain);
+    if (to < c->count)
+        return vivp_fail(m->err, VIV_EINVAL, "%s: chain %d holds %ld iterations already, more "
+                         "than to = %ld", __func__, chain, c->count, to);
+    if (c->count == 0) {
+        if ((rc = chain_init(m, c, chain)) != 0)
+            return rc;
+        c->first = 0;
+        c->count = 1;
+    }
+    long it = c->count;
+    for (; it < to && !c->fatal; it++)
+        vivp_mcmc_step(m, c, chain, it);
+    c->count = it;
+    vivp_chains_update_done(m);
+    return c->fatal ? fatal_error(m, c, chain) : VIV_OK;
 }

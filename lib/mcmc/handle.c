@@ -105,6 +105,18 @@ int viv_mcmc_get_iterations(const viv_mcmc *m, long *iterations)
     return VIV_OK;
 }
 
+int viv_mcmc_get_chain_iterations(const viv_mcmc *m, int chain, long *first, long *count)
+{
+    if (!m || !first || !count)
+        return vivp_fail_null(NULL, __func__, !m ? "m" : !first ? "first" : "count");
+    if (chain < 0 || chain >= m->nchains)
+        return vivp_fail(NULL, VIV_EINVAL, "%s: chain %d outside 0..%d", __func__, chain,
+                         m->nchains - 1);
+    *first = m->chains ? m->chains[chain].first : 0;
+    *count = m->chains ? m->chains[chain].count : 0;
+    return VIV_OK;
+}
+
 static int bad_index(viv_mcmc *m, int i)
 {
     return vivp_fail(m->err, VIV_EINVAL, "parameter index %d outside 0..%d", i, m->d - 1);
@@ -405,4 +417,21 @@ int viv_mcmc_set_checkpoint(viv_mcmc *m, const char *path, long every)
     if (rc == 0)
         m->ckpt_every = every;
     return rc;
+}
+
+int viv_mcmc_get_output(const viv_mcmc *m, const char **path)
+{
+    if (!m || !path)
+        return vivp_fail_null(NULL, __func__, m ? "path" : "m");
+    *path = m->out_path;
+    return VIV_OK;
+}
+
+int viv_mcmc_get_checkpoint(const viv_mcmc *m, const char **path, long *every)
+{
+    if (!m || !path || !every)
+        return vivp_fail_null(NULL, __func__, !m ? "m" : !path ? "path" : "every");
+    *path = m->ckpt_path;
+    *every = m->ckpt_every;
+    return VIV_OK;
 }

@@ -110,8 +110,10 @@ void vivp_mcmc_logpost(const viv_mcmc *m, viv_chain *c, int chain, const double 
     }
     if (rc != 0) {
         c->s.counts[VIV_MCMC_FAILED]++;
-        if (m->log.fn) /* this thread's last error: the callback's libviv failure, if any */
-            memcpy(c->why, viv_last_errmsg(), sizeof c->why);
+        /* this thread's last error: the callback's libviv failure, if any; kept
+         * with or without a log, since the chain may be logged by another
+         * handle (viv_mcmc_export_chain) */
+        memcpy(c->why, viv_last_errmsg(), sizeof c->why);
         return;
     }
     if (!vivp_finite(logl)) {

@@ -65,6 +65,11 @@ typedef struct {
      * further step and the run stops with it.  Written by the chain's thread. */
     int fatal;
     char fatal_msg[VIV_ERRMSG_SIZE];
+    /* The iterations the handle holds: samples [first, count), the state
+     * at count (0: allocated, not initialised).  Not checkpointed: a run's
+     * chains hold [0, done) between blocks, a resumed handle's too; only
+     * viv_mcmc_run_chain and viv_mcmc_import_chain make them differ. */
+    long first, count;
 } viv_chain;
 
 struct viv_mcmc {
@@ -93,10 +98,13 @@ struct viv_mcmc {
     char *out_path, *ckpt_path;
     long ckpt_every;
     uint64_t memory_limit; /* bytes a run may allocate (viv_mcmc_set_memory_limit) */
+    viv_mcmc_runner_fn runner; /* NULL: the OpenMP loop advances the chains */
+    void *runner_user;
 
     /* run state */
     viv_chain *chains; /* nchains, NULL before a run */
-    long done;         /* iterations done per chain */
+    long done;         /* iterations done per chain: a run's kept blocks; after
+                        * run_chain or import_chain the fewest any chain holds */
     vivp_logger log;   /* silent until viv_mcmc_set_log */
     char err[VIV_ERRMSG_SIZE];
 };
@@ -135,9 +143,23 @@ void vivp_mcmc_cov0(const viv_mcmc *m, double *cov); /* the initial proposal cov
 
 /* chains.c */
 viv_chain *vivp_chains_alloc(const viv_mcmc *m); /* NULL: out of memory */
+/* The state arrays of one chain (x, mean, cov, chol, rng; not the work
+ * space nor the samples) into c, zeroed before; 0, or -1 out of memory
+ * (free what was made with vivp_chains_destroy). */
+int vivp_chain_alloc_state(const viv_mcmc *m, viv_chain *c);
 void vivp_chains_destroy(viv_chain *c, int n);
 void vivp_chains_free(viv_mcmc *m); /* the handle's run state */
+/* c becomes the run state, every chain holding [0, done). */
 void vivp_chains_install(viv_mcmc *m, viv_chain *c, long done);
+/* The run state of run_chain and import_chain when the handle has none:
+ * checked, prepared and allocated as a run does it, every chain with 0
+ * iterations. */
+int vivp_chains_ensure(viv_mcmc *m);
+/* m->done after a chain changed: the fewest iterations any chain holds. */
+void vivp_chains_update_done(viv_mcmc *m);
+/* VIV_ESTATE (message in the thread's last error: the reading calls are
+ * const) unless every chain holds [0, done), done >= 1. */
+int vivp_chains_require_held(const viv_mcmc *m);
 
 /* diagnostics.c: on the rows of nch chains of n values each, stride s. */
 double vivp_diag_iact(const double *x, size_t n, size_t stride);
@@ -147,6 +169,37 @@ double vivp_diag_geweke(const double *x, size_t n, size_t stride);
 /* output.c */
 int vivp_output_open(viv_mcmc *m, FILE **f);
 int vivp_output_rows(viv_mcmc *m, FILE *f, long from, long to);
+
+/* chain_state.c: what checkpoints and chain blobs share.  FNV-1a 64 over
+ * bytes, and the hash of the configuration that tags both. */
+#define VIVP_FNV_INIT 0xCBF29CE484222325ULL
+uint64_t vivp_fnv(uint64_t h, const void *p, size_t n);
+uint64_t vivp_mcmc_config_hash(const viv_mcmc *m);
+/* Bytes out, hashed on the way: to a file (f) or to memory (p) when f is NULL. */
+typedef struct {
+    FILE *f;
+    unsigned char *p;
+    uint64_t h;
+    int bad; /* a write to f failed */
+} vivp_sink;
+void vivp_put(vivp_sink *s, const void *p, size_t n);
+/* Bytes in: -1 when fewer than n are left. */
+typedef struct {
+    const unsigned char *p;
+    size_t left;
+} vivp_source;
+int vivp_take(vivp_source *s, void *dst, size_t n);
+/* One chain's state, as both formats store it: the scalars, x, mean, cov,
+ * chol, the generator's state size and bytes (vivp_state_size bytes). */
+size_t vivp_state_size(const viv_mcmc *m);
+void vivp_state_put(vivp_sink *s, const viv_mcmc *m, const viv_chain *c);
+/* Read into c's arrays; the field that was short or wrong, NULL when read. */
+const char *vivp_state_take(vivp_source *s, const viv_mcmc *m, viv_chain *c);
+/* The state read as a chain of `count` iterations can be in: NULL, or the
+ * name of the first bad field (`a`: 3 d*d doubles of scratch). */
+const char *vivp_state_bad(const viv_mcmc *m, const viv_chain *c, long count, double *a);
+/* One sample row (logpost, theta) finite and inside the prior: NULL, or what is bad. */
+const char *vivp_sample_bad(const viv_mcmc *m, const double *row);
 
 /* checkpoint.c */
 int vivp_checkpoint_write(viv_mcmc *m);

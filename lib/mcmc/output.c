@@ -64,7 +64,8 @@ int viv_mcmc_write_chains(const viv_mcmc *m, const char *path)
 {
     if (!m || !path)
         return vivp_fail_null(NULL, __func__, m ? "path" : "m");
-    if (!m->chains)
-        return vivp_fail(NULL, VIV_ESTATE, "no samples: run the sampler first");
+    int rc = vivp_chains_require_held(m);
+    if (rc != 0)
+        return rc;
     return vivp_write_file(NULL, path, chains_writer, m); /* const: viv_last_errmsg() only */
 }

@@ -17,8 +17,9 @@ const char *viv_mcmc_stat_name(int stat)
 static int check_results(const viv_mcmc *m, long burn, int param, long min_after)
 {
     char *err = NULL; /* const handle: viv_last_errmsg() only */
-    if (!m->chains)
-        return vivp_fail(err, VIV_ESTATE, "no samples: run the sampler first");
+    int rc = vivp_chains_require_held(m);
+    if (rc != 0)
+        return rc;
     if (param < 0 || param >= m->d)
         return vivp_fail(err, VIV_EINVAL, "parameter %d outside 0..%d", param, m->d - 1);
     if (burn < 0 || m->done - burn < min_after)
