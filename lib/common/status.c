@@ -73,12 +73,10 @@ int vivp_fail(char *buf, int code, const char *fmt, ...)
 
 int viv_set_errmsg(int status, const char *fmt, ...)
 {
-    if (!fmt)
-        return vivp_fail_null(NULL, __func__, "fmt");
-    char msg[VIV_ERRMSG_SIZE];
+    char msg[VIV_ERRMSG_SIZE]; /* formatted aside: an argument may be the last error */
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(msg, sizeof msg, fmt, ap);
+    vsnprintf(msg, sizeof msg, fmt ? fmt : "", ap);
     va_end(ap);
     memcpy(last_error, msg, sizeof msg);
     return status;
