@@ -93,7 +93,7 @@ EXAMPLES := $(B)/bin/viv $(addprefix $(B)/bin/,$(EXAMPLE_PROGS))
         check-valgrind check-valgrind-smoke check-clang demo \
         bench docs install uninstall abi-baseline clean deps deps-demo
 
-all: deps-lib $(SHLIB) $(STLIB) $(EXAMPLES) $(B)/bin/riser $(VIV_MPI_BIN)
+all: deps-lib $(SHLIB) $(STLIB) $(EXAMPLES) $(B)/bin/riser
 
 # ---------------------------------------------------------------- library
 $(B)/obj/lib/%.o: lib/%.c $(FLAGS_STAMP) | deps-lib
@@ -133,24 +133,6 @@ VIV_RPATH = -Wl,-rpath,'$$ORIGIN/../lib'
 $(B)/bin/viv: $(VIV_OBJ) $(SHLIB)
 	@mkdir -p $(dir $@)
 	$(LINK) $(VIV_RPATH) -o $@ $(VIV_OBJ) -L$(B)/lib -lviv $(LDLIBS_LIB) $(LDLIBS)
-
-# viv-mpi (docs/cli.md, "Running under MPI"): the same sources compiled with the MPI compiler
-# and -DVIV_CLI_MPI (examples/viv/dist.c, the tool's one layer over MPI, then calls
-# libviv_mpi), into objects of their own, linked with libviv_mpi and libviv; the rpath as
-# viv's.  Built (by all) only when $(MPICC) is on the PATH; the plain viv has no MPI
-# dependency.
-MPICC ?= mpicc
-HAVE_MPICC := $(if $(shell command -v $(MPICC) 2>/dev/null),1)
-VIV_MPI_BIN := $(if $(HAVE_MPICC),$(B)/bin/viv-mpi)
-VIV_MPI_OBJ := $(VIV_SRC:%.c=$(B)/obj-mpi/%.o) $(B)/obj/lib/common/atomic_write.o
-VIV_MPI_LIBS = -L$(B)/lib -lviv_mpi -lviv $(LDLIBS_LIB) $(LDLIBS)
-$(B)/obj-mpi/examples/viv/%.o: examples/viv/%.c $(FLAGS_STAMP) | deps-lib
-	@mkdir -p $(dir $@)
-	$(MPICC) $(VIV_CPPFLAGS) $(CPPFLAGS) $(VIV_CFLAGS) $(DEPFLAGS) -DVIV_CLI_MPI \
-	    -Iexamples/viv -Iexamples/viv/study $(CFLAGS) -c $< -o $@
-$(B)/bin/viv-mpi: $(VIV_MPI_OBJ) $(SHLIB) $(MPI_SHLIB)
-	@mkdir -p $(dir $@)
-	$(MPICC) $(OMPFLAGS) $(CFLAGS) $(LDFLAGS) $(VIV_RPATH) -o $@ $(VIV_MPI_OBJ) $(VIV_MPI_LIBS)
 
 # The examples (the README's among them), each from its one source file.
 $(addprefix $(B)/bin/,$(EXAMPLE_PROGS)): $(B)/bin/%: examples/%.c $(SHLIB) $(FLAGS_STAMP)
@@ -221,17 +203,6 @@ check-valgrind-smoke: $(addprefix valgrind-,$(VALGRIND_SMOKE))
 
 check-cli: $(B)/bin/viv
 	sh test/cli.sh $(B)/bin/viv
-
-# viv-mpi against viv (test/mpi_cli.sh, docs/cli.md "Running under MPI"): under mpirun -n 1,
-# 2 and 3, a sweep, an adaptive collocation, a 4-chain calibration, its resume after a kill
-# and the study --quick, byte for byte; only rank 0 prints.
-ifeq ($(HAVE_MPICC),1)
-check-mpi-cli: $(B)/bin/viv $(B)/bin/viv-mpi
-	sh test/mpi_cli.sh $(B)/bin/viv $(B)/bin/viv-mpi
-else
-check-mpi-cli:
-	@echo "check-mpi-cli: skipped, no $(MPICC) on the PATH"
-endif
 
 # viv study --quick end to end (the sanitizer build runs it too, in cli.sh): the smoke run
 # of make demo.
@@ -388,6 +359,37 @@ check-slow: deps-test
 # libviv_mpi, when an MPI compiler is found: it adds check-mpi to CHECK.
 include mk/mpi.mk
 
+# viv-mpi (docs/cli.md, "Running under MPI"): the tool's same sources compiled with the MPI
+# compiler wrapper (mk/mpi.mk's, around the build's compiler) and -DVIV_CLI_MPI
+# (examples/viv/dist.c, the tool's one layer over MPI, then calls libviv_mpi), into objects
+# of their own, linked with libviv_mpi and libviv, with viv's rpath.  Part of make all only
+# when MPI is found; the plain viv has no MPI dependency.
+VIV_MPI_BIN := $(if $(HAVE_MPI),$(B)/bin/viv-mpi)
+VIV_MPI_OBJ := $(VIV_SRC:%.c=$(B)/obj-mpi/%.o) $(B)/obj/lib/common/atomic_write.o
+VIV_MPI_LIBS = -L$(B)/lib -lviv_mpi -lviv $(LDLIBS_LIB) $(LDLIBS)
+ifeq ($(HAVE_MPI),1)
+all: $(VIV_MPI_BIN)
+endif
+$(B)/obj-mpi/examples/viv/%.o: examples/viv/%.c $(FLAGS_STAMP) | deps-lib
+	@mkdir -p $(dir $@)
+	$(MPI_CC) $(VIV_CPPFLAGS) $(CPPFLAGS) $(VIV_CFLAGS) $(DEPFLAGS) -DVIV_CLI_MPI \
+	    -Iexamples/viv -Iexamples/viv/study $(CFLAGS) -c $< -o $@
+$(B)/bin/viv-mpi: $(VIV_MPI_OBJ) $(SHLIB) $(MPI_SHLIB)
+	@mkdir -p $(dir $@)
+	$(MPI_LINK) $(OMPFLAGS) $(VIV_RPATH) -o $@ $(VIV_MPI_OBJ) $(VIV_MPI_LIBS)
+
+# viv-mpi against viv (test/mpi_cli.sh, docs/cli.md "Running under MPI"): under mpirun -n 1,
+# 2 and 3, a sweep, an adaptive collocation, a 4-chain calibration, its resume after a kill
+# and the study --quick, byte for byte; only rank 0 prints.
+ifeq ($(HAVE_MPI),1)
+check-mpi-cli: $(B)/bin/viv $(B)/bin/viv-mpi
+	sh test/mpi_cli.sh $(B)/bin/viv $(B)/bin/viv-mpi
+else
+check-mpi-cli:
+	@echo "check-mpi-cli: skipped, no $(MPICC) on the PATH"
+endif
+
+
 # ------------------------------------------------------------------ riser
 # examples/riser/: the Delta Flume riser, an FE host over the public API (docs/riser.md).
 # check-riser (in make check, seconds): FE eigenfrequencies against the closed form and
@@ -459,7 +461,7 @@ INSTALLED = $(LIBDIR)/libviv.so.$(VERSION) $(LIBDIR)/$(SONAME) $(LIBDIR)/libviv.
     $(LIBDIR)/libviv.a $(LIBDIR)/pkgconfig/viv.pc $(LIBDIR)/cmake/viv/vivConfig.cmake \
     $(LIBDIR)/cmake/viv/vivConfigVersion.cmake $(INCDIR)/viv.h \
     $(addprefix $(INCDIR)/viv/,$(notdir $(wildcard include/viv/*.h))) $(INCDIR)/viv/viv.f90 \
-    $(BINDIR)/viv $(if $(HAVE_MPICC),$(BINDIR)/viv-mpi) \
+    $(BINDIR)/viv $(if $(HAVE_MPI),$(BINDIR)/viv-mpi) \
     $(MANDIR)/man1/viv.1 $(MANDIR)/man3/libviv.3
 
 # viv is copied as built when BINDIR -> LIBDIR is ../lib, as in $(B).  Otherwise (say
@@ -472,7 +474,7 @@ VIV_RELINK = $(LINK) -Wl,-rpath,'$$ORIGIN/$(BIN_TO_LIB)' -o $(DESTDIR)$(BINDIR)/
     -L$(B)/lib -lviv $(LDLIBS_LIB) $(LDLIBS)
 # viv-mpi, when built, likewise.
 VIV_MPI_COPY = install -m 755 $(B)/bin/viv-mpi $(DESTDIR)$(BINDIR)/viv-mpi
-VIV_MPI_RELINK = $(MPICC) $(OMPFLAGS) $(CFLAGS) $(LDFLAGS) -Wl,-rpath,'$$ORIGIN/$(BIN_TO_LIB)' \
+VIV_MPI_RELINK = $(MPI_LINK) $(OMPFLAGS) -Wl,-rpath,'$$ORIGIN/$(BIN_TO_LIB)' \
     -o $(DESTDIR)$(BINDIR)/viv-mpi $(VIV_MPI_OBJ) $(VIV_MPI_LIBS)
 install: all
 	install -d $(DESTDIR)$(LIBDIR)/pkgconfig $(DESTDIR)$(LIBDIR)/cmake/viv \
@@ -489,7 +491,7 @@ install: all
 	$(SUBST) pkgconfig/vivConfig.cmake.in > $(DESTDIR)$(LIBDIR)/cmake/viv/vivConfig.cmake
 	$(SUBST) pkgconfig/vivConfigVersion.cmake.in > $(DESTDIR)$(LIBDIR)/cmake/viv/vivConfigVersion.cmake
 	$(if $(filter ../lib,$(BIN_TO_LIB)),$(VIV_COPY),$(VIV_RELINK))
-	$(if $(HAVE_MPICC),$(if $(filter ../lib,$(BIN_TO_LIB)),$(VIV_MPI_COPY),$(VIV_MPI_RELINK)))
+	$(if $(HAVE_MPI),$(if $(filter ../lib,$(BIN_TO_LIB)),$(VIV_MPI_COPY),$(VIV_MPI_RELINK)))
 	install -m 644 docs/viv.1 $(DESTDIR)$(MANDIR)/man1/
 	install -m 644 docs/libviv.3 $(DESTDIR)$(MANDIR)/man3/
 

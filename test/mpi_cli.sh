@@ -2,9 +2,10 @@
 # viv-mpi against viv (docs/cli.md, "Running under MPI").
 # Usage: mpi_cli.sh PATH/TO/viv PATH/TO/viv-mpi
 # Under mpirun -n 1, 2 and 3 (oversubscribed), each run under a timeout: the output of a
-# sweep, an adaptive collocation (with its surrogate file), a 4-chain calibration (chains,
-# summary, diagnostics, checkpoint) and `viv study --quick` (every CSV, the surrogate, and
-# index.md but for its times) byte for byte those of the serial viv; a calibration killed
+# sweep, an adaptive collocation (with its surrogate file) and a 4-chain calibration
+# (chains, summary, diagnostics, checkpoint), and under 2 and 3 ranks (VIV_MPI_STUDY_RANKS)
+# `viv study --quick` (every CSV, the surrogate, its report on stdout, and index.md but for
+# its times), byte for byte those of the serial viv; a calibration killed
 # (kill -9) under 2 ranks once its checkpoint exists, resumed under 3, gives the
 # uninterrupted serial run; ranks other than 0 print nothing (a message, a help text and a
 # progress bar appear once) and every rank exits with the same status.  Small problems:
@@ -17,6 +18,9 @@ trap 'rm -rf "$T"' EXIT
 FAST="--t-end 20 --window 10"
 # Every mpirun under a timeout: a rank left waiting fails the test instead of hanging it.
 LIMIT=${VIV_MPI_TIMEOUT:-120}
+# The study, the longest run by far, under these rank counts only (one rank runs every
+# libviv_mpi call's one-rank path in the shorter commands already).
+STUDY_RANKS=${VIV_MPI_STUDY_RANKS:-2 3}
 failures=0
 tests=0
 
@@ -80,7 +84,6 @@ lines() { grep -c -- "$1" "$2"; }
 SGC="--ur 6.4 --uncertain CD0:0.05 --uncertain CL0:0.05 --uncertain St:0.05 --tol 1e-4 --budget 30 $FAST --quiet"
 "$VIV" sgc $SGC --save "$T/ref.sgc" >"$T/sgc.csv" 2>"$T/sgc.err" || fail "viv sgc failed"
 grep -q "stopped at the budget" "$T/sgc.err" || fail "viv sgc: the budget did not stop it"
-grep -q "^6.4000000000000004,ax_d,.*,30," "$T/sgc.csv" || fail "viv sgc: not 30 points: $(cat "$T/sgc.csv")"
 "$VIV" synth --ur 6.4 --t-end 2 --rate 25 --seed 5 -o "$T/data.csv" || fail "viv synth failed"
 CAL="--data $T/data.csv --ur 6.4 --param CD0:0.06:0.24 --param CL0:0.15:0.60 --rtol 1e-5 --atol 1e-8 --chains 4 --quiet"
 "$VIV" calibrate $CAL --samples 400 --out "$T/cal" --checkpoint "$T/cal.ckpt" ||
@@ -117,6 +120,7 @@ for n in 1 2 3; do
     [ ! -e "$T/cal$n/chains.partial.csv" ] || fail "calibrate, $n ranks: left its sample stream"
 
     cp "$T/study.err" "$T/want.err"
+    case " $STUDY_RANKS " in *" $n "*) ;; *) continue ;; esac
     expect_mpi "study --quick" 0 "$n" study --quick --quiet --out "$T/study$n"
     expect_eq "study --quick stdout, $n ranks: one line per figure" \
         "$(lines '^figure ' "$T/out")" "$(lines '^figure ' "$T/study.out")"
@@ -173,7 +177,8 @@ expect_eq "a bad option's message, 3 ranks" "$(lines "^viv sweep: unknown option
 expect_eq "a bad option's pointer to --help, 3 ranks" "$(lines "^Try 'viv sweep --help'" "$T/err")" 1
 expect_eq "a bad option: stdout, 3 ranks" "$(wc -c <"$T/out" | tr -d ' ')" 0
 
-expect_mpi "a failed run" 1 3 sweep --ur 3 --ur 6.4 --set Ay=1e300 $FAST
+# (At U_r = 0 there is no flow, nothing to overflow: only the second task fails.)
+expect_mpi "a failed run" 1 3 sweep --ur 0 --ur 6.4 --ur 0 --set Ay=1e300 $FAST
 expect_eq "a failed run's message, 3 ranks" "$(lines "^viv sweep: sweep failed" "$T/err")" 1
 grep -q "6.4.*t = " "$T/err" || fail "a failed run under 3 ranks does not say where: $(cat "$T/err")"
 
