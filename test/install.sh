@@ -22,6 +22,10 @@ done
 [ "$(readlink "$P/lib/libviv.so")" = libviv.so.0 ] || bad "lib/libviv.so does not point to libviv.so.0"
 # bin -> lib is ../lib, as in the build tree: viv is installed as built, not relinked.
 cmp -s "$B/bin/viv" "$P/bin/viv" || bad "bin/viv is not $B/bin/viv as built"
+# viv-mpi likewise, when it was built (MPI found: docs/cli.md, "Running under MPI").
+if [ -e "$B/bin/viv-mpi" ]; then
+    cmp -s "$B/bin/viv-mpi" "$P/bin/viv-mpi" || bad "bin/viv-mpi is not $B/bin/viv-mpi as built"
+fi
 
 # The consumer of examples/consumer.c: the response at U_r = 6.4 over a short run.
 cp examples/consumer.c "$T/prog.c"
