@@ -3,8 +3,8 @@
 # Usage: mpi_cli.sh PATH/TO/viv PATH/TO/viv-mpi
 # Under mpirun -n 1, 2 and 3 (oversubscribed), each run under a timeout: the output of a
 # sweep, an adaptive collocation (with its surrogate file) and a 4-chain calibration
-# (chains, summary, diagnostics, checkpoint), and under 2 and 3 ranks (VIV_MPI_STUDY_RANKS)
-# `viv study --quick` (every CSV, the surrogate, its report on stdout, and index.md but for
+# (chains, summary, diagnostics, checkpoint), and under 3 ranks (VIV_MPI_STUDY_RANKS="1 2 3"
+# for each) `viv study --quick` (every CSV, the surrogate, its report on stdout, and index.md but for
 # its times), byte for byte those of the serial viv; a calibration killed
 # (kill -9) under 2 ranks once its checkpoint exists, resumed under 3, gives the
 # uninterrupted serial run; ranks other than 0 print nothing (a message, a help text and a
@@ -18,9 +18,10 @@ trap 'rm -rf "$T"' EXIT
 FAST="--t-end 20 --window 10"
 # Every mpirun under a timeout: a rank left waiting fails the test instead of hanging it.
 LIMIT=${VIV_MPI_TIMEOUT:-120}
-# The study, the longest run by far, under these rank counts only (one rank runs every
-# libviv_mpi call's one-rank path in the shorter commands already).
-STUDY_RANKS=${VIV_MPI_STUDY_RANKS:-2 3}
+# The study, the longest run by far (about 2 CPU-s per rank of replicated work beside the
+# distributed), under these rank counts only: 3 ranks on 2 cores hand out uneven shares
+# and oversubscribe; the shorter commands run the one- and two-rank paths.
+STUDY_RANKS=${VIV_MPI_STUDY_RANKS:-3}
 failures=0
 tests=0
 
