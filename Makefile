@@ -88,7 +88,8 @@ EXAMPLES := $(B)/bin/viv $(addprefix $(B)/bin/,$(EXAMPLE_PROGS))
 
 .PHONY: all tests deps-lib deps-test check check-slow check-docrefs check-fortran check-riser \
         check-riser-slow demo-riser check-unit check-unit-slow check-fast \
-        check-cli check-mpi-cli check-study check-abi check-install check-cxx check-readme check-examples \
+        check-cli check-mpi-cli \
+        check-study check-abi check-install check-cxx check-readme check-examples \
         check-sanitize check-sanitize-slow check-sanitize-serial check-tsan check-tsan-slow \
         check-valgrind check-valgrind-smoke check-clang demo \
         bench docs install uninstall abi-baseline clean deps deps-demo
@@ -515,6 +516,7 @@ clean:
 	rm -rf $(B)
 
 # The header dependencies -MMD wrote (none before the first build).
--include $(LIB_OBJ:.o=.d) $(VIV_OBJ:.o=.d) $(VIV_MPI_OBJ:.o=.d) $(RISER_OBJ:.o=.d) $(B)/test/riser_fe.d $(TEST_BIN:=.d) \
+-include $(LIB_OBJ:.o=.d) $(VIV_OBJ:.o=.d) $(VIV_MPI_OBJ:.o=.d) \
+    $(RISER_OBJ:.o=.d) $(B)/test/riser_fe.d $(TEST_BIN:=.d) \
     $(BENCH_BIN:=.d) \
     $(addsuffix .d,$(addprefix $(B)/bin/,$(EXAMPLE_PROGS)))
