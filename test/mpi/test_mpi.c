@@ -37,6 +37,8 @@ static void check_everywhere(int st, int want, const char *what)
     MPI_Allreduce(&st, &hi, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
     CHECK(lo == want && hi == want, "%s: status %d here, %d..%d over the ranks, want %d", what, st,
           lo, hi, want);
+    if (rank == 0 && getenv("TEST_MPI_VERBOSE"))
+        printf("[%s] %s: %d %s\n", current, what, st, st ? viv_last_errmsg() : "");
 }
 
 static int file_equal(const char *a, const char *b)
@@ -97,6 +99,7 @@ static void test_sweep(void)
     CHECK(strstr(viv_last_errmsg(), serial_msg) && (size == 1 || strstr(viv_last_errmsg(), "on rank")),
           "message '%s' lacks '%s' and its rank", viv_last_errmsg(), serial_msg);
 
+    viv_response_set_max_steps(r, VIV_RESPONSE_MAX_STEPS_DEFAULT);
     /* Bad input on the last rank only: a NULL model, then other points. */
     st = viv_mpi_response_sweep(r, rank == size - 1 ? NULL : model, ur, N, out, MPI_COMM_WORLD);
     check_everywhere(st, VIV_EINVAL, "NULL model on the last rank");
