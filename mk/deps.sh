@@ -41,6 +41,8 @@ present() {
         clang -fsanitize=thread -x c - -o /dev/null 2>/dev/null &&
         printf 'int LLVMFuzzerTestOneInput(const char *d, long n) { return 0; }\n' |
             clang -fsanitize=fuzzer,address,undefined -x c - -o /dev/null 2>/dev/null; } ;;
+    libopenmpi-dev) have mpicc ;;
+    openmpi-bin) have mpirun ;;
     groff-base) have groff ;;
     binutils) have readelf ;;
     gnuplot-nox) have gnuplot ;;

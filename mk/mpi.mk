@@ -67,3 +67,21 @@ CHECK_SLOW += check-mpi-slow
 endif
 
 -include $(MPI_OBJ:.o=.d) $(B)/test/mpi/test_mpi.d
+
+# make install adds libviv_mpi and viv-mpi.pc (viv/mpi.h goes with the other headers).
+MPI_INSTALLED = $(LIBDIR)/libviv_mpi.so.$(VERSION) $(LIBDIR)/$(MPI_SONAME) $(LIBDIR)/libviv_mpi.so \
+    $(LIBDIR)/libviv_mpi.a $(LIBDIR)/pkgconfig/viv-mpi.pc
+.PHONY: install-mpi uninstall-mpi
+install-mpi: $(MPI_SHLIB) $(MPI_STLIB)
+	install -d $(DESTDIR)$(LIBDIR)/pkgconfig
+	install -m 755 $(MPI_SHLIB) $(DESTDIR)$(LIBDIR)/
+	ln -sf libviv_mpi.so.$(VERSION) $(DESTDIR)$(LIBDIR)/$(MPI_SONAME)
+	ln -sf $(MPI_SONAME) $(DESTDIR)$(LIBDIR)/libviv_mpi.so
+	install -m 644 $(MPI_STLIB) $(DESTDIR)$(LIBDIR)/
+	$(SUBST) -e 's|@MPI_PC@|$(MPI_PC)|g' pkgconfig/viv-mpi.pc.in > $(DESTDIR)$(LIBDIR)/pkgconfig/viv-mpi.pc
+uninstall-mpi:
+	rm -f $(addprefix $(DESTDIR),$(MPI_INSTALLED))
+ifeq ($(HAVE_MPI),1)
+install: install-mpi
+uninstall: uninstall-mpi
+endif

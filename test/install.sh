@@ -54,6 +54,26 @@ else
     bad "cc -static prog.c \$(pkg-config --static --cflags --libs viv) failed"
 fi
 
+# libviv_mpi, when built (mk/mpi.mk): installed with viv-mpi.pc, an MPI program builds through
+# it and prints the same row at 2 ranks; libviv itself needs no MPI.
+readelf -d "$P/lib/libviv.so" | grep -qi 'NEEDED.*mpi' && bad "libviv.so needs an MPI library"
+if [ -e "$B/lib/libviv_mpi.so" ]; then
+    for f in lib/libviv_mpi.so lib/libviv_mpi.a lib/pkgconfig/viv-mpi.pc include/viv/mpi.h; do
+        [ -e "$P/$f" ] || bad "make install did not install $f"
+    done
+    [ "$(id -u)" = 0 ] && export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+    # shellcheck disable=SC2046
+    if mpicc -std=c99 -Wall -Werror -o "$T/mpi" examples/mpi_consumer.c \
+        $(pkg-config --cflags --libs viv-mpi); then
+        got=$(LD_LIBRARY_PATH="$P/lib" OMP_NUM_THREADS=1 timeout 60 mpirun -n 2 --oversubscribe \
+            -x LD_LIBRARY_PATH "$T/mpi") || bad "the viv-mpi consumer exited $?"
+        [ "$got" = "$want" ] || bad "the viv-mpi consumer printed '$got', bin/viv '$want'"
+        echo "install: pkg-config viv-mpi consumer ok"
+    else
+        bad "mpicc mpi_consumer.c \$(pkg-config --cflags --libs viv-mpi) failed"
+    fi
+fi
+
 mkdir -p "$T/cmake/src"
 cp "$T/prog.c" "$T/cmake/src/"
 cat >"$T/cmake/src/CMakeLists.txt" <<'CMAKE'
