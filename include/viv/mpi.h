@@ -39,6 +39,27 @@ extern "C" {
 #endif
 
 /**
+ * A task of viv_mpi_map(): compute row `i` (`nout` values) into `out` and
+ * return 0, or an error status (its message through viv_set_errmsg()).
+ * Called on any rank, in the thread that called viv_mpi_map().
+ */
+typedef int (*viv_mpi_task_fn)(size_t i, double *out, void *user);
+
+/**
+ * Independent tasks over the ranks, the building block of the calls
+ * below: `fn(i, out + i * nout, user)` for `i = 0 ... n-1`, handed out one
+ * at a time to whichever rank is free; every rank's `out` (`n * nout`)
+ * gets every row.  A failed task's row is NaN, and the call returns the
+ * status of the first failed task in index order, its message naming the
+ * rank that ran it.  For a host's own runs: posterior-predictive runs, a
+ * parameter study, the points of a design.
+ * @return 0, the first failed task's status, VIV_EINVAL (NULL `fn` or
+ * `out`, `nout == 0`, `n` or `nout` not rank 0's), VIV_ENOMEM.
+ */
+VIV_API int viv_mpi_map(size_t n, size_t nout, viv_mpi_task_fn fn, void *user, double *out,
+                        MPI_Comm comm);
+
+/**
  * viv_response_sweep() over the ranks: one run per `ur[i]`, each task one
  * run.  Every rank passes the same `r` settings, `model`, `ur` and `n`;
  * every rank's `out` (`n * VIV_NMEASURES`) gets every row.  A failed run

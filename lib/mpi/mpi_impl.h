@@ -78,4 +78,11 @@ int vivp_mpi_farm_run(MPI_Comm comm, size_t ntasks, const vivp_mpi_tasks *tasks,
  * out further tasks. */
 void vivp_mpi_farm_poll(vivp_mpi_farm *farm);
 
+/* map.c: viv_mpi_map on the call's communicator, its arguments agreed:
+ * every rank's out gets every row; status (rank 0, may be NULL) each
+ * task's status.  Returns, on every rank, the first failed task's status
+ * (msg: its message and rank) or the farm's. */
+int vivp_mpi_map(MPI_Comm comm, size_t n, size_t nout, viv_mpi_task_fn fn, void *user,
+                 double *out, int *status, char *msg);
+
 #endif

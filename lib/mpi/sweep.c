@@ -11,45 +11,14 @@ typedef struct {
     viv_response *r;
     const viv_model *model;
     const double *ur;
-    double *out;
-    int *status;          /* rank 0: per row */
-    size_t first;         /* rank 0: the first failed row (n when none) */
-    int first_rank;
-    char first_msg[VIVP_MPI_MSG];
 } sweep_job;
 
-static int run_row(size_t t, const void *in, size_t in_size, vivp_mpi_buf *out, char *msg,
-                   vivp_mpi_farm *farm, void *user)
+/* Row t: the serial sweep's run for that row, its message if it fails. */
+static int run_row(size_t t, double *row, void *user)
 {
-    (void)in, (void)in_size, (void)farm;
     sweep_job *j = user;
-    if (vivp_mpi_buf_resize(out, sizeof(double) * VIV_NMEASURES) != VIV_OK)
-        return viv_set_errmsg(VIV_ENOMEM, "out of memory for a sweep row");
-    double row[VIV_NMEASURES];
     int st = viv_response_sweep(j->r, j->model, j->ur + t, 1, row);
-    if (st)
-        snprintf(msg, VIVP_MPI_MSG, "%s", viv_response_errmsg(j->r));
-    memcpy(out->data, row, sizeof row);
-    return st;
-}
-
-static int take_row(size_t t, int rank, int status, const char *msg, const void *data,
-                    size_t size, void *user)
-{
-    sweep_job *j = user;
-    double *row = j->out + t * VIV_NMEASURES;
-    if (size == sizeof(double) * VIV_NMEASURES)
-        memcpy(row, data, size);
-    else
-        for (int k = 0; k < VIV_NMEASURES; k++)
-            row[k] = NAN;
-    j->status[t] = status;
-    if (status && t < j->first) {
-        j->first = t;
-        j->first_rank = rank;
-        snprintf(j->first_msg, sizeof j->first_msg, "%s", msg);
-    }
-    return VIV_OK;
+    return st ? viv_set_errmsg(st, "%s", viv_response_errmsg(j->r)) : VIV_OK;
 }
 
 /* This rank's arguments, and whether they are rank 0's. */
@@ -112,8 +81,8 @@ int viv_mpi_response_sweep(viv_response *r, const viv_model *model, const double
         vivp_mpi_close(&c);
         return viv_response_sweep(r, model, ur, n, out);
     }
-    sweep_job j = {r, model, ur, out, NULL, n, 0, ""};
-    if (rank == 0 && !(j.status = vivp_mpi_malloc(sizeof *j.status * n)))
+    int *status = rank == 0 ? vivp_mpi_malloc(sizeof *status * n) : NULL;
+    if (rank == 0 && !status)
         rc = viv_set_errmsg(VIV_ENOMEM, "%s: out of memory for %zu rows on rank 0", __func__, n);
     vivp_mpi_last_error(msg);
     if ((rc = vivp_mpi_agree(c, rc, msg)) != VIV_OK) {
@@ -126,31 +95,18 @@ int viv_mpi_response_sweep(viv_response *r, const viv_model *model, const double
     void *log_user;
     viv_response_get_log(r, &log, &log_user);
     viv_response_set_log(r, NULL, NULL);
-    for (size_t i = 0; rank == 0 && i < n; i++) {
-        j.status[i] = VIV_ENOMEM; /* a row no rank delivered */
-        for (int k = 0; k < VIV_NMEASURES; k++)
-            out[i * VIV_NMEASURES + k] = NAN;
-    }
-    vivp_mpi_tasks tasks = {NULL, run_row, take_row, &j};
-    rc = vivp_mpi_farm_run(c, n, &tasks, msg);
+    sweep_job j = {r, model, ur};
+    rc = vivp_mpi_map(c, n, VIV_NMEASURES, run_row, &j, out, status, msg);
     viv_response_set_log(r, log, log_user);
-    if (rank == 0) {
-        for (size_t i = 0; i < n; i++)
-            if (j.status[i] && log) {
-                char line[VIVP_MPI_MSG];
-                snprintf(line, sizeof line,
-                         "sweep: the run at U_r = %g (row %zu) failed (%s); its row is NaN", ur[i],
-                         i, viv_strerror(j.status[i]));
-                log(VIV_LOG_WARNING, line, log_user);
-            }
-        if (rc == VIV_OK && j.first < n) {
-            rc = j.status[j.first];
-            snprintf(msg, sizeof msg, "%.200s (on rank %d)", j.first_msg, j.first_rank);
+    for (size_t i = 0; rank == 0 && log && i < n; i++)
+        if (status[i]) {
+            char line[VIVP_MPI_MSG];
+            snprintf(line, sizeof line,
+                     "sweep: the run at U_r = %g (row %zu) failed (%s); its row is NaN", ur[i], i,
+                     viv_strerror(status[i]));
+            log(VIV_LOG_WARNING, line, log_user);
         }
-        free(j.status);
-    }
-    rc = vivp_mpi_decide(c, rc, msg);
-    vivp_mpi_bcast_doubles(c, out, n * VIV_NMEASURES);
+    free(status);
     vivp_mpi_close(&c);
     return rc;
 }

@@ -119,6 +119,41 @@ static void test_sweep(void)
     viv_model_free(model);
 }
 
+/* -------------------------------------------------------------------- map */
+
+/* Row i: (i, i^2, the rank that ran it is not in it); task 5 fails. */
+static int task(size_t i, double *out, void *user)
+{
+    (void)user;
+    if (i == 5)
+        return viv_set_errmsg(VIV_ECALLBACK, "task %zu refuses", i);
+    out[0] = (double)i;
+    out[1] = (double)(i * i);
+    out[2] = sqrt((double)i);
+    return 0;
+}
+
+static void test_map(void)
+{
+    current = "map";
+    enum { N = 17 };
+    double out[(N + 1) * 3];
+    int st = viv_mpi_map(N, 3, task, NULL, out, MPI_COMM_WORLD);
+    check_everywhere(st, VIV_ECALLBACK, "map with a failing task");
+    int ok = 1;
+    for (size_t i = 0; i < N; i++)
+        ok = ok && (i == 5 ? isnan(out[15]) && isnan(out[16]) && isnan(out[17])
+                           : out[3 * i] == (double)i && out[3 * i + 1] == (double)(i * i) &&
+                                 out[3 * i + 2] == sqrt((double)i));
+    CHECK(ok, "the rows are not every task's (NaN for task 5)");
+    if (rank == 0)
+        CHECK(strstr(viv_last_errmsg(), "task 5 refuses (on rank"), "message '%s'",
+              viv_last_errmsg());
+    st = viv_mpi_map(rank == size - 1 ? N + 1 : N, 3, task, NULL, out, MPI_COMM_WORLD);
+    check_everywhere(st, size > 1 ? VIV_EINVAL : VIV_ECALLBACK, "n not rank 0's on the last rank");
+    check_everywhere(viv_mpi_map(4, 3, task, NULL, out, MPI_COMM_WORLD), VIV_OK, "map");
+}
+
 /* -------------------------------------------------------------------- sgc */
 
 static int smooth(const double *p, double *out, void *user)
@@ -462,6 +497,7 @@ int main(int argc, char **argv)
     MPI_Comm_rank(MPI_COMM_WORLD, &rank);
     MPI_Comm_size(MPI_COMM_WORLD, &size);
     double t0 = MPI_Wtime();
+    test_map();
     test_sweep();
     test_sgc();
     test_mcmc();
