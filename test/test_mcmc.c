@@ -1204,6 +1204,523 @@ static void test_runs_over_the_memory_limit_are_refused(void **state)
     viv_mcmc_free(m);
 }
 
+/* ------------------------------------- chains moved between handles */
+
+/* The correlated Gaussian, failing (a counted rejection with a message)
+ * beyond x = 2.5 so that the log quotes a reason, screened by a biased
+ * approximation (delayed acceptance). */
+static int cg_failing(const double *th, double *logl, int chain, void *user)
+{
+    if (th[0] > 2.5)
+        return viv_set_errmsg(VIV_ECALLBACK, "x = %.3f is too far", th[0]);
+    return correlated_gaussian(th, logl, chain, user);
+}
+
+static int cg_screen(const double *th, double *logl, int chain, void *user)
+{
+    (void)chain, (void)user;
+    double u = (th[0] - 1.3) / 1.5, v = (th[1] + 2) / 3;
+    *logl = -(u * u - 1.2 * u * v + v * v) / (2 * (1 - 0.36));
+    return 0;
+}
+
+enum { MV_CHAINS = 3, MV_SAMPLES = 1200 };
+
+/* DRAM adapting from iteration 100 every 50, screened, blocks of 100,
+ * checkpoints every 500, the stream and the checkpoint under `tag`. */
+static viv_mcmc *movable(const char *tag, viv_test_log *log)
+{
+    viv_mcmc *m = make_sampler(2, cg_failing, -20, 20, VIV_MCMC_DRAM, MV_CHAINS, MV_SAMPLES, 11);
+    assert_int_equal(viv_mcmc_set_adaptation(m, 100, 50, 1e-8), VIV_OK);
+    assert_int_equal(viv_mcmc_set_screening(m, cg_screen, NULL), VIV_OK);
+    assert_int_equal(viv_mcmc_set_block(m, 100), VIV_OK);
+    if (tag) {
+        char path[64];
+        snprintf(path, sizeof path, "%s.csv", tag);
+        assert_int_equal(viv_mcmc_set_output(m, path), VIV_OK);
+        snprintf(path, sizeof path, "%s.ckpt", tag);
+        assert_int_equal(viv_mcmc_set_checkpoint(m, path, 500), VIV_OK);
+    }
+    if (log)
+        assert_int_equal(viv_mcmc_set_log(m, viv_test_log_fn, log), VIV_OK);
+    return m;
+}
+
+static unsigned char *slurp(const char *path, size_t *len)
+{
+    FILE *f = fopen(path, "rb");
+    assert_non_null(f);
+    fseek(f, 0, SEEK_END);
+    *len = (size_t)ftell(f);
+    rewind(f);
+    unsigned char *b = malloc(*len + 1);
+    assert_int_equal(fread(b, 1, *len, f), *len);
+    fclose(f);
+    return b;
+}
+
+static void assert_same_file(const char *a, const char *b)
+{
+    size_t na, nb;
+    unsigned char *x = slurp(a, &na), *y = slurp(b, &nb);
+    assert_int_equal(na, nb);
+    assert_memory_equal(x, y, na);
+    free(x);
+    free(y);
+}
+
+/* Every sample, the counters and the screening counters of a and b equal, bit for bit. */
+static void assert_same_chains(const viv_mcmc *a, const viv_mcmc *b)
+{
+    long n = viv_mcmc_iterations(a);
+    int nch = viv_mcmc_chains(a);
+    assert_int_equal(viv_mcmc_iterations(b), n);
+    double *x = malloc(sizeof *x * 3 * n), *y = malloc(sizeof *y * 3 * n);
+    for (int k = 0; k < nch; k++) {
+        long ca[VIV_MCMC_NCOUNTS], cb[VIV_MCMC_NCOUNTS], sa[VIV_MCMC_NSCREEN], sb[VIV_MCMC_NSCREEN];
+        assert_int_equal(viv_mcmc_get_chain(a, k, x + n, x), VIV_OK);
+        assert_int_equal(viv_mcmc_get_chain(b, k, y + n, y), VIV_OK);
+        assert_memory_equal(x, y, sizeof *x * 3 * n);
+        assert_int_equal(viv_mcmc_get_counts(a, k, ca), VIV_OK);
+        assert_int_equal(viv_mcmc_get_counts(b, k, cb), VIV_OK);
+        assert_memory_equal(ca, cb, sizeof ca);
+        assert_int_equal(viv_mcmc_get_screen_counts(a, k, sa), VIV_OK);
+        assert_int_equal(viv_mcmc_get_screen_counts(b, k, sb), VIV_OK);
+        assert_memory_equal(sa, sb, sizeof sa);
+    }
+    free(x);
+    free(y);
+}
+
+/* A blob of chain k of m, samples [from, count). */
+static unsigned char *export_chain(const viv_mcmc *m, int k, long from, size_t *size)
+{
+    size_t need = 0, again = 0;
+    assert_int_equal(viv_mcmc_export_chain(m, k, from, NULL, 0, &need), VIV_OK);
+    unsigned char *b = malloc(need);
+    if (need > 1) /* too small: refused, nothing written */
+        assert_int_equal(viv_mcmc_export_chain(m, k, from, b, need - 1, &again), VIV_EINVAL);
+    assert_int_equal(viv_mcmc_export_chain(m, k, from, b, need, &again), VIV_OK);
+    assert_int_equal(again, need);
+    *size = need;
+    return b;
+}
+
+/* Chain k from `from` of a into b. */
+static int ship(const viv_mcmc *a, viv_mcmc *b, int k, long from)
+{
+    size_t size;
+    unsigned char *blob = export_chain(a, k, from, &size);
+    int rc = viv_mcmc_import_chain(b, k, blob, size);
+    free(blob);
+    return rc;
+}
+
+/* A runner that advances every chain on a second handle configured alike:
+ * the state goes there (no samples), the chain is run, its new samples
+ * come back.  `keep_going`: a chain whose target returned VIV_EBUDGET is
+ * shipped back and left to the run to find; otherwise the first failure
+ * in chain order is returned with its message (viv_set_errmsg). */
+typedef struct {
+    viv_mcmc *remote;
+    int keep_going, calls;
+} shipper;
+
+static int ship_runner(viv_mcmc *m, long from, long to, void *user)
+{
+    shipper *sh = user;
+    int first_rc = 0;
+    char msg[256] = "";
+    sh->calls++;
+    for (int k = 0; k < viv_mcmc_chains(m); k++) {
+        long first = -1, count = -1;
+        assert_int_equal(viv_mcmc_get_chain_iterations(m, k, &first, &count), VIV_OK);
+        assert_int_equal(first, 0);
+        assert_int_equal(count, from);
+        assert_int_equal(ship(m, sh->remote, k, from), VIV_OK);
+        int rc = viv_mcmc_run_chain(sh->remote, k, to);
+        if (rc != 0 && first_rc == 0) {
+            first_rc = rc;
+            snprintf(msg, sizeof msg, "%s", viv_last_errmsg());
+        }
+        if (rc != 0 && rc != VIV_EBUDGET)
+            return viv_set_errmsg(rc, "%s", msg);
+        assert_int_equal(ship(sh->remote, m, k, from), VIV_OK);
+    }
+    return sh->keep_going || first_rc == 0 ? 0 : viv_set_errmsg(first_rc, "%s", msg);
+}
+
+/* A run whose chains are advanced on another handle, shipped both ways
+ * each block, gives the stream, the checkpoint, the log and every sample
+ * and counter of the plain run, bit for bit. */
+static void test_runner_on_another_handle_is_bit_identical(void **state)
+{
+    (void)state;
+    viv_test_log lp = {0}, lr = {0};
+    viv_mcmc *plain = movable("mv_plain", &lp), *run = movable("mv_runner", &lr);
+    shipper sh = {movable(NULL, NULL), 0, 0};
+    assert_int_equal(viv_mcmc_set_threads(plain, 2), VIV_OK);
+    assert_int_equal(viv_mcmc_run(plain), VIV_OK);
+    assert_int_equal(viv_mcmc_set_runner(run, ship_runner, &sh), VIV_OK);
+    assert_int_equal(viv_mcmc_run(run), VIV_OK);
+    assert_int_equal(sh.calls, MV_SAMPLES / 100);
+    assert_same_chains(plain, run);
+    assert_same_file("mv_plain.csv", "mv_runner.csv");
+    assert_same_file("mv_plain.ckpt", "mv_runner.ckpt");
+    assert_true(lp.calls > 0 && strstr(lp.all, "is too far")); /* the reason travelled */
+    assert_string_equal(lp.all, lr.all);
+    const char *path = NULL;
+    long every = 0;
+    assert_int_equal(viv_mcmc_get_output(run, &path), VIV_OK);
+    assert_string_equal(path, "mv_runner.csv");
+    assert_int_equal(viv_mcmc_get_checkpoint(run, &path, &every), VIV_OK);
+    assert_string_equal(path, "mv_runner.ckpt");
+    assert_int_equal(every, 500);
+    assert_int_equal(viv_mcmc_get_output(sh.remote, &path), VIV_OK);
+    assert_null(path);
+    assert_int_equal(viv_mcmc_get_checkpoint(sh.remote, &path, &every), VIV_OK);
+    assert_null(path);
+    assert_int_equal(viv_mcmc_get_output(run, NULL), VIV_EINVAL);
+    assert_int_equal(viv_mcmc_get_checkpoint(NULL, &path, &every), VIV_EINVAL);
+    viv_mcmc_free(plain);
+    viv_mcmc_free(run);
+    viv_mcmc_free(sh.remote);
+    remove("mv_plain.csv"), remove("mv_runner.csv");
+    remove("mv_plain.ckpt"), remove("mv_runner.ckpt");
+}
+
+/* Chains run one by one with viv_mcmc_run_chain (no viv_mcmc_run), in two
+ * steps each, then imported into a fresh handle: the plain run's numbers. */
+static void test_chains_run_alone_and_imported_equal_a_run(void **state)
+{
+    (void)state;
+    viv_mcmc *plain = movable(NULL, NULL), *alone = movable(NULL, NULL), *b = movable(NULL, NULL);
+    assert_int_equal(viv_mcmc_run(plain), VIV_OK);
+    long first = -1, count = -1;
+    assert_int_equal(viv_mcmc_get_chain_iterations(alone, 0, &first, &count), VIV_OK);
+    assert_true(first == 0 && count == 0);
+    for (int k = MV_CHAINS - 1; k >= 0; k--) {
+        assert_int_equal(viv_mcmc_run_chain(alone, k, 1), VIV_OK); /* the start alone */
+        assert_int_equal(viv_mcmc_run_chain(alone, k, 437), VIV_OK);
+        assert_int_equal(viv_mcmc_run_chain(alone, k, 437), VIV_OK); /* nothing to do */
+        assert_int_equal(viv_mcmc_run_chain(alone, k, MV_SAMPLES), VIV_OK);
+    }
+    assert_int_equal(viv_mcmc_run_chain(alone, 0, 5), VIV_EINVAL); /* backwards */
+    assert_int_equal(viv_mcmc_run_chain(alone, 3, 5), VIV_EINVAL);
+    assert_int_equal(viv_mcmc_run_chain(alone, 0, MV_SAMPLES + 1), VIV_EINVAL);
+    assert_int_equal(viv_mcmc_run_chain(NULL, 0, 5), VIV_EINVAL);
+    assert_same_chains(plain, alone);
+    for (int k = 0; k < MV_CHAINS; k++)
+        assert_int_equal(ship(alone, b, k, 0), VIV_OK);
+    assert_same_chains(plain, b);
+    assert_int_equal(viv_mcmc_write_chains(plain, "mv_a.csv"), VIV_OK);
+    assert_int_equal(viv_mcmc_write_chains(b, "mv_b.csv"), VIV_OK);
+    assert_same_file("mv_a.csv", "mv_b.csv");
+    remove("mv_a.csv"), remove("mv_b.csv");
+    viv_mcmc_free(plain);
+    viv_mcmc_free(alone);
+    viv_mcmc_free(b);
+}
+
+static int stop_at_600(long done, long total, void *user)
+{
+    (void)total, (void)user;
+    return done >= 600;
+}
+
+/* A resume from a checkpoint with a runner set equals the uninterrupted
+ * run (samples, counters, checkpoint) and the resume without one (the
+ * stream, which a resume rewrites with the checkpoint's samples first). */
+static void test_resume_with_a_runner_is_bit_identical(void **state)
+{
+    (void)state;
+    viv_mcmc *full = movable("mv_full", NULL), *cut = movable("mv_cut", NULL);
+    assert_int_equal(viv_mcmc_run(full), VIV_OK);
+    assert_int_equal(viv_mcmc_set_progress(cut, stop_at_600, NULL), VIV_OK);
+    assert_int_equal(viv_mcmc_run(cut), VIV_MCMC_STOPPED);
+    viv_mcmc_free(cut);
+    viv_mcmc *resumed = movable("mv_r1", NULL), *plain = movable("mv_r2", NULL);
+    shipper sh = {movable(NULL, NULL), 0, 0};
+    assert_int_equal(viv_mcmc_set_runner(resumed, ship_runner, &sh), VIV_OK);
+    assert_int_equal(viv_mcmc_resume(resumed, "mv_cut.ckpt"), VIV_OK);
+    assert_int_equal(viv_mcmc_resume(plain, "mv_cut.ckpt"), VIV_OK);
+    assert_int_equal(sh.calls, (MV_SAMPLES - 600) / 100);
+    assert_same_chains(full, resumed);
+    assert_same_file("mv_full.ckpt", "mv_r1.ckpt");
+    assert_same_file("mv_r2.csv", "mv_r1.csv");
+    viv_mcmc_free(full);
+    viv_mcmc_free(resumed);
+    viv_mcmc_free(plain);
+    viv_mcmc_free(sh.remote);
+    remove("mv_full.csv"), remove("mv_cut.csv"), remove("mv_r1.csv"), remove("mv_r2.csv");
+    remove("mv_full.ckpt"), remove("mv_cut.ckpt"), remove("mv_r1.ckpt"), remove("mv_r2.ckpt");
+}
+
+/* The FNV-1a checksum of a blob recomputed after a change. */
+static void reseal(unsigned char *b, size_t n)
+{
+    uint64_t h = 0xCBF29CE484222325ULL;
+    for (size_t i = 0; i < n - 8; i++)
+        h = (h ^ b[i]) * 0x100000001B3ULL;
+    memcpy(b + n - 8, &h, 8);
+}
+
+/* The blob layout (lib/mcmc/chain_io.c) for d = 2 on LP64: header 56, the
+ * state (scalars 112, x, mean, cov, chol, the generator's size 8 and
+ * state 5000), fatal status 8, its message 256, the reason 256, samples. */
+enum {
+    B_VERSION = 8, B_D = 32, B_FROM = 40, B_COUNT = 48, B_COUNTS = 56, B_X = 168,
+    B_MTI = 272 + 624 * 8, B_FATAL = 5272, B_FATAL_MSG = 5280, B_SAMPLES = 5792
+};
+
+/* Chain 1 of m, its export whole before and after, its iterations. */
+static void assert_chain_unchanged(const viv_mcmc *m, const unsigned char *before, size_t n)
+{
+    size_t n2;
+    unsigned char *now = export_chain(m, 1, 0, &n2);
+    assert_int_equal(n2, n);
+    assert_memory_equal(now, before, n);
+    free(now);
+    long first, count;
+    assert_int_equal(viv_mcmc_get_chain_iterations(m, 1, &first, &count), VIV_OK);
+    assert_true(first == 0 && count == MV_SAMPLES);
+}
+
+static void expect_refused(viv_mcmc *m, const unsigned char *blob, size_t n, int rc,
+                           const char *what, const unsigned char *before, size_t nbefore)
+{
+    assert_int_equal(viv_mcmc_import_chain(m, 1, blob, n), rc);
+    if (!strstr(viv_mcmc_errmsg(m), what))
+        fail_msg("message \"%s\" does not say \"%s\"", viv_mcmc_errmsg(m), what);
+    assert_chain_unchanged(m, before, nbefore);
+}
+
+/* Blobs of another configuration or chain are VIV_EINVAL, damaged, crafted
+ * or truncated ones VIV_EFORMAT naming the field; the handle is unchanged. */
+static void test_bad_chain_blobs_are_refused(void **state)
+{
+    (void)state;
+    viv_mcmc *m = movable(NULL, NULL), *other = movable(NULL, NULL);
+    assert_int_equal(viv_mcmc_run(m), VIV_OK);
+    assert_int_equal(viv_mcmc_set_seed(other, 12), VIV_OK);
+    assert_int_equal(viv_mcmc_run_chain(other, 1, 50), VIV_OK);
+    size_t nb, n;
+    unsigned char *before = export_chain(m, 1, 0, &nb);
+
+    unsigned char *blob = export_chain(other, 1, 0, &n);
+    expect_refused(m, blob, n, VIV_EINVAL, "different configuration", before, nb);
+    free(blob);
+    blob = export_chain(m, 0, MV_SAMPLES - 2, &n);
+    expect_refused(m, blob, n, VIV_EINVAL, "holds chain 0, not chain 1", before, nb);
+    free(blob);
+
+    /* every truncation of a short blob (the state and two samples) */
+    blob = export_chain(m, 1, MV_SAMPLES - 2, &n);
+    assert_int_equal(n, B_SAMPLES + 2 * 3 * 8 + 8);
+    for (size_t len = 0; len < n; len++)
+        assert_int_equal(viv_mcmc_import_chain(m, 1, blob, len), VIV_EFORMAT);
+    assert_chain_unchanged(m, before, nb);
+    unsigned char *bad = malloc(n + 8);
+    /* a flipped byte anywhere */
+    for (size_t at = 0; at < n; at += 97) {
+        memcpy(bad, blob, n);
+        bad[at] ^= 0x10;
+        assert_int_equal(viv_mcmc_import_chain(m, 1, bad, n), VIV_EFORMAT);
+    }
+    assert_chain_unchanged(m, before, nb);
+    memcpy(bad, blob, n);
+    bad[0] = 'X';
+    expect_refused(m, bad, n, VIV_EFORMAT, "not a libviv chain", before, nb);
+    memcpy(bad, blob, n);
+    bad[n / 2] ^= 1;
+    expect_refused(m, bad, n, VIV_EFORMAT, "truncated or damaged", before, nb);
+
+    /* crafted: one field changed, the checksum recomputed */
+    struct {
+        size_t at;
+        int64_t value;
+        const char *what;
+    } cases[] = {
+        {B_VERSION, 2, "chain format 2"},
+        {B_D, 3, "bad dimension"},
+        {B_COUNT, MV_SAMPLES + 1, "bad iteration count"},
+        {B_FROM, MV_SAMPLES + 1, "bad sample range"},
+        {B_FROM, -1, "bad sample range"},
+        {B_FROM, MV_SAMPLES - 3, "bad length"},
+        {B_COUNTS, -1, "bad counters"},
+        {B_FATAL, 5, "bad fatal status"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        memcpy(bad, blob, n);
+        memcpy(bad + cases[i].at, &cases[i].value, 8);
+        reseal(bad, n);
+        expect_refused(m, bad, n, VIV_EFORMAT, cases[i].what, before, nb);
+    }
+    double far = 1e9, nan_ = NAN;
+    int mti = 700;
+    memcpy(bad, blob, n);
+    memcpy(bad + B_X, &far, 8);
+    reseal(bad, n);
+    expect_refused(m, bad, n, VIV_EFORMAT, "bad position", before, nb);
+    memcpy(bad, blob, n);
+    memcpy(bad + B_MTI, &mti, sizeof mti);
+    reseal(bad, n);
+    expect_refused(m, bad, n, VIV_EFORMAT, "bad random generator state", before, nb);
+    memcpy(bad, blob, n);
+    memcpy(bad + B_SAMPLES + 3 * 8 + 16, &nan_, 8); /* theta[1] of the second sample */
+    reseal(bad, n);
+    expect_refused(m, bad, n, VIV_EFORMAT, "bad samples", before, nb);
+    memcpy(bad, blob, n);
+    memset(bad + B_FATAL_MSG, 'x', 256);
+    reseal(bad, n);
+    expect_refused(m, bad, n, VIV_EFORMAT, "bad fatal message", before, nb);
+    memcpy(bad, blob, n);
+    memset(bad + B_FATAL_MSG + 256, 'x', 256);
+    reseal(bad, n);
+    expect_refused(m, bad, n, VIV_EFORMAT, "bad failure reason", before, nb);
+    memcpy(bad, blob, n); /* one sample more than the header says */
+    memcpy(bad + n, blob + n - 8, 8);
+    reseal(bad, n + 8);
+    expect_refused(m, bad, n + 8, VIV_EFORMAT, "bad length", before, nb);
+
+    assert_int_equal(viv_mcmc_import_chain(m, 1, NULL, n), VIV_EINVAL);
+    assert_int_equal(viv_mcmc_import_chain(m, 3, blob, n), VIV_EINVAL);
+    assert_int_equal(viv_mcmc_import_chain(NULL, 1, blob, n), VIV_EINVAL);
+    /* the genuine blob still goes in, and changes nothing either */
+    assert_int_equal(viv_mcmc_import_chain(m, 1, blob, n), VIV_OK);
+    assert_chain_unchanged(m, before, nb);
+    size_t need;
+    assert_int_equal(viv_mcmc_export_chain(m, 1, -1, NULL, 0, &need), VIV_EINVAL);
+    assert_int_equal(viv_mcmc_export_chain(m, 1, MV_SAMPLES + 1, NULL, 0, &need), VIV_EINVAL);
+    assert_int_equal(viv_mcmc_export_chain(m, 1, 0, NULL, 0, NULL), VIV_EINVAL);
+    assert_int_equal(viv_mcmc_export_chain(other, 0, 0, NULL, 0, &need), VIV_ESTATE);
+    assert_non_null(strstr(viv_last_errmsg(), "chain 0 has no iterations"));
+    free(bad);
+    free(blob);
+    free(before);
+    viv_mcmc_free(m);
+    viv_mcmc_free(other);
+}
+
+static int failing_runner(viv_mcmc *m, long from, long to, void *user)
+{
+    (void)m, (void)to, (void)user;
+    return viv_set_errmsg(VIV_EIO, "rank %d went away at iteration %ld", 3, from);
+}
+
+static int silent_runner(viv_mcmc *m, long from, long to, void *user)
+{
+    (void)m, (void)from, (void)to, (void)user;
+    viv_set_errmsg(0, "%s", "");
+    return VIV_ECALLBACK;
+}
+
+static int lazy_runner(viv_mcmc *m, long from, long to, void *user)
+{
+    (void)from, (void)user;
+    for (int k = 0; k < viv_mcmc_chains(m); k++) /* chain 1 is one iteration short */
+        assert_int_equal(viv_mcmc_run_chain(m, k, k == 1 ? to - 1 : to), VIV_OK);
+    return 0;
+}
+
+/* A runner's error stops the run with its status and message; a runner
+ * that leaves a chain short is VIV_ESTATE naming it; the block is not kept. */
+static void test_runner_errors_stop_the_run(void **state)
+{
+    (void)state;
+    viv_mcmc *m = movable(NULL, NULL);
+    assert_int_equal(viv_mcmc_set_runner(m, failing_runner, NULL), VIV_OK);
+    assert_int_equal(viv_mcmc_run(m), VIV_EIO);
+    assert_string_equal(viv_mcmc_errmsg(m), "rank 3 went away at iteration 1");
+    assert_int_equal(viv_mcmc_iterations(m), 1);
+    assert_int_equal(viv_mcmc_set_runner(m, silent_runner, NULL), VIV_OK);
+    assert_int_equal(viv_mcmc_run(m), VIV_ECALLBACK);
+    assert_non_null(strstr(viv_mcmc_errmsg(m), "the chain runner failed on iterations 1 ... 99"));
+    assert_int_equal(viv_mcmc_set_runner(m, lazy_runner, NULL), VIV_OK);
+    assert_int_equal(viv_mcmc_run(m), VIV_ESTATE);
+    assert_non_null(strstr(viv_mcmc_errmsg(m), "chain 1: the chain runner left iterations 0 ... 98"));
+    assert_int_equal(viv_mcmc_iterations(m), 1);
+    assert_int_equal(viv_mcmc_set_runner(m, NULL, NULL), VIV_OK); /* the threads again */
+    assert_int_equal(viv_mcmc_run(m), VIV_OK);
+    assert_int_equal(viv_mcmc_iterations(m), MV_SAMPLES);
+    assert_int_equal(viv_mcmc_set_runner(NULL, NULL, NULL), VIV_EINVAL);
+    viv_mcmc_free(m);
+}
+
+/* The reading calls refuse a handle whose chains do not all hold [0, done). */
+static void test_reading_calls_refuse_partial_chains(void **state)
+{
+    (void)state;
+    viv_mcmc *a = movable(NULL, NULL), *b = movable(NULL, NULL);
+    assert_int_equal(viv_mcmc_run(a), VIV_OK);
+    assert_int_equal(ship(a, b, 0, 0), VIV_OK);
+    assert_int_equal(ship(a, b, 1, 600), VIV_OK);
+    long first, count, it;
+    assert_int_equal(viv_mcmc_get_chain_iterations(b, 1, &first, &count), VIV_OK);
+    assert_true(first == 600 && count == MV_SAMPLES);
+    assert_int_equal(viv_mcmc_get_iterations(b, &it), VIV_OK);
+    assert_int_equal(it, 0); /* chain 2 holds none */
+    double s[VIV_MCMC_NSTATS];
+    assert_int_equal(viv_mcmc_summary(b, 0, -1, 0, s), VIV_ESTATE);
+    assert_non_null(strstr(viv_last_errmsg(), "chain 1 holds iterations 600 ... 1199 only"));
+    assert_int_equal(ship(a, b, 2, 0), VIV_OK);
+    assert_int_equal(viv_mcmc_get_iterations(b, &it), VIV_OK);
+    assert_int_equal(it, MV_SAMPLES);
+    double *theta = malloc(sizeof *theta * 2 * MV_SAMPLES), corr[4], x = 1, dens;
+    long c[VIV_MCMC_NCOUNTS];
+    assert_int_equal(viv_mcmc_summary(b, 100, 0, 0, s), VIV_ESTATE);
+    assert_non_null(strstr(viv_last_errmsg(), "chain 1"));
+    assert_int_equal(viv_mcmc_get_chain(b, 0, theta, NULL), VIV_ESTATE);
+    assert_int_equal(viv_mcmc_correlation(b, 100, corr), VIV_ESTATE);
+    assert_int_equal(viv_mcmc_kde(b, 100, 0, &x, 1, &dens), VIV_ESTATE);
+    assert_int_equal(viv_mcmc_running_mean(b, 0, 0, theta), VIV_ESTATE);
+    assert_int_equal(viv_mcmc_get_counts(b, 0, c), VIV_ESTATE);
+    assert_int_equal(viv_mcmc_write_chains(b, "mv_partial.csv"), VIV_ESTATE);
+    assert_non_null(strstr(viv_last_errmsg(), "chain 1"));
+    assert_int_equal(access("mv_partial.csv", F_OK), -1);
+    /* chain 1 from 0: the chain holds [0, count) and b is a's */
+    assert_int_equal(ship(a, b, 1, 0), VIV_OK);
+    assert_int_equal(viv_mcmc_get_chain_iterations(b, 1, &first, &count), VIV_OK);
+    assert_true(first == 0 && count == MV_SAMPLES);
+    assert_same_chains(a, b);
+    free(theta);
+    viv_mcmc_free(a);
+    viv_mcmc_free(b);
+}
+
+/* VIV_EBUDGET from a target through a runner: the serial run's status,
+ * message and kept iterations, whether the runner returns the chain's
+ * error or leaves the run to find the fatal chain it shipped back. */
+static void test_ebudget_through_a_runner_is_the_serial_error(void **state)
+{
+    (void)state;
+    int rc;
+    viv_mcmc *serial = budget_run(1, &rc);
+    assert_int_equal(rc, VIV_EBUDGET);
+    for (int keep_going = 0; keep_going <= 1; keep_going++) {
+        viv_mcmc *m = make_sampler(1, budget_loglik, 0, 1, VIV_MCMC_RWM, 3, 5000, 4);
+        shipper sh = {make_sampler(1, budget_loglik, 0, 1, VIV_MCMC_RWM, 3, 5000, 4), keep_going,
+                      0};
+        double start[1] = {0.5};
+        for (int k = 0; k < 3; k++) {
+            assert_int_equal(viv_mcmc_set_start(m, k, start), VIV_OK);
+            assert_int_equal(viv_mcmc_set_start(sh.remote, k, start), VIV_OK);
+        }
+        assert_int_equal(viv_mcmc_set_runner(m, ship_runner, &sh), VIV_OK);
+        assert_int_equal(viv_mcmc_run(m), VIV_EBUDGET);
+        assert_string_equal(viv_mcmc_errmsg(m), viv_mcmc_errmsg(serial));
+        assert_int_equal(viv_mcmc_iterations(m), viv_mcmc_iterations(serial));
+        long first, count;
+        assert_int_equal(viv_mcmc_get_chain_iterations(sh.remote, 1, &first, &count), VIV_OK);
+        assert_int_equal(viv_mcmc_run_chain(sh.remote, 1, 5000), VIV_EBUDGET); /* stays stopped */
+        assert_int_equal(viv_mcmc_get_chain_iterations(sh.remote, 1, &first, &count), VIV_OK);
+        assert_true(count < 5000);
+        viv_mcmc_free(m);
+        viv_mcmc_free(sh.remote);
+    }
+    viv_mcmc_free(serial);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1227,6 +1744,13 @@ int main(void)
         cmocka_unit_test(test_resume_is_bit_for_bit_identical),
         cmocka_unit_test(test_checkpoint_of_another_configuration_is_refused),
         cmocka_unit_test(test_truncated_checkpoint_is_refused),
+        cmocka_unit_test(test_runner_on_another_handle_is_bit_identical),
+        cmocka_unit_test(test_chains_run_alone_and_imported_equal_a_run),
+        cmocka_unit_test(test_resume_with_a_runner_is_bit_identical),
+        cmocka_unit_test(test_bad_chain_blobs_are_refused),
+        cmocka_unit_test(test_runner_errors_stop_the_run),
+        cmocka_unit_test(test_reading_calls_refuse_partial_chains),
+        cmocka_unit_test(test_ebudget_through_a_runner_is_the_serial_error),
         cmocka_unit_test(test_samples_are_streamed_block_by_block),
         cmocka_unit_test(test_failed_runs_and_nonfinite_values_are_counted_rejections),
         cmocka_unit_test(test_proposals_outside_the_prior_do_not_run_the_target),

@@ -663,6 +663,63 @@ static int mcmc_write_chains(long n, double *res, size_t *nres, int *hit)
     return rc;
 }
 
+/* Chains moved between handles: run_chain on a fresh handle (which
+ * prepares its run state), export, and import into a fresh handle; each
+ * failure leaves the handle as it was (no run state, nothing imported). */
+static int mcmc_run_chain(long n, double *res, size_t *nres, int *hit)
+{
+    viv_mcmc *m = sampler(NULL);
+    arm(n);
+    int rc = viv_mcmc_run_chain(m, 1, 300);
+    *hit = disarm(n);
+    long first = -1, count = -1;
+    assert_int_equal(viv_mcmc_get_chain_iterations(m, 1, &first, &count), VIV_OK);
+    if (rc == VIV_OK) {
+        assert_int_equal(viv_mcmc_run_chain(m, 0, 300), VIV_OK);
+        put_chains(res, nres, m);
+    } else {
+        assert_oom_message("viv_mcmc_run_chain", n, viv_mcmc_errmsg(m));
+        assert_int_equal(count, 0);
+    }
+    viv_mcmc_free(m);
+    return rc;
+}
+
+static int mcmc_import_chain(long n, double *res, size_t *nres, int *hit)
+{
+    viv_mcmc *a = sampled(), *m = sampler(NULL);
+    size_t size = 0;
+    assert_int_equal(viv_mcmc_export_chain(a, 0, 0, NULL, 0, &size), VIV_OK);
+    unsigned char *blob = malloc(size);
+    arm(n);
+    int rc = viv_mcmc_export_chain(a, 0, 0, blob, size, &size);
+    assert_false(disarm(n)); /* export allocates nothing */
+    assert_int_equal(rc, VIV_OK);
+    arm(n);
+    rc = viv_mcmc_import_chain(m, 0, blob, size);
+    *hit = disarm(n);
+    long first = -1, count = -1;
+    assert_int_equal(viv_mcmc_get_chain_iterations(m, 0, &first, &count), VIV_OK);
+    if (rc == VIV_OK) {
+        double th[300], lp[300];
+        assert_int_equal(count, 300);
+        /* the other chain too, then every sample is the run's */
+        assert_int_equal(viv_mcmc_export_chain(a, 1, 0, blob, size, &size), VIV_OK);
+        assert_int_equal(viv_mcmc_import_chain(m, 1, blob, size), VIV_OK);
+        put_chains(res, nres, m);
+        assert_int_equal(viv_mcmc_get_chain(a, 0, th, lp), VIV_OK);
+        put(res, nres, th, 300);
+    } else {
+        assert_oom_message("viv_mcmc_import_chain", n, viv_mcmc_errmsg(m));
+        assert_int_equal(count, 0);
+        assert_int_equal(viv_mcmc_iterations(m), 0);
+    }
+    free(blob);
+    viv_mcmc_free(a);
+    viv_mcmc_free(m);
+    return rc;
+}
+
 /* ----------------------------------------------------------- mcmc_obs */
 
 static viv_mcmc_obs *obs(void)
@@ -954,6 +1011,8 @@ OOM_TEST(mcmc_run)
 OOM_TEST(mcmc_resume)
 OOM_TEST(mcmc_summary)
 OOM_TEST(mcmc_write_chains)
+OOM_TEST(mcmc_run_chain)
+OOM_TEST(mcmc_import_chain)
 OOM_TEST(obs_new)
 OOM_TEST(obs_read)
 OOM_TEST(obs_synth)
@@ -983,7 +1042,8 @@ int main(void)
         cmocka_unit_test(test_obs_synth),        cmocka_unit_test(test_obs_attach),
         cmocka_unit_test(test_strips_new),       cmocka_unit_test(test_strips_set_param),
         cmocka_unit_test(test_strips_start),     cmocka_unit_test(test_strips_step),
-        cmocka_unit_test(test_mcmc_run_model),
+        cmocka_unit_test(test_mcmc_run_model),   cmocka_unit_test(test_mcmc_run_chain),
+        cmocka_unit_test(test_mcmc_import_chain),
         cmocka_unit_test(test_tool_out_of_memory_is_exit_1),
     };
     int failed = cmocka_run_group_tests(tests, NULL, NULL);
