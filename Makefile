@@ -289,13 +289,14 @@ check-tsan-slow: deps-test
 
 # ------------------------------------------------------------------ fuzzing
 # test/fuzz/ (test/fuzz/README.md): libFuzzer harnesses for the four file readers, parameter
-# files, data CSVs, surrogates and checkpoints, and variants (_sum) that append the checksum
+# files, data CSVs, surrogates and checkpoints, for the chain import (viv_mcmc_import_chain),
+# and variants (_sum) that append the checksum
 # the format defines, so that mutations reach the field checks behind it.  They are built
 # with clang in their own tree, $(B)/fuzz, the library under ASan + UBSan with libFuzzer's
 # coverage (OPENMP=0).  check-fuzz (in make check, about 20 s): every committed input
 # (corpus/<t>, regress/<t>) once, then a deterministic run of FUZZ_RUNS mutations per harness
 # (-seed=1).  make fuzz: each harness for FUZZ_SECONDS; a crash input lands in regress/<t>/.
-FUZZ_TARGETS := params csv sgc sgc_sum ckpt ckpt_sum
+FUZZ_TARGETS := params csv sgc sgc_sum ckpt ckpt_sum chain chain_sum
 FUZZ_SECONDS ?= 60
 FUZZ_RUNS ?= 3000
 FUZZ_SAN := -fsanitize=address,undefined -fno-sanitize-recover=all
@@ -319,13 +320,15 @@ check-fuzz: deps-test
 fuzz: deps-test
 	$(MAKE_FUZZ) fuzz-bins
 	sh test/fuzz/run.sh fuzz $(B)/fuzz/bin $(B)/fuzz/work $(FUZZ_TARGETS)
-# The checkpoint seeds again (after a change of the format): test/fuzz/mkseeds.c.
+# The checkpoint and chain seeds again (after a change of a format): test/fuzz/mkseeds.c.
 fuzz-seeds: $(STLIB)
-	@mkdir -p $(B)/bin test/fuzz/corpus/ckpt test/fuzz/corpus/ckpt_sum
+	@mkdir -p $(B)/bin test/fuzz/corpus/ckpt test/fuzz/corpus/ckpt_sum test/fuzz/corpus/chain \
+	    test/fuzz/corpus/chain_sum
 	$(CC) -Iinclude -Itest/fuzz $(CFLAGS) $(LDFLAGS) -o $(B)/bin/fuzz_mkseeds \
 	    test/fuzz/mkseeds.c $(STLIB) $(OMPFLAGS) $(LDLIBS_LIB)
 	cd $(B) && bin/fuzz_mkseeds $(abspath test/fuzz/corpus/ckpt) \
-	    $(abspath test/fuzz/corpus/ckpt_sum)
+	    $(abspath test/fuzz/corpus/ckpt_sum) $(abspath test/fuzz/corpus/chain) \
+	    $(abspath test/fuzz/corpus/chain_sum)
 
 # --------------------------------------------------------------- test tiers
 # make check: what every change must pass, under about 6 minutes on 2 cores: the unit,
