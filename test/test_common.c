@@ -193,6 +193,25 @@ static int free_handles(void **state)
 
 /* docs/conventions.md: every failing call, a NULL handle included, leaves
  * "<function>: <what>" in the thread's last error. */
+/* viv_set_errmsg: the thread's last error, the status returned as given,
+ * an argument that is the last error itself, a message cut to size. */
+static void test_set_errmsg_sets_the_last_error(void **state)
+{
+    (void)state;
+    assert_int_equal(viv_set_errmsg(VIV_EIO, "rank %d: %s", 3, "gone"), VIV_EIO);
+    assert_string_equal(viv_last_errmsg(), "rank 3: gone");
+    assert_int_equal(viv_set_errmsg(VIV_STOPPED, "again: %s", viv_last_errmsg()), VIV_STOPPED);
+    assert_string_equal(viv_last_errmsg(), "again: rank 3: gone");
+    char big[1000];
+    memset(big, 'x', sizeof big - 1);
+    big[sizeof big - 1] = '\0';
+    assert_int_equal(viv_set_errmsg(0, "%s", big), 0);
+    size_t n = strlen(viv_last_errmsg());
+    assert_true(n > 100 && n < sizeof big - 1);
+    assert_int_equal(viv_set_errmsg(-42, "%s", ""), -42);
+    assert_string_equal(viv_last_errmsg(), "");
+}
+
 static void test_early_failures_name_their_function(void **state)
 {
     handles *h = *state;
@@ -272,6 +291,7 @@ int main(void)
         cmocka_unit_test(test_unknown_status_is_unknown_error),
         cmocka_unit_test(test_stopped_codes_are_viv_stopped),
         cmocka_unit_test(test_failing_call_sets_last_errmsg),
+        cmocka_unit_test(test_set_errmsg_sets_the_last_error),
         cmocka_unit_test_setup_teardown(test_early_failures_name_their_function, make_handles,
                                         free_handles),
         cmocka_unit_test_setup_teardown(test_early_failure_messages_name_the_argument,

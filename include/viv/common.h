@@ -113,7 +113,8 @@ VIV_API const char *viv_last_errmsg(void);
  * libviv call of its own (a chain runner, viv_mcmc_set_runner()) and for
  * companion libraries (libviv_mpi), so that `return viv_set_errmsg(VIV_EIO,
  * "rank %d: ...", rank);` reports like the library's own failures.  The
- * arguments may point at viv_last_errmsg().  Never fails.
+ * arguments may point at viv_last_errmsg(); a NULL `fmt` records "".
+ * Never fails.
  */
 VIV_API int viv_set_errmsg(int status, const char *fmt, ...) VIV_PRINTF_FORMAT(2, 3);
 

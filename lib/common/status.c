@@ -73,10 +73,11 @@ int vivp_fail(char *buf, int code, const char *fmt, ...)
 
 int viv_set_errmsg(int status, const char *fmt, ...)
 {
-    char msg[VIV_ERRMSG_SIZE]; /* formatted aside: an argument may be the last error */
+    char msg[VIV_ERRMSG_SIZE] = ""; /* formatted aside: an argument may be the last error */
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(msg, sizeof msg, fmt ? fmt : "", ap);
+    if (fmt)
+        vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
     memcpy(last_error, msg, sizeof msg);
     return status;
