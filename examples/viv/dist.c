@@ -1,5 +1,6 @@
 /* The tool's layer over MPI (dist.h): the serial libviv calls in viv, libviv_mpi's in
  * viv-mpi (-DVIV_CLI_MPI).  The only file of the tool that knows about MPI. */
+#include <math.h>
 #include <stdio.h>
 
 #include "cli.h"
@@ -79,6 +80,11 @@ int viv_cli_dist_mcmc_run_many(viv_mcmc *const *m, int n)
     return viv_mpi_mcmc_run_many(m, n, MPI_COMM_WORLD);
 }
 
+int viv_cli_dist_map(size_t n, size_t nout, viv_cli_task_fn fn, void *user, double *out)
+{
+    return viv_mpi_map(n, nout, fn, user, out, MPI_COMM_WORLD);
+}
+
 const char *viv_cli_dist_errmsg(const char *handle_msg)
 {
     const char *msg = viv_last_errmsg();
@@ -124,6 +130,24 @@ int viv_cli_dist_mcmc_run_many(viv_mcmc *const *m, int n)
             first = st;
     }
     return first;
+}
+
+int viv_cli_dist_map(size_t n, size_t nout, viv_cli_task_fn fn, void *user, double *out)
+{
+    int first = VIV_OK;
+    char msg[512] = "";
+    for (size_t i = 0; i < n; i++) {
+        int st = fn(i, out + i * nout, user);
+        if (st == VIV_OK)
+            continue;
+        for (size_t k = 0; k < nout; k++)
+            out[i * nout + k] = NAN;
+        if (first == VIV_OK) {
+            first = st;
+            snprintf(msg, sizeof msg, "%s", viv_last_errmsg());
+        }
+    }
+    return first == VIV_OK ? VIV_OK : viv_set_errmsg(first, "%s", msg);
 }
 
 const char *viv_cli_dist_errmsg(const char *handle_msg)

@@ -64,6 +64,16 @@ int viv_cli_dist_mcmc_resume(viv_mcmc *m, const char *path);
  */
 int viv_cli_dist_mcmc_run_many(viv_mcmc *const *m, int n);
 
+/** A task of viv_cli_dist_map(): row `i` (`nout` values) into `out`; 0 or an error status. */
+typedef int (*viv_cli_task_fn)(size_t i, double *out, void *user);
+/**
+ * `fn(i, out + i * nout, user)` for `i = 0 ... n-1`, every row on every rank
+ * (viv_mpi_map: each task on whichever rank is free); in viv a plain loop in
+ * the calling thread (the study runs its own OpenMP loops there instead).  A
+ * failed task's row is NaN; returns 0 or the first failed task's status.
+ */
+int viv_cli_dist_map(size_t n, size_t nout, viv_cli_task_fn fn, void *user, double *out);
+
 /**
  * The message of a failed distributed call: in viv the handle's message
  * `handle_msg` (what the serial call left there); in viv-mpi the thread's

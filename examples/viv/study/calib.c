@@ -437,6 +437,38 @@ static int loglik_obs(double ur, double rtol, double atol, const viv_study_serie
     return rc;
 }
 
+/* viv-mpi: the points over the ranks, one task each; a rank's observation model, made at
+ * its first task, lives for the call (as a thread's in the loop below: the same values). */
+typedef struct {
+    double ur, rtol, atol;
+    const viv_study_series *s;
+    const double *theta;
+    viv_mcmc_obs *obs;
+    double *pred;
+} loglik_task;
+
+static int loglik_one(size_t i, double *logl, void *user)
+{
+    loglik_task *t = user;
+    if (!t->pred && !(t->pred = malloc(2 * t->s->n * sizeof *t->pred)))
+        return viv_set_errmsg(VIV_ENOMEM, "log-likelihood at U_r = %g: out of memory", t->ur);
+    if (!t->obs && loglik_obs(t->ur, t->rtol, t->atol, t->s, &t->obs) != VIV_CLI_OK)
+        return viv_set_errmsg(VIV_ECALLBACK, "log-likelihood at U_r = %g: no model", t->ur);
+    if (loglik_at(t->obs, t->s, t->theta + 2 * i, t->pred, logl) != VIV_CLI_OK)
+        return viv_set_errmsg(VIV_ECALLBACK, "log-likelihood at U_r = %g failed", t->ur);
+    return VIV_OK;
+}
+
+static int loglik_spread(double ur, double rtol, double atol, const viv_study_series *s,
+                         const double *theta, size_t n, double *logl)
+{
+    loglik_task t = {ur, rtol, atol, s, theta, NULL, NULL};
+    int st = viv_cli_dist_map(n, 1, loglik_one, &t, logl);
+    free(t.pred);
+    viv_mcmc_obs_free(t.obs);
+    return st != VIV_OK ? viv_cli_fail("study", "%s", viv_last_errmsg()) : VIV_CLI_OK;
+}
+
 int viv_study_loglik(double ur, double rtol, double atol, const double *theta, size_t n,
                      double *logl)
 {
@@ -444,6 +476,11 @@ int viv_study_loglik(double ur, double rtol, double atol, const double *theta, s
     int rc = viv_study_data(ur, VIV_STUDY_SIGMA, &s), failed = 0;
     if (rc != VIV_CLI_OK)
         return rc;
+    if (viv_cli_dist_active()) {
+        rc = loglik_spread(ur, rtol, atol, &s, theta, n, logl);
+        viv_study_series_free(&s);
+        return rc;
+    }
     long nn = (long)n;
 #pragma omp parallel reduction(|| : failed)
     {

@@ -93,6 +93,20 @@ static void moments(const double *y, size_t n, int q, double *mc)
     mc[3] = sd > 0 ? sqrt(fmax(m4 - m2 * m2, 0) / n) / (2 * sd) : 0;
 }
 
+/* One Monte Carlo run of viv-mpi's (viv_cli_dist_map): sample i at its parameters. */
+typedef struct {
+    const double *p;
+    size_t d;
+    viv_sgc_model *ctx;
+} mc_task;
+
+static int mc_run(size_t i, double *out, void *user)
+{
+    const mc_task *t = user;
+    int st = viv_sgc_model_point(t->p + t->d * i, out, t->ctx);
+    return st == 0 ? VIV_OK : st < 0 ? st : VIV_ECALLBACK;
+}
+
 /* n samples of the model at ur into y (n rows of measures), from `seed`: the
  * parameters of `uq` -- the grid's own names, nominal values (the model's, as
  * viv_uq_at reads them) and half-widths -- at nominal (1 + delta xi), xi
@@ -124,6 +138,10 @@ static int sample(const viv_model *model, const viv_response *r, const viv_uq *u
                 p[d * k + i] = nominal[i] * (1 + uq->delta[i] * (2 * gsl_rng_uniform(rng) - 1));
         int failed = 0;
         long nn = (long)n;
+        if (viv_cli_dist_active()) { /* viv-mpi: the runs over the ranks */
+            mc_task t = {p, d, ctx};
+            failed = viv_cli_dist_map(n, VIV_NMEASURES, mc_run, &t, y) != VIV_OK;
+        } else
 #pragma omp parallel for schedule(dynamic, 4) reduction(| : failed)
         for (long k = 0; k < nn; k++)
             failed |= viv_sgc_model_point(p + d * (size_t)k, y + k * VIV_NMEASURES, ctx) != 0;

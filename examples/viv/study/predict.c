@@ -18,10 +18,51 @@
 
 static const char *const names[2] = {"CD0", "CL0"};
 
+/* viv-mpi: the runs over the ranks, one task each; a rank's model and response, made at its
+ * first task, live for the call.  The same calls as the thread loop below, so the same rows. */
+typedef struct {
+    const double *p;
+    double rtol, atol;
+    viv_model *m;
+    viv_response *r;
+} runs_task;
+
+static int run_task(size_t i, double *o, void *user)
+{
+    runs_task *t = user;
+    int st = VIV_OK;
+    if (!t->r && ((st = viv_model_new(&t->m)) || (st = viv_response_new(&t->r)) ||
+                  (st = viv_response_set_tolerances(t->r, t->rtol, t->atol))))
+        return st;
+    const double *q = t->p + 3 * i;
+    if ((st = viv_model_set_ur(t->m, q[0])) || (st = viv_model_set(t->m, names[0], q[1])) ||
+        (st = viv_model_set(t->m, names[1], q[2])) ||
+        (st = viv_response_compute(t->r, t->m, o, NULL)))
+        return viv_set_errmsg(st, "the 200 s run at U_r = %g, CD0 = %g, CL0 = %g: %s", q[0],
+                              q[1], q[2], viv_last_errmsg());
+    return VIV_OK;
+}
+
+static int runs_spread(const double *p, size_t n, double rtol, double atol, double *out,
+                       viv_cli_progress *bar)
+{
+    runs_task t = {p, rtol, atol, NULL, NULL};
+    int st = viv_cli_dist_map(n, VIV_NMEASURES, run_task, &t, out);
+    viv_model_free(t.m);
+    viv_response_free(t.r);
+    if (st != VIV_OK)
+        return viv_cli_fail("study", "%s", viv_last_errmsg());
+    if (bar)
+        viv_cli_progress_add(bar, n);
+    return VIV_CLI_OK;
+}
+
 /* One run per thread at a time; a thread's model and response live for the loop. */
 int viv_study_runs(const double *p, size_t n, double rtol, double atol, double *out,
                    viv_cli_progress *bar)
 {
+    if (viv_cli_dist_active())
+        return runs_spread(p, n, rtol, atol, out, bar);
     long nn = (long)n, first_bad = nn;
 #pragma omp parallel
     {
