@@ -18,9 +18,8 @@ trap 'rm -rf "$T"' EXIT
 FAST="--t-end 20 --window 10"
 # Every mpirun under a timeout: a rank left waiting fails the test instead of hanging it.
 LIMIT=${VIV_MPI_TIMEOUT:-120}
-# The study, the longest run by far (about 2 CPU-s per rank of replicated work beside the
-# distributed), under these rank counts only: 3 ranks on 2 cores hand out uneven shares
-# and oversubscribe; the shorter commands run the one- and two-rank paths.
+# The study, the longest run by far, under these rank counts only: 3 ranks on 2 cores hand
+# out uneven shares and oversubscribe; the shorter commands run the one- and two-rank paths.
 STUDY_RANKS=${VIV_MPI_STUDY_RANKS:-3}
 failures=0
 tests=0
