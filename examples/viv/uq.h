@@ -39,7 +39,8 @@ typedef struct viv_uq_result {
 /**
  * Run the collocation at `ur` on a copy of `model` with `response`'s
  * options into `res`; `keep` (may be NULL) receives the grid (the caller
- * frees it).  Returns VIV_CLI_OK or VIV_CLI_FAIL (message printed).
+ * frees it).  Returns VIV_CLI_OK or VIV_CLI_FAIL (message printed).  Under viv-mpi a
+ * collective call (the points over the ranks: dist.h).
  */
 int viv_uq_at(const char *cmd, const viv_uq *uq, const viv_model *model,
               const viv_response *response, double ur, viv_uq_result *res, viv_sgc **keep);
