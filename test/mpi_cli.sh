@@ -192,6 +192,14 @@ tests=$((tests + 1))
 mpi 3 sweep --ur 0:12:1 $FAST --progress
 expect_eq "--progress, 3 ranks: one finished bar" "$(tr '\r' '\n' <"$T/err" | grep -c ' 13/13$')" 1
 
+# stdin reaches rank 0 alone (mpirun): the rank that evaluates and writes.
+printf 'a,b,c\n0,0,0\n0.5,-0.5,0.25\n' >"$T/points.csv"
+"$VIV" surrogate eval "$T/ref.sgc" <"$T/points.csv" >"$T/eval.csv" || fail "viv surrogate eval failed"
+tests=$((tests + 1))
+timeout "$LIMIT" mpirun $OVERSUB -n 3 "$VIVMPI" surrogate eval "$T/ref.sgc" <"$T/points.csv" \
+    >"$T/out" 2>"$T/err" || fail "surrogate eval under 3 ranks failed: $(cat "$T/err")"
+same "surrogate eval on stdin, 3 ranks" "$T/out" "$T/eval.csv"
+
 # The atomic writer never met the devices.
 for d in /dev/null /dev/full; do
     [ -c "$d" ] || fail "$d is no longer a character device"

@@ -83,6 +83,9 @@ static int surrogate_eval(const char *cmd, const char *path, viv_cli_output *o)
         rc = viv_cli_fail(cmd, "out of memory");
     if (rc == VIV_CLI_OK && viv_sgc_eval(s, n, x, y))
         rc = viv_cli_fail(cmd, "%s", viv_sgc_errmsg(s));
+    /* viv-mpi: mpirun gives stdin to rank 0 alone, the rank that writes; the others read
+     * nothing and go on (or stop) with its status. */
+    rc = viv_cli_dist_agree(rc);
     if (rc == VIV_CLI_OK && (rc = viv_cli_output_open(cmd, o)) == VIV_CLI_OK) {
         for (int k = 0; k < m; k++)
             fprintf(o->fp, "%sy%d", k ? "," : "", k + 1);
