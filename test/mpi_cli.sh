@@ -15,6 +15,9 @@ VIV=${1:?usage: mpi_cli.sh PATH/TO/viv PATH/TO/viv-mpi}
 VIVMPI=${2:?usage: mpi_cli.sh PATH/TO/viv PATH/TO/viv-mpi}
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
+# Open MPI's session directories too (a killed mpirun leaves its own behind).
+TMPDIR=$T
+export TMPDIR
 FAST="--t-end 20 --window 10"
 # Every mpirun under a timeout: a rank left waiting fails the test instead of hanging it.
 LIMIT=${VIV_MPI_TIMEOUT:-120}
