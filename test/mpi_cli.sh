@@ -137,6 +137,12 @@ for n in 1 2 3; do
     expect_eq "study --quick files, $n ranks" "$(ls "$T/study$n")" "$(ls "$T/study")"
 done
 
+# Without mpirun (MPI's singleton start): one rank.
+tests=$((tests + 1))
+timeout "$LIMIT" "$VIVMPI" sweep --ur 0:12:0.5 $FAST --quiet >"$T/out" 2>"$T/err" ||
+    fail "viv-mpi without mpirun failed: $(head -c 2000 "$T/err")"
+same "sweep without mpirun" "$T/out" "$T/sweep.csv"
+
 # ------------------------------------------------------------ resume after a kill
 # Under 2 ranks until the first checkpoint (every 300 of 3000 iterations) exists, then
 # kill -9 every process of the run; resumed under 3 ranks it gives the uninterrupted run.
