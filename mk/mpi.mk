@@ -49,11 +49,15 @@ $(B)/test/mpi/test_mpi: test/mpi/test_mpi.c $(MPI_STLIB) $(STLIB) $(FLAGS_STAMP)
 	$(MPI_CC) $(VIV_CPPFLAGS) $(CPPFLAGS) $(VIV_CFLAGS) $(DEPFLAGS) -Ilib -Itest $(CFLAGS) \
 	    $(LDFLAGS) -o $@ $< $(MPI_STLIB) $(STLIB) $(OMPFLAGS) $(LDLIBS_LIB) $(LDLIBS)
 
-.PHONY: check-mpi check-mpi-slow check-abi-mpi abi-baseline-mpi
+.PHONY: check-mpi check-mpi-slow check-mpi-sanitize check-abi-mpi abi-baseline-mpi
 check-mpi: $(B)/test/mpi/test_mpi
-	sh test/mpi.sh $(B)/test/mpi/test_mpi
+	$(MPI_TEST_ENV) sh test/mpi.sh $(B)/test/mpi/test_mpi
 check-mpi-slow: $(B)/test/mpi/test_mpi
 	VIV_TEST_TIER=slow sh test/mpi.sh $(B)/test/mpi/test_mpi
+# The same under ASan + UBSan (check-slow), leak detection off: Open MPI's start-up leaves
+# allocations of its plugins that LeakSanitizer reports (none is libviv's or libviv_mpi's).
+check-mpi-sanitize:
+	$(MAKE_ASAN) check-mpi MPI_TEST_ENV=ASAN_OPTIONS=detect_leaks=0
 
 check-abi-mpi: $(MPI_SHLIB)
 	sh test/abi.sh $(MPI_SHLIB) lib/libviv_mpi.map abi/libviv_mpi.abi include viv/mpi.h
@@ -63,7 +67,7 @@ abi-baseline-mpi: $(MPI_SHLIB)
 
 ifeq ($(HAVE_MPI),1)
 CHECK += check-mpi check-abi-mpi
-CHECK_SLOW += check-mpi-slow
+CHECK_SLOW += check-mpi-slow check-mpi-sanitize
 endif
 
 -include $(MPI_OBJ:.o=.d) $(B)/test/mpi/test_mpi.d
