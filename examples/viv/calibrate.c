@@ -1,6 +1,7 @@
 /* viv calibrate: Bayesian calibration of model parameters by MCMC on measured
  * or synthetic data (docs/mcmc.md, docs/cli.md). */
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <signal.h>
 #include <stdlib.h>
@@ -9,6 +10,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "screen.h"
 
 /* Calibrated parameters at most. */
 #define MAX_PARAMS 16
@@ -56,6 +58,9 @@ typedef struct {
     double memory_gib; /* --memory-limit */
     long samples, burn, chains, seed;
     int sampler, observe;
+    int screen;              /* --screen: delayed acceptance with a surrogate (screen.h) */
+    viv_screen_opts screen_opts;
+    const viv_screen *built; /* the screen in use, once built */
     viv_cli_model model;
     viv_cli_output output;
 } calib_args;
@@ -213,6 +218,48 @@ static int write_diagnostics(const viv_mcmc *m, FILE *fp)
     return 0;
 }
 
+/* With --screen, each chain's delayed-acceptance counters (viv_mcmc_get_screen_counts). */
+static int write_diagnostics_screen(const viv_mcmc *m, long burn, FILE *fp)
+{
+    (void)burn;
+    fputs("chain,accept,accept_stage2,failed_runs,exact_runs,screen_runs,screened_out,"
+          "screen_passed\n",
+          fp);
+    for (int k = 0; k < viv_mcmc_chains(m); k++) {
+        long c[VIV_MCMC_NCOUNTS], sc[VIV_MCMC_NSCREEN];
+        if (viv_mcmc_get_counts(m, k, c) || viv_mcmc_get_screen_counts(m, k, sc))
+            return -1;
+        double row[8] = {
+            k,
+            (double)(c[VIV_MCMC_ACCEPTED1] + c[VIV_MCMC_ACCEPTED2]) / (double)c[VIV_MCMC_PROPOSED],
+            c[VIV_MCMC_PROPOSED2] ? (double)c[VIV_MCMC_ACCEPTED2] / (double)c[VIV_MCMC_PROPOSED2]
+                                  : NAN,
+            (double)(c[VIV_MCMC_FAILED] + c[VIV_MCMC_NONFINITE]),
+            (double)sc[VIV_MCMC_TARGET_RUNS],
+            (double)sc[VIV_MCMC_SCREEN_RUNS],
+            (double)sc[VIV_MCMC_SCREENED_OUT],
+            (double)sc[VIV_MCMC_SCREEN_PASSED]};
+        viv_cli_csv_row(fp, row, 8);
+    }
+    return 0;
+}
+
+/* --screen: what the screen cost and saved (docs/cli.md), on stderr. */
+static void report_screen(const char *cmd, const viv_screen *s, const viv_mcmc *m)
+{
+    viv_screen_counts c;
+    viv_screen_counts_of(m, &c);
+    fprintf(stderr,
+            "viv %s: screen: surrogate of %zu collocation runs (%s)\n"
+            "viv %s: screen: %ld iterations: %ld stopped at the screen, %ld passed it: %ld exact "
+            "runs made\n"
+            "viv %s: screen: %ld screen evaluations (one per proposal inside the prior): %ld exact "
+            "runs saved, %ld net of the surrogate's %zu\n",
+            cmd, s->points, viv_screen_status_text(s->status), cmd, c.iterations, c.screened_out,
+            c.passed, c.exact_runs, cmd, c.screen_runs, c.saved, c.saved - (long)s->points,
+            s->points);
+}
+
 /* DIR/name through a temporary name, written by `writer`. */
 static int write_table(const char *cmd, const char *dir, const char *name, const viv_mcmc *m,
                        long burn, int (*writer)(const viv_mcmc *, long, FILE *))
@@ -275,7 +322,10 @@ static int run_calibration(const char *cmd, calib_args *a, viv_mcmc *m)
     else if (rc == VIV_CLI_OK)
         remove(summary); /* not enough after burn-in: no summary rather than an old one */
     if (rc == VIV_CLI_OK)
-        rc = write_table(cmd, a->out, "diagnostics.csv", m, a->burn, diagnostics_writer);
+        rc = write_table(cmd, a->out, "diagnostics.csv", m, a->burn,
+                         a->built ? write_diagnostics_screen : diagnostics_writer);
+    if (rc == VIV_CLI_OK && a->built)
+        report_screen(cmd, a->built, m);
     if (rc == VIV_CLI_OK && st == VIV_STOPPED) {
         fprintf(stderr, "viv %s: stopped by signal %d after %ld of %ld iterations%s%s\n", cmd,
                 (int)stop_signal, done, a->samples, ckpt_path(a) ? "; resume from " : "",
@@ -283,6 +333,32 @@ static int run_calibration(const char *cmd, calib_args *a, viv_mcmc *m)
         rc = 128 + (int)stop_signal;
     }
     return rc;
+}
+
+/* --screen-tol, --screen-level, --screen-points: only with --screen, then their
+ * defaults (screen.h) where not given.  Unset: NaN and LONG_MIN. */
+static int check_screen_args(const char *cmd, calib_args *a)
+{
+    viv_screen_opts *o = &a->screen_opts;
+    const char *given = !isnan(o->tol)           ? "--screen-tol"
+                        : o->level != LONG_MIN   ? "--screen-level"
+                        : o->points != LONG_MIN  ? "--screen-points"
+                                                 : NULL;
+    if (given && !a->screen)
+        return viv_cli_usage_error(cmd, "%s needs --screen", given);
+    viv_screen_opts def;
+    viv_screen_opts_default(&def);
+    o->tol = isnan(o->tol) ? def.tol : o->tol;
+    o->level = o->level == LONG_MIN ? def.level : o->level;
+    o->points = o->points == LONG_MIN ? def.points : o->points;
+    if (!(o->tol > 0))
+        return viv_cli_usage_error(cmd, "--screen-tol %g: must be > 0", o->tol);
+    if (o->level < 1 || o->level > VIV_SGC_MAX_LEVEL_CC)
+        return viv_cli_usage_error(cmd, "--screen-level %ld: must be in 1..%d", o->level,
+                                   VIV_SGC_MAX_LEVEL_CC);
+    if (o->points < 1)
+        return viv_cli_usage_error(cmd, "--screen-points %ld: must be >= 1", o->points);
+    return VIV_CLI_OK;
 }
 
 static int check_args(const char *cmd, calib_args *a)
@@ -302,12 +378,66 @@ static int check_args(const char *cmd, calib_args *a)
                                    "--samples %ld >= 2, --chains %ld in 1..4096 and "
                                    "--seed %ld >= 0 required",
                                    a->samples, a->chains, a->seed);
+    int rc = check_screen_args(cmd, a);
+    if (rc != VIV_CLI_OK)
+        return rc;
     if (a->burn < 0)
         a->burn = a->samples / 2;
     if (a->samples - a->burn < 4)
         return viv_cli_usage_error(cmd, "--burn %ld leaves fewer than 4 of --samples %ld", a->burn,
                                    a->samples);
     return check_checkpoint_path(cmd, a);
+}
+
+/* --screen: an observation model like the sampler's, for the surrogate's runs (called
+ * from several threads at once: it only reads `a`). */
+static int screen_obs(void *user, viv_mcmc_obs **obs)
+{
+    const calib_args *a = user;
+    const char *names[MAX_PARAMS];
+    for (int i = 0; i < a->params.n; i++)
+        names[i] = a->params.names[i];
+    int bad = viv_mcmc_obs_new(obs, a->model.model) ||
+              viv_mcmc_obs_set_tolerances(*obs, a->model.rtol, a->model.atol) ||
+              viv_mcmc_obs_set_times(*obs, a->model.t_end, a->model.window) ||
+              viv_mcmc_obs_set_params(*obs, names, a->params.n) ||
+              viv_mcmc_obs_read(*obs, a->data, a->observe);
+    return bad ? VIV_CLI_FAIL : VIV_CLI_OK;
+}
+
+/* --screen, before --out exists: uniform priors, and the data's values. */
+static int check_screen(const char *cmd, calib_args *a, const viv_mcmc *m,
+                        const viv_mcmc_obs *obs, viv_screen_data *d)
+{
+    int rc = viv_screen_check_prior(cmd, m, a->params.n, a->params.lo, a->params.hi);
+    if (rc == VIV_CLI_OK)
+        rc = viv_screen_data_read(cmd, a->data, a->observe, viv_mcmc_obs_size(obs), d);
+    d->sigma = a->sigma;
+    d->dim = a->params.n;
+    d->new_obs = screen_obs;
+    d->user = a;
+    return rc;
+}
+
+/* --screen: the surrogate (saved to DIR/screen.sgc) as the sampler's screen. */
+static int setup_screen(const char *cmd, calib_args *a, viv_mcmc *m, viv_screen_data *d,
+                        viv_screen *s)
+{
+    const char *names[MAX_PARAMS];
+    for (int i = 0; i < a->params.n; i++)
+        names[i] = a->params.names[i];
+    d->names = names;
+    char path[4096];
+    int rc = dir_file(cmd, a->out, "screen.sgc", path, sizeof path);
+    if (rc == VIV_CLI_OK)
+        rc = viv_screen_build(cmd, s, a->params.n, a->params.lo, a->params.hi, &a->screen_opts,
+                              viv_screen_data_misfit, d, path, 1, (int)a->chains);
+    d->names = NULL;
+    if (rc == VIV_CLI_OK && viv_mcmc_set_screening(m, viv_screen_loglik, s))
+        rc = viv_cli_fail(cmd, "%s", viv_mcmc_errmsg(m));
+    if (rc == VIV_CLI_OK)
+        a->built = s;
+    return rc;
 }
 
 /* The --out directory, once the data were read and validated. */
@@ -331,6 +461,8 @@ static int calibrate(const viv_cli_command *cmd, int argc, char **argv)
     a.seed = 1;
     a.sampler = VIV_MCMC_DRAM;
     a.observe = VIV_MCMC_OBS_SERIES;
+    a.screen_opts.tol = NAN; /* not given: the defaults of screen.h, only with --screen */
+    a.screen_opts.level = a.screen_opts.points = LONG_MIN;
     const viv_cli_option own[] = {
         {"--data", VIV_CLI_STRING, &a.data, "FILE",
          "observations (t,x_d,y_d or ur,ax_d,ay_d,fy_fn)", NULL, NULL},
@@ -357,6 +489,21 @@ static int calibrate(const viv_cli_command *cmd, int argc, char **argv)
          NULL},
         {"--memory-limit", VIV_CLI_DOUBLE, &a.memory_gib, "GIB",
          "memory the run may use, in GiB (default 4)", NULL, NULL},
+        {"--screen", VIV_CLI_FLAG, &a.screen, NULL,
+         "delayed acceptance screened by a collocation surrogate over the --param box (exact "
+         "posterior)",
+         NULL, NULL},
+        {"--screen-tol", VIV_CLI_DOUBLE, &a.screen_opts.tol, "T",
+         "surrogate: relative tolerance of the adaptive grid (default "
+         VIV_SCREEN_STR(VIV_SCREEN_TOL_DEFAULT) ")",
+         NULL, NULL},
+        {"--screen-level", VIV_CLI_LONG, &a.screen_opts.level, "L",
+         "surrogate: largest 1-D level (default " VIV_SCREEN_STR(VIV_SCREEN_LEVEL_DEFAULT) ")",
+         NULL, NULL},
+        {"--screen-points", VIV_CLI_LONG, &a.screen_opts.points, "N",
+         "surrogate: at most N collocation runs (default " VIV_SCREEN_STR(
+             VIV_SCREEN_POINTS_DEFAULT) ")",
+         NULL, NULL},
         {NULL, 0, NULL, NULL, NULL, NULL, NULL},
     };
     viv_cli_model_init(&a.model);
@@ -365,6 +512,10 @@ static int calibrate(const viv_cli_command *cmd, int argc, char **argv)
     const viv_cli_option *const tables[] = {a.model.options, own, a.output.options + 1, NULL};
     viv_mcmc_obs *obs = NULL;
     viv_mcmc *m = NULL;
+    viv_screen screen;
+    viv_screen_data data;
+    memset(&screen, 0, sizeof screen);
+    memset(&data, 0, sizeof data);
     int rc = viv_cli_parse(cmd, argc, argv, tables, 0, NULL);
     if (rc == 0)
         rc = check_args(cmd->name, &a);
@@ -374,11 +525,17 @@ static int calibrate(const viv_cli_command *cmd, int argc, char **argv)
         rc = viv_cli_obs_new(cmd->name, &a.model, &obs);
     if (rc == 0)
         rc = setup_sampler(cmd->name, &a, obs, &m);
+    if (rc == 0 && a.screen)
+        rc = check_screen(cmd->name, &a, m, obs, &data);
     if (rc == 0)
         rc = make_out_dir(cmd->name, &a);
+    if (rc == 0 && a.screen)
+        rc = setup_screen(cmd->name, &a, m, &data, &screen);
     if (rc == 0)
         rc = run_calibration(cmd->name, &a, m);
     viv_mcmc_free(m);
+    viv_screen_free(&screen);
+    viv_screen_data_free(&data);
     viv_mcmc_obs_free(obs);
     viv_cli_model_free(&a.model);
     return rc < 0 ? VIV_CLI_OK : rc;
@@ -388,5 +545,6 @@ const viv_cli_command viv_cmd_calibrate = {
     "calibrate", "Bayesian calibration of model parameters by MCMC (DRAM) on observed data",
     "--data FILE [--ur VALUE] --param NAME:LO:HI ... [--observe series|measures] [--sigma S] "
     "[--samples N] [--burn B] [--chains C] [--sampler dram|am|dr|rwm] [--seed N] "
-    "[--checkpoint FILE] [--resume FILE] [--out DIR] [--memory-limit GIB] [options]",
+    "[--checkpoint FILE] [--resume FILE] [--out DIR] [--memory-limit GIB] "
+    "[--screen [--screen-tol T] [--screen-level L] [--screen-points N]] [options]",
     calibrate};

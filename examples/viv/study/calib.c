@@ -448,3 +448,69 @@ size_t viv_study_calib_points(const viv_study *st, double ur[VIV_STUDY_MAX_POINT
         ur[i] = src[i];
     return n;
 }
+
+int viv_study_misfit(const char *cmd, const double *theta, size_t n, double *misfit, void *user)
+{
+    (void)cmd;
+    int rc = viv_study_loglik(*(const double *)user, VIV_STUDY_RTOL, VIV_STUDY_ATOL, theta, n,
+                              misfit);
+    for (size_t k = 0; rc == VIV_CLI_OK && k < n; k++)
+        misfit[k] = -misfit[k];
+    return rc;
+}
+
+/* Every chain of m starts where the same chain of `from` started. */
+static int same_starts(viv_mcmc *m, const viv_mcmc *from)
+{
+    long n = viv_mcmc_iterations(from);
+    double *theta = malloc(2 * (size_t)n * sizeof *theta);
+    int bad = !theta;
+    for (int k = 0; !bad && k < viv_mcmc_chains(from); k++)
+        bad = viv_mcmc_get_chain(from, k, theta, NULL) || viv_mcmc_set_start(m, k, theta);
+    free(theta);
+    return bad;
+}
+
+int viv_study_screened_new(const viv_study_calib *c, const viv_mcmc *exact, unsigned long seed,
+                           viv_screen *screen, viv_study_screened_run *r)
+{
+    static const char *const names[2] = {"CD0", "CL0"};
+    double sigma[2] = {VIV_STUDY_SIGMA, VIV_STUDY_SIGMA};
+    viv_model *model = NULL;
+    r->m = NULL;
+    r->obs = NULL;
+    r->s.t = NULL;
+    int rc = viv_mcmc_new(&r->m, 2) ? viv_cli_fail("study", "out of memory") : VIV_CLI_OK;
+    if (rc == VIV_CLI_OK &&
+        (viv_mcmc_set_prior_uniform(r->m, 0, prior[0][0], prior[0][1]) ||
+         viv_mcmc_set_prior_uniform(r->m, 1, prior[1][0], prior[1][1]) ||
+         viv_mcmc_set_chains(r->m, c->chains) || viv_mcmc_set_samples(r->m, c->samples) ||
+         viv_mcmc_set_seed(r->m, seed) || viv_mcmc_set_screening(r->m, viv_screen_loglik, screen) ||
+         same_starts(r->m, exact)))
+        rc = viv_cli_fail("study", "delayed acceptance at U_r = %g: %s", c->ur,
+                          viv_mcmc_errmsg(r->m));
+    if (rc == VIV_CLI_OK)
+        rc = viv_study_data(c->ur, VIV_STUDY_SIGMA, &r->s);
+    if (rc == VIV_CLI_OK &&
+        (viv_model_new(&model) || viv_model_set_ur(model, c->ur) ||
+         viv_mcmc_obs_new(&r->obs, model) ||
+         viv_mcmc_obs_set_tolerances(r->obs, c->rtol, c->atol) ||
+         viv_mcmc_obs_set_params(r->obs, names, 2) ||
+         viv_mcmc_obs_set_series(r->obs, r->s.t, r->s.x, r->s.y, r->s.n) ||
+         viv_mcmc_obs_attach(r->obs, r->m, sigma)))
+        rc = viv_cli_fail("study", "delayed acceptance at U_r = %g: %s", c->ur,
+                          r->obs ? viv_mcmc_obs_errmsg(r->obs) : "out of memory");
+    viv_model_free(model);
+    if (rc != VIV_CLI_OK)
+        viv_study_screened_free(r);
+    return rc;
+}
+
+void viv_study_screened_free(viv_study_screened_run *r)
+{
+    viv_mcmc_obs_free(r->obs);
+    viv_study_series_free(&r->s);
+    viv_mcmc_free(r->m);
+    r->obs = NULL;
+    r->m = NULL;
+}

@@ -1,10 +1,11 @@
 /* Surrogate-accelerated calibration at U_r = 6.4 (docs/study.md, "Calibration", last
  * paragraph; beyond the seed):
- *  1. a collocation surrogate of log SS_q over the prior box: viv_sgc's
- *     dimension-adaptive Clenshaw-Curtis grid on (CD0, CL0), fed by ask /
- *     tell with the exact log-likelihood -SS_q / (2 sigma^2) of the data;
- *     saved to DIR/da_surrogate.sgc, one loaded copy per chain (a grid
- *     handle is used by one thread at a time);
+ *  1. a collocation surrogate of log SS_q over the prior box (the tool's
+ *     one screen, ../screen.h, also behind viv calibrate --screen and
+ *     figure 8's --screen): viv_sgc's dimension-adaptive Clenshaw-Curtis
+ *     grid on (CD0, CL0), fed by ask / tell with the exact log-likelihood
+ *     -SS_q / (2 sigma^2) of the data; saved to DIR/da_surrogate.sgc, one
+ *     loaded copy per chain (a grid handle is used by one thread at a time);
  *  2. DRAM with the surrogate as the screening stage of delayed acceptance
  *     (viv_mcmc_set_screening; the posterior stays the exact one), against
  *     figure 6's exact DRAM (the study's shared calibration at 6.4, not run
@@ -20,19 +21,15 @@
  *     move that passed the screen (how good the surrogate is). */
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "study.h"
 
 #define UR 6.4
-/* Surrogate: relative tolerance of the dimension-adaptive run on log SS_q,
- * largest 1-D level, and point budget (each point is one 10 s likelihood
- * run, ~1200 in all: under a second).  The exact stage then keeps ~99 % of
- * the screened moves; a 300-point surrogate kept 20 %, too few for
+/* The surrogate: screen.h's defaults (tolerance 1e-6, level 8, 1500 points; ~1200 at
+ * 6.4, each point one 10 s likelihood run: under a second).  The exact stage then
+ * keeps ~99 % of the screened moves; a 300-point surrogate kept 20 %, too few for
  * --quick's short chains to mix, so --quick builds the same one. */
-#define SUR_TOL 1e-6
-#define SUR_LEVEL 8
-#define SUR_BUDGET 1500
-#define MAX_CHAINS 16
 
 static const char *const names[2] = {"CD0", "CL0"};
 static const double lo[2] = {0.06, 0.15}, hi[2] = {0.24, 0.60}; /* the prior box */
@@ -53,92 +50,16 @@ static const char plot[] =
     "'' every ::1::1 using (1):6:7 with yerrorbars pt 5 title 'DA'\n"
     "unset multiplot\n";
 
-/* ------------------------------------------------------------ surrogate */
-
-/* log(-log L) = log(SS_q / (2 sigma^2)) at the grid's needed points, batch
- * by batch, until the adaptive run stops. */
-static int build_surrogate(viv_sgc *g, size_t *npoints)
+/* The surrogate of docs/study.md over the prior box, saved to DIR/da_surrogate.sgc. */
+static int make_screen(const viv_study *st, int chains, viv_screen *sc)
 {
-    int rc = VIV_CLI_OK;
-    size_t n = 0;
-    while (rc == VIV_CLI_OK && viv_sgc_grid_needed(g, &n) == 0 && n > 0) {
-        double *p = malloc(n * 3 * sizeof *p), *l = p + 2 * n;
-        if (!p)
-            return viv_cli_fail("study", "out of memory");
-        if (viv_sgc_grid_needed_points(g, NULL, p))
-            rc = viv_cli_fail("study", "surrogate: %s", viv_sgc_errmsg(g));
-        if (rc == VIV_CLI_OK)
-            rc = viv_study_loglik(UR, VIV_STUDY_RTOL, VIV_STUDY_ATOL, p, n, l);
-        for (size_t k = 0; rc == VIV_CLI_OK && k < n; k++)
-            l[k] = log(-l[k]);
-        if (rc == VIV_CLI_OK && viv_sgc_grid_load_values(g, l))
-            rc = viv_cli_fail("study", "surrogate: %s", viv_sgc_errmsg(g));
-        free(p);
-    }
-    return rc == VIV_CLI_OK ? viv_sgc_grid_size(g, npoints) : rc;
-}
-
-/* One surrogate copy per chain. */
-typedef struct {
-    viv_sgc *g[MAX_CHAINS];
-} screen_ctx;
-
-static int screen_loglik(const double *theta, double *logl, int chain, void *user)
-{
-    const screen_ctx *sc = user;
-    double xi[2], v;
-    for (int i = 0; i < 2; i++)
-        xi[i] = fmin(1.0, fmax(-1.0, 2 * (theta[i] - lo[i]) / (hi[i] - lo[i]) - 1));
-    if (viv_sgc_eval(sc->g[chain], 1, xi, &v))
-        return 1;
-    *logl = -exp(v);
-    return 0;
-}
-
-/* Build, save and load the per-chain copies; the points used into *npts. */
-static int make_screen(const viv_study *st, int chains, screen_ctx *sc, size_t *npts)
-{
-    char path[4096], err[256];
-    viv_sgc *g = NULL;
+    char path[4096];
+    viv_screen_opts o;
+    viv_screen_opts_default(&o);
+    double ur = UR;
     if (snprintf(path, sizeof path, "%s/da_surrogate.sgc", st->dir) >= (int)sizeof path)
         return viv_cli_fail("study", "output path too long");
-    int rc = viv_sgc_grid_new(&g, 2, 1) ? viv_cli_fail("study", "out of memory") : VIV_CLI_OK;
-    for (int i = 0; rc == VIV_CLI_OK && i < 2; i++)
-        if (viv_sgc_set_input_range(g, i, lo[i], hi[i]))
-            rc = viv_cli_fail("study", "surrogate: %s", viv_sgc_errmsg(g));
-    if (rc == VIV_CLI_OK && (viv_sgc_set_budget(g, SUR_BUDGET) ||
-                             viv_sgc_grid_adapt_dimension(g, SUR_TOL, SUR_LEVEL)))
-        rc = viv_cli_fail("study", "surrogate: %s", viv_sgc_errmsg(g));
-    if (rc == VIV_CLI_OK)
-        rc = build_surrogate(g, npts);
-    if (rc == VIV_CLI_OK && viv_sgc_save(g, path))
-        rc = viv_cli_fail("study", "surrogate: %s", viv_sgc_errmsg(g));
-    viv_sgc_grid_free(g);
-    for (int k = 0; rc == VIV_CLI_OK && k < chains; k++)
-        if (viv_sgc_load(&sc->g[k], path, err, sizeof err))
-            rc = viv_cli_fail("study", "surrogate: %s", err);
-    return rc;
-}
-
-/* ------------------------------------------------------------ calibrations */
-
-/* The exact target of figure 6 on m: the synthetic data's Gaussian likelihood. */
-static int attach_data(viv_mcmc *m, viv_mcmc_obs **obs, viv_study_series *s)
-{
-    viv_model *model = NULL;
-    double sigma[2] = {VIV_STUDY_SIGMA, VIV_STUDY_SIGMA};
-    int rc = viv_study_data(UR, VIV_STUDY_SIGMA, s);
-    if (rc != VIV_CLI_OK)
-        return rc;
-    int bad = viv_model_new(&model) || viv_model_set_ur(model, UR) ||
-              viv_mcmc_obs_new(obs, model) ||
-              viv_mcmc_obs_set_tolerances(*obs, VIV_STUDY_RTOL, VIV_STUDY_ATOL) ||
-              viv_mcmc_obs_set_params(*obs, names, 2) ||
-              viv_mcmc_obs_set_series(*obs, s->t, s->x, s->y, s->n) ||
-              viv_mcmc_obs_attach(*obs, m, sigma);
-    viv_model_free(model);
-    return bad ? viv_cli_fail("study", "delayed acceptance: %s", viv_mcmc_obs_errmsg(*obs))
-               : VIV_CLI_OK;
+    return viv_screen_build("study", sc, 2, lo, hi, &o, viv_study_misfit, &ur, path, 1, chains);
 }
 
 static int progress_cb(long done, long total, void *user)
@@ -149,49 +70,25 @@ static int progress_cb(long done, long total, void *user)
     return 0;
 }
 
-/* Every chain of m starts where the same chain of `from` started. */
-static int same_starts(viv_mcmc *m, const viv_mcmc *from)
-{
-    long n = viv_mcmc_iterations(from);
-    double *theta = malloc(2 * (size_t)n * sizeof *theta);
-    int bad = !theta;
-    for (int k = 0; !bad && k < viv_mcmc_chains(from); k++)
-        bad = viv_mcmc_get_chain(from, k, theta, NULL) || viv_mcmc_set_start(m, k, theta);
-    free(theta);
-    return bad;
-}
-
 /* DRAM at U_r = 6.4 with figure 6's settings, screened by sc and started
  * where the chains of `exact` started. */
-static int calibrate(const viv_study *st, const viv_study_calib *c, screen_ctx *sc,
+static int calibrate(const viv_study *st, const viv_study_calib *c, viv_screen *sc,
                      const viv_mcmc *exact, unsigned long seed, viv_mcmc **out)
 {
-    viv_study_series s = {0, NULL, NULL, NULL};
-    viv_mcmc_obs *obs = NULL;
-    viv_mcmc *m = NULL;
-    int rc = viv_mcmc_new(&m, 2) ? viv_cli_fail("study", "out of memory") : VIV_CLI_OK;
-    if (rc == VIV_CLI_OK &&
-        (viv_mcmc_set_prior_uniform(m, 0, lo[0], hi[0]) ||
-         viv_mcmc_set_prior_uniform(m, 1, lo[1], hi[1]) || viv_mcmc_set_chains(m, c->chains) ||
-         viv_mcmc_set_samples(m, c->samples) || viv_mcmc_set_seed(m, seed) ||
-         viv_mcmc_set_screening(m, screen_loglik, sc) || same_starts(m, exact)))
-        rc = viv_cli_fail("study", "delayed acceptance: %s", viv_mcmc_errmsg(m));
-    if (rc == VIV_CLI_OK)
-        rc = attach_data(m, &obs, &s);
+    viv_study_screened_run r;
+    int rc = viv_study_screened_new(c, exact, seed, sc, &r);
     if (rc == VIV_CLI_OK) {
         viv_cli_progress bar;
-        viv_cli_progress_start(&bar, st->out, "delayed acceptance",
-                               (size_t)c->samples);
-        viv_mcmc_set_progress(m, progress_cb, &bar);
-        if (viv_mcmc_run(m))
-            rc = viv_cli_fail("study", "delayed acceptance: %s", viv_mcmc_errmsg(m));
+        viv_cli_progress_start(&bar, st->out, "delayed acceptance", (size_t)c->samples);
+        viv_mcmc_set_progress(r.m, progress_cb, &bar);
+        if (viv_mcmc_run(r.m))
+            rc = viv_cli_fail("study", "delayed acceptance: %s", viv_mcmc_errmsg(r.m));
         viv_cli_progress_end(&bar);
     }
-    viv_mcmc_obs_free(obs);
-    viv_study_series_free(&s);
-    if (rc != VIV_CLI_OK)
-        viv_mcmc_free(m);
-    *out = rc == VIV_CLI_OK ? m : NULL;
+    *out = rc == VIV_CLI_OK ? r.m : NULL;
+    if (rc == VIV_CLI_OK)
+        r.m = NULL; /* the caller's */
+    viv_study_screened_free(&r);
     return rc;
 }
 
@@ -254,9 +151,8 @@ static int run(const viv_study *st, const viv_study_part *part)
 {
     viv_study_calib c;
     viv_study_calib_default(&c, st, UR);
-    if (c.chains > MAX_CHAINS)
-        return viv_cli_fail("study", "delayed acceptance: at most %d chains", MAX_CHAINS);
-    screen_ctx sc = {{NULL}};
+    viv_screen sc;
+    memset(&sc, 0, sizeof sc);
     const double ur = UR;
     const viv_study_point *exact = NULL; /* figure 6's calibration, shared */
     viv_mcmc *da = NULL;
@@ -264,7 +160,8 @@ static int run(const viv_study *st, const viv_study_part *part)
     compare cmp = {NULL, NULL, c.samples / 2, 0};
     int rc = viv_study_calibrations(st, &ur, 1, &exact);
     if (rc == VIV_CLI_OK)
-        rc = make_screen(st, c.chains, &sc, &cmp.npts);
+        rc = make_screen(st, c.chains, &sc);
+    cmp.npts = sc.points;
     if (rc == VIV_CLI_OK)
         rc = calibrate(st, &c, &sc, exact->m, seed, &da);
     if (rc == VIV_CLI_OK) {
@@ -278,8 +175,7 @@ static int run(const viv_study *st, const viv_study_part *part)
                              rows, &cmp, plot);
     }
     viv_mcmc_free(da);
-    for (int k = 0; k < MAX_CHAINS; k++)
-        viv_sgc_grid_free(sc.g[k]);
+    viv_screen_free(&sc);
     return rc;
 }
 

@@ -13,6 +13,7 @@
 #define VIV_STUDY_H
 
 #include "cli.h"
+#include "screen.h"
 
 struct viv_study_shared; /* below */
 
@@ -178,6 +179,31 @@ void viv_study_report_rows(FILE *fp, const viv_study_point *const *p, size_t n);
  */
 int viv_study_loglik(double ur, double rtol, double atol, const double *theta, size_t n,
                      double *logl);
+
+/**
+ * The study's misfit for the screen (screen.h): -viv_study_loglik() at the U_r that
+ * `user` points at (a double), with the likelihood's tolerances.
+ */
+int viv_study_misfit(const char *cmd, const double *theta, size_t n, double *misfit, void *user);
+
+/** A delayed-acceptance calibration while it is set up and run. */
+typedef struct viv_study_screened_run {
+    viv_mcmc *m;       /**< the sampler, samples kept */
+    viv_mcmc_obs *obs; /**< its likelihood (outlives the run) */
+    viv_study_series s; /**< its data */
+} viv_study_screened_run;
+
+/**
+ * Delayed-acceptance DRAM at `c->ur` screened by `screen` (built on the prior box
+ * with `c->chains` copies), as the exact calibration `exact` was set up -- the same
+ * data, priors, tolerances, chains and iterations, each chain started where the same
+ * chain of `exact` started -- with its own `seed`; into `r`, not run.  Returns a
+ * VIV_CLI_* code (message printed; `r` then empty).
+ */
+int viv_study_screened_new(const viv_study_calib *c, const viv_mcmc *exact, unsigned long seed,
+                           viv_screen *screen, viv_study_screened_run *r);
+/** Free what viv_study_screened_new() made (NULL-safe, idempotent). */
+void viv_study_screened_free(viv_study_screened_run *r);
 
 /* ------------------- model runs, figures 9-10 (predict.c) */
 

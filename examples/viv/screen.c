@@ -1,0 +1,297 @@
+/* The delayed-acceptance screen of screen.h: a collocation surrogate of the
+ * log-misfit over the prior box, its per-chain copies, the screening
+ * log-likelihood, the counters, and viv calibrate's data misfit. */
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "screen.h"
+
+void viv_screen_opts_default(viv_screen_opts *o)
+{
+    o->tol = VIV_SCREEN_TOL_DEFAULT;
+    o->level = VIV_SCREEN_LEVEL_DEFAULT;
+    o->points = VIV_SCREEN_POINTS_DEFAULT;
+}
+
+static double wall_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+int viv_screen_check_prior(const char *cmd, const viv_mcmc *m, int dim, const double *lo,
+                           const double *hi)
+{
+    double theta[VIV_SGC_MAX_DIM], centre, lp;
+    if (dim < 1 || dim > VIV_SGC_MAX_DIM || viv_mcmc_dim(m) != dim)
+        return viv_cli_usage_error(cmd, "--screen: %d parameters (at most %d)", dim,
+                                   VIV_SGC_MAX_DIM);
+    for (int i = 0; i < dim; i++)
+        theta[i] = 0.5 * (lo[i] + hi[i]);
+    if (viv_mcmc_prior_logpdf(m, theta, &centre) || !isfinite(centre))
+        return viv_cli_usage_error(cmd, "--screen needs uniform priors (a box): %s",
+                                   viv_last_errmsg());
+    for (int i = 0; i < dim; i++) {
+        double w = hi[i] - lo[i], at[4] = {lo[i], hi[i], lo[i] - 1e-6 * w, hi[i] + 1e-6 * w};
+        for (int k = 0; k < 4; k++) {
+            theta[i] = at[k];
+            int inside = k < 2, bad = viv_mcmc_prior_logpdf(m, theta, &lp) ||
+                                      (inside ? lp != centre : lp > -INFINITY);
+            if (bad)
+                return viv_cli_usage_error(cmd,
+                                           "--screen needs uniform priors (a box): the prior of "
+                                           "%s is not uniform on [%g, %g]",
+                                           viv_mcmc_param_name(m, i), lo[i], hi[i]);
+        }
+        theta[i] = 0.5 * (lo[i] + hi[i]);
+    }
+    return VIV_CLI_OK;
+}
+
+/* log(misfit) at the grid's needed points, batch by batch, until the adaptive
+ * run stops.  The log of a zero misfit (a perfect fit) is that of DBL_MIN. */
+static int build_values(const char *cmd, viv_sgc *g, int dim, viv_screen_misfit_fn f, void *user)
+{
+    int rc = VIV_CLI_OK;
+    size_t n = 0;
+    while (rc == VIV_CLI_OK && viv_sgc_grid_needed(g, &n) == 0 && n > 0) {
+        double *p = malloc(n * (size_t)(dim + 1) * sizeof *p);
+        if (!p)
+            return viv_cli_fail(cmd, "surrogate: out of memory for %zu points", n);
+        double *l = p + (size_t)dim * n;
+        if (viv_sgc_grid_needed_points(g, NULL, p))
+            rc = viv_cli_fail(cmd, "surrogate: %s", viv_sgc_errmsg(g));
+        if (rc == VIV_CLI_OK)
+            rc = f(cmd, p, n, l, user);
+        for (size_t k = 0; rc == VIV_CLI_OK && k < n; k++) {
+            if (!(l[k] >= 0) || !isfinite(l[k]))
+                rc = viv_cli_fail(cmd, "surrogate: misfit %g at a collocation point", l[k]);
+            l[k] = log(l[k] > 0 ? l[k] : DBL_MIN);
+        }
+        if (rc == VIV_CLI_OK && viv_sgc_grid_load_values(g, l))
+            rc = viv_cli_fail(cmd, "surrogate: %s", viv_sgc_errmsg(g));
+        free(p);
+    }
+    return rc;
+}
+
+int viv_screen_build(const char *cmd, viv_screen *s, int dim, const double *lo,
+                     const double *hi, const viv_screen_opts *o, viv_screen_misfit_fn f,
+                     void *user, const char *path, int keep, int chains)
+{
+    double t0 = wall_now();
+    memset(s, 0, sizeof *s);
+    if (dim < 1 || dim > VIV_SGC_MAX_DIM || chains < 1)
+        return viv_cli_fail(cmd, "surrogate: %d parameters, %d chains", dim, chains);
+    s->dim = dim;
+    memcpy(s->lo, lo, (size_t)dim * sizeof *lo);
+    memcpy(s->hi, hi, (size_t)dim * sizeof *hi);
+    viv_sgc *g = NULL;
+    int rc = viv_sgc_grid_new(&g, dim, 1) ? viv_cli_fail(cmd, "out of memory") : VIV_CLI_OK;
+    for (int i = 0; rc == VIV_CLI_OK && i < dim; i++)
+        if (viv_sgc_set_input_range(g, i, lo[i], hi[i]))
+            rc = viv_cli_fail(cmd, "surrogate: %s", viv_sgc_errmsg(g));
+    if (rc == VIV_CLI_OK && (viv_sgc_set_budget(g, (size_t)o->points) ||
+                             viv_sgc_grid_adapt_dimension(g, o->tol, (int)o->level)))
+        rc = viv_cli_fail(cmd, "surrogate: %s", viv_sgc_errmsg(g));
+    if (rc == VIV_CLI_OK)
+        rc = build_values(cmd, g, dim, f, user);
+    if (rc == VIV_CLI_OK && (viv_sgc_grid_size(g, &s->points) || viv_sgc_grid_status(g, &s->status)))
+        rc = viv_cli_fail(cmd, "surrogate: %s", viv_sgc_errmsg(g));
+    if (rc == VIV_CLI_OK && viv_sgc_save(g, path))
+        rc = viv_cli_fail(cmd, "surrogate: %s", viv_sgc_errmsg(g));
+    viv_sgc_grid_free(g);
+    if (rc == VIV_CLI_OK && !(s->g = calloc((size_t)chains, sizeof *s->g)))
+        rc = viv_cli_fail(cmd, "surrogate: out of memory for %d chains", chains);
+    if (rc == VIV_CLI_OK)
+        s->chains = chains;
+    char err[256];
+    for (int k = 0; rc == VIV_CLI_OK && k < chains; k++)
+        if (viv_sgc_load(&s->g[k], path, err, sizeof err))
+            rc = viv_cli_fail(cmd, "surrogate: %s", err);
+    if (!keep)
+        remove(path);
+    if (rc != VIV_CLI_OK)
+        viv_screen_free(s);
+    s->seconds = wall_now() - t0;
+    return rc;
+}
+
+int viv_screen_loglik(const double *theta, double *logl, int chain, void *user)
+{
+    const viv_screen *s = user;
+    double xi[VIV_SGC_MAX_DIM], v;
+    for (int i = 0; i < s->dim; i++)
+        xi[i] = fmin(1.0, fmax(-1.0, 2 * (theta[i] - s->lo[i]) / (s->hi[i] - s->lo[i]) - 1));
+    if (chain < 0 || chain >= s->chains || viv_sgc_eval(s->g[chain], 1, xi, &v))
+        return 1;
+    *logl = -exp(v);
+    return 0;
+}
+
+void viv_screen_free(viv_screen *s)
+{
+    for (int k = 0; s->g && k < s->chains; k++)
+        viv_sgc_grid_free(s->g[k]);
+    free(s->g);
+    s->g = NULL;
+    s->chains = 0;
+}
+
+const char *viv_screen_status_text(int status)
+{
+    return status == VIV_SGC_CONVERGED   ? "converged"
+           : status == VIV_SGC_BUDGET    ? "stopped at the point budget"
+           : status == VIV_SGC_MAX_LEVEL ? "stopped at the maximum level"
+                                         : "not finished";
+}
+
+void viv_screen_counts_of(const viv_mcmc *m, viv_screen_counts *c)
+{
+    memset(c, 0, sizeof *c);
+    for (int k = 0; k < viv_mcmc_chains(m); k++) {
+        long sc[VIV_MCMC_NSCREEN], n[VIV_MCMC_NCOUNTS];
+        if (viv_mcmc_get_screen_counts(m, k, sc) || viv_mcmc_get_counts(m, k, n)) {
+            c->iterations = c->exact_runs = c->screen_runs = c->screened_out = c->passed = -1;
+            c->saved = -1;
+            return;
+        }
+        c->iterations += n[VIV_MCMC_PROPOSED];
+        c->exact_runs += sc[VIV_MCMC_TARGET_RUNS];
+        c->screen_runs += sc[VIV_MCMC_SCREEN_RUNS];
+        c->screened_out += sc[VIV_MCMC_SCREENED_OUT];
+        c->passed += sc[VIV_MCMC_SCREEN_PASSED];
+    }
+    c->saved = c->screen_runs - c->exact_runs;
+}
+
+/* ---------------------------------------------------- viv calibrate's data */
+
+/* Strip the line end and trailing blanks, as the library's reader does. */
+static void chomp(char *s)
+{
+    size_t n = strlen(s);
+    while (n && (s[n - 1] == '\n' || s[n - 1] == '\r' || s[n - 1] == ' ' || s[n - 1] == '\t'))
+        s[--n] = '\0';
+}
+
+int viv_screen_data_read(const char *cmd, const char *path, int observe, size_t rows,
+                         viv_screen_data *d)
+{
+    int ncol = observe == VIV_MCMC_OBS_SERIES ? 3 : 4, nv = ncol - 1;
+    d->n = rows * (size_t)nv;
+    d->v = malloc((d->n ? d->n : 1) * sizeof *d->v);
+    FILE *fp = d->v ? fopen(path, "r") : NULL;
+    if (!fp) {
+        free(d->v);
+        d->v = NULL;
+        return viv_cli_fail(cmd, "--screen: cannot read %s again", path);
+    }
+    char line[8192];
+    size_t row = 0;
+    int rc = VIV_CLI_OK;
+    for (long no = 0; rc == VIV_CLI_OK && fgets(line, sizeof line, fp); no++) {
+        char *p = line;
+        if (no == 0 && strncmp(p, "\357\273\277", 3) == 0)
+            p += 3; /* a byte-order mark */
+        chomp(p);
+        if (no == 0 || *p == '\0')
+            continue; /* the header, checked by the library; blank lines */
+        double x[4];
+        for (int j = 0; j < ncol; j++) {
+            char *end;
+            x[j] = strtod(p, &end);
+            p = strchr(end, ',') ? strchr(end, ',') + 1 : end;
+        }
+        for (int j = 0; j < ncol; j++)
+            rc = rc || !isfinite(x[j]);
+        if (rc || row >= rows) {
+            rc = VIV_CLI_FAIL;
+            break;
+        }
+        for (int j = 0; j < nv; j++) /* series: x/D then y/D; measures: row by row */
+            d->v[observe == VIV_MCMC_OBS_SERIES ? (size_t)j * rows + row : row * 3 + (size_t)j] =
+                x[1 + j];
+        row++;
+    }
+    fclose(fp);
+    if (rc != VIV_CLI_OK || row != rows) {
+        viv_screen_data_free(d);
+        return viv_cli_fail(cmd, "--screen: %s changed while it was read", path);
+    }
+    return VIV_CLI_OK;
+}
+
+void viv_screen_data_free(viv_screen_data *d)
+{
+    free(d->v);
+    d->v = NULL;
+}
+
+/* SS / (2 sigma^2) at theta into *misfit; nonzero when the model run failed. */
+static int misfit_at(const viv_screen_data *d, viv_mcmc_obs *obs, const double *theta,
+                     double *pred, double *misfit)
+{
+    if (viv_mcmc_obs_predict(obs, theta, pred))
+        return 1;
+    double ss = 0;
+    for (size_t k = 0; k < d->n; k++)
+        ss += (d->v[k] - pred[k]) * (d->v[k] - pred[k]);
+    *misfit = ss / (2 * d->sigma * d->sigma);
+    return 0;
+}
+
+/* The failure at the first failed point (in input order, whatever the threads did). */
+static int misfit_failed(const char *cmd, const viv_screen_data *d, const double *theta,
+                         const char *why)
+{
+    char at[512];
+    size_t len = 0;
+    for (int i = 0; i < d->dim && len < sizeof at; i++)
+        len += (size_t)snprintf(at + len, sizeof at - len, "%s%s = %g", i ? ", " : "",
+                                d->names[i], theta[i]);
+    return viv_cli_fail(cmd,
+                        "--screen: the model run at %s (a collocation point of the box) failed%s%s; "
+                        "the surrogate needs the model on the whole box, its faces included",
+                        at, *why ? ": " : "", why);
+}
+
+int viv_screen_data_misfit(const char *cmd, const double *theta, size_t n, double *misfit,
+                           void *user)
+{
+    const viv_screen_data *d = user;
+    long nn = (long)n, first = nn; /* the first failed point */
+    int setup_failed = 0;
+    char why[512] = "";
+#pragma omp parallel reduction(|| : setup_failed)
+    {
+        viv_mcmc_obs *obs = NULL;
+        double *pred = malloc(d->n * sizeof *pred);
+        int bad = !pred || d->new_obs(d->user, &obs) != VIV_CLI_OK;
+        setup_failed = bad;
+#pragma omp for schedule(dynamic, 4)
+        for (long i = 0; i < nn; i++)
+            if (!bad && misfit_at(d, obs, theta + (size_t)i * (size_t)d->dim, pred, &misfit[i]))
+#pragma omp critical(viv_screen_misfit)
+                if (i < first) {
+                    first = i;
+                    snprintf(why, sizeof why, "%s", viv_mcmc_obs_errmsg(obs));
+                }
+        free(pred);
+        viv_mcmc_obs_free(obs);
+    }
+    if (setup_failed)
+        return viv_cli_fail(cmd, "--screen: cannot set up the observation model for the "
+                                 "surrogate (out of memory?)");
+    if (first < nn)
+        return misfit_failed(cmd, d, theta + (size_t)first * (size_t)d->dim, why);
+    return VIV_CLI_OK;
+}
