@@ -353,6 +353,67 @@ expect_exit 0 "" calibrate $SIGCAL --out "$T/calfull"
 expect_eq "SIGTERM then --resume gives the uninterrupted run" "$(cat "$T/calsig/chains.csv")" \
     "$(cat "$T/calfull/chains.csv")"
 
+# --screen: delayed acceptance screened by a surrogate over the --param box (docs/cli.md).  On a
+# seeded 1-D case the posterior mean agrees with the exact run's within Monte Carlo error,
+# |mean_s - mean_e| <= 3 sqrt(mcse_s^2 + mcse_e^2), MCSE = sd / sqrt(ESS) from summary.csv.
+SCR="--data $T/synth.csv --ur 6.4 --param CL0:0.15:0.60 --rtol 1e-5 --atol 1e-8 --quiet --samples 2000 --chains 2"
+expect_exit 0 "" calibrate $SCR --out "$T/scr_exact"
+expect_exit 0 "screen: surrogate of" calibrate $SCR --out "$T/scr" --screen
+cp "$T/err" "$T/scr_report"
+expect_eq "--screen: summary.csv header" "$(head -n 1 "$T/scr/summary.csv")" "param,mean,sd,q025,q500,q975,ess,rhat"
+expect_eq "--screen: diagnostics.csv header" "$(head -n 1 "$T/scr/diagnostics.csv")" \
+    "chain,accept,accept_stage2,failed_runs,exact_runs,screen_runs,screened_out,screen_passed"
+expect_eq "--screen: chains.csv rows" "$(sed 1d "$T/scr/chains.csv" | wc -l | tr -d ' ')" 4000
+check_agree() { # summary.csv of the exact run, of the screened run
+    tests=$((tests + 1))
+    awk -F, 'NR == FNR { if (FNR > 1) { m[$1] = $2; e[$1] = $3 / sqrt($7) } next }
+        FNR > 1 { d = $2 - m[$1]; s = sqrt(e[$1] ^ 2 + ($3 / sqrt($7)) ^ 2)
+            if (!(d <= 3 * s && -d <= 3 * s)) { print $1 ": mean " $2 " against " m[$1] ", z = " d / s; bad = 1 } }
+        END { exit bad }' "$1" "$2" >"$T/why" || fail "--screen against exact: $(cat "$T/why")"
+}
+check_agree "$T/scr_exact/summary.csv" "$T/scr/summary.csv"
+# The report: iterations = chains (samples - 1) = stopped + passed, exact runs made = passed (one
+# each), saved = screen evaluations - exact runs, net = saved - collocation runs; the per-chain
+# counters of diagnostics.csv add up to the same.
+tests=$((tests + 1))
+awk 'function num(s) { gsub(/[^0-9-]/, "", s); return s + 0 }
+    /surrogate of/ { split($0, a, "surrogate of "); split(a[2], b, " "); pts = num(b[1]) }
+    /iterations:/ { split($0, a, "screen: "); split(a[2], w, " "); it = num(w[1]); out = num(w[3]); pass = num(w[8]); made = num(w[11]) }
+    /screen evaluations/ { split($0, a, "screen: "); split(a[2], w, " "); ev = num(w[1]); sv = num(w[10]); net = num(w[14]); pts2 = num(w[19]) }
+    END { ok = it == 2 * 1999 && out + pass == it && made == pass && sv == ev - made && net == sv - pts && pts2 == pts && pts > 0 && sv > 0
+        print it, out, pass, made, ev, sv, net, pts; exit !ok }' "$T/scr_report" >"$T/scr_numbers" ||
+    fail "--screen report does not add up ($(cat "$T/scr_numbers")): $(cat "$T/scr_report")"
+set -- $(cat "$T/scr_numbers")
+expect_eq "--screen: diagnostics.csv sums (exact runs, screen runs, stopped, passed)" \
+    "$(awk -F, 'NR > 1 { r += $5; e += $6; o += $7; p += $8 } END { print r, e, o, p }' "$T/scr/diagnostics.csv")" "$4 $5 $2 $3"
+[ -s "$T/scr/screen.sgc" ] || fail "--screen wrote no DIR/screen.sgc"
+echo 0 | "$VIV" surrogate eval "$T/scr/screen.sgc" >"$T/scr_eval" 2>&1 || fail "screen.sgc: $(cat "$T/scr_eval")"
+# Resuming a screened run rebuilds the same surrogate and gives the uninterrupted run; an
+# unscreened checkpoint is another configuration.
+SCR2="--data $T/synth.csv --ur 6.4 --param CL0:0.15:0.60 --rtol 1e-5 --atol 1e-8 --quiet --samples 200 --chains 2 --screen"
+expect_exit 0 "" calibrate $SCR2 --out "$T/scr2" --checkpoint "$T/scr2.ckpt"
+cp "$T/scr2/chains.csv" "$T/scr2_full.csv"
+expect_exit 0 "screen: surrogate of" calibrate $SCR2 --out "$T/scr2" --resume "$T/scr2.ckpt"
+expect_eq "--screen --resume from a finished checkpoint" "$(cat "$T/scr2/chains.csv")" "$(cat "$T/scr2_full.csv")"
+expect_exit 1 "different configuration" calibrate $CAL --samples 200 --chains 2 --out "$T/cal" --resume "$T/scr2.ckpt"
+# Bad values, options without --screen, a box the model cannot run on (St = 0 on its face).
+expect_exit 2 "--screen-level 0: must be in 1..10" calibrate $SCR2 --screen-level 0 --out "$T/scrbad"
+expect_exit 2 "--screen-level 11" calibrate $SCR2 --screen-level 11 --out "$T/scrbad"
+expect_exit 2 "--screen-points 0: must be >= 1" calibrate $SCR2 --screen-points 0 --out "$T/scrbad"
+expect_exit 2 "--screen-tol 0: must be > 0" calibrate $SCR2 --screen-tol 0 --out "$T/scrbad"
+expect_exit 2 "--screen-tol -1" calibrate $SCR2 --screen-tol -1 --out "$T/scrbad"
+expect_exit 2 "--screen-tol.*number" calibrate $SCR2 --screen-tol abc --out "$T/scrbad"
+expect_exit 2 "--screen-level needs --screen" calibrate $CAL --screen-level 3 --out "$T/scrbad"
+expect_exit 2 "--screen-points needs --screen" calibrate $CAL --screen-points 30 --out "$T/scrbad"
+[ ! -e "$T/scrbad" ] || fail "calibrate created --out for refused --screen options"
+expect_exit 1 "model run at St = 0 \(a collocation point of the box\) failed" \
+    calibrate --data "$T/synth.csv" --ur 6.4 --param St:0:0.4 --samples 100 --quiet --screen --out "$T/scrst"
+# A coarse surrogate, at its point budget, still samples the exact posterior (fewer moves pass).
+expect_exit 0 "surrogate of 5 collocation runs" \
+    calibrate $SCR2 --screen-points 5 --out "$T/scr5"
+expect_exit 0 "" calibrate --help
+grep -q -- "--screen-level L .*(default 8)" "$T/out" || fail "calibrate --help does not show --screen-level's default"
+
 # -------------------------------------------------------- sgc, surrogate
 UQ="--uncertain CD0:0.05 --uncertain CL0:0.05"
 expect_exit 0 "" sgc --ur 0 --ur 6.4 $UQ --level 1 $FAST

@@ -20,10 +20,12 @@ expect_eq() {
     [ "$2" = "$3" ] || fail "$1: got '$2', expected '$3'"
 }
 
-# check WHAT AWK-PROGRAM FILE: the program exits 0 on FILE (header skipped by the program).
+# check WHAT AWK-PROGRAM FILE...: the program exits 0 on the FILEs (headers skipped by the program).
 check() {
+    what=$1 prog=$2
+    shift 2
     tests=$((tests + 1))
-    awk -F, "$2" "$3" >"$T/why" 2>&1 || fail "$1: $(cat "$T/why")"
+    awk -F, "$prog" "$@" >"$T/why" 2>&1 || fail "$what: $(cat "$T/why")"
 }
 
 # The true coefficients of the synthetic experiment (docs/study.md) at U_r = $1: "CD0 CL0".
@@ -135,15 +137,39 @@ for f in $(cat "$T/listed"); do
     grep -Eq "^figure [0-9a-z, ]+ +$f +[0-9.]+ s \(CPU [0-9.]+ s\)$" "$T/stdout" || fail "stdout: no time for $f"
 done
 
-# ------------------------------------------------------------ threads
-# One thread gives the same numbers (points and chains in parallel or not).
+# ------------------------------------------------------------ threads, --screen
+# One thread gives the same numbers (points and chains in parallel or not).  That run is
+# --quick --screen: figure 8 screened as well changes no other output.
 tests=$((tests + 1))
-OMP_NUM_THREADS=1 "$VIV" study --quick --quiet --out "$T/one" >/dev/null 2>"$T/stderr" ||
-    fail "study --quick on one thread failed: $(cat "$T/stderr")"
-for f in fig8_parameters fig9_calibrated fig10_frequency fig7_chains; do
+OMP_NUM_THREADS=1 "$VIV" study --quick --screen --quiet --out "$T/one" >"$T/stdout1" 2>"$T/stderr" ||
+    fail "study --quick --screen on one thread failed: $(cat "$T/stderr")"
+for f in fig8_parameters fig9_calibrated fig10_frequency fig7_chains da_compare; do
     tests=$((tests + 1))
-    cmp -s "$S/$f.csv" "$T/one/$f.csv" || fail "$f.csv differs on one thread"
+    cmp -s "$S/$f.csv" "$T/one/$f.csv" || fail "$f.csv differs on one thread (with --screen)"
 done
+tests=$((tests + 1))
+[ ! -e "$S/fig8_screen.csv" ] && ! grep -q "Screened calibration" "$S/index.md" ||
+    fail "without --screen the study wrote figure 8 screened"
+expect_eq "--screen: index.md lists fig8_screen" \
+    "$(sed -n 's/^| 8s | `\([a-z0-9_]*\)\.csv`.*/\1/p' "$T/one/index.md")" fig8_screen
+expect_eq "fig8_screen header" "$(head -n 1 "$T/one/fig8_screen.csv")" \
+    "ur,param,mean_exact,sd_exact,mcse_exact,mean_screen,sd_screen,mcse_screen,z_mean,agree,ess_screen,rhat_screen,runs_exact,runs_screen,screened_out,surrogate_points,saved,saved_net,seconds_exact,seconds_screen,seconds_surrogate"
+expect_eq "fig8_screen points" "$(sed 1d "$T/one/fig8_screen.csv" | cut -d, -f1,2 | tr '\n' ' ')" \
+    "$(sed 1d "$S/fig8_parameters.csv" | cut -d, -f1,2 | tr '\n' ' ')"
+# Its exact columns are figure 8's run; the screened means agree within 3 MCSE (the criterion of
+# docs/study.md, recomputed here) at every point, with fewer exact runs than the exact run.
+check "fig8_screen rows" 'NR == FNR { if (FNR > 1) mean[$1 "," $2] = $5; next }
+    FNR > 1 {
+    if ($3 != mean[$1 "," $2]) { print "mean_exact is not figure 8 mean: " $0; exit 1 }
+    z = ($6 - $3) / sqrt($5 ^ 2 + $8 ^ 2)
+    if ((z < -3 || z > 3) != ($10 == 0)) { print "agree is not |z| <= 3: " $0; exit 1 }
+    if ($10 != 1) { print "screened and exact disagree: " $0; exit 1 }
+    if (!($14 > 0 && $14 < $13 && $16 > 0 && $17 > 0 && $17 < 1)) { print "runs: " $0; exit 1 } }' \
+    "$S/fig8_parameters.csv" "$T/one/fig8_screen.csv"
+tests=$((tests + 1))
+sed -n '/^## Screened calibration/,/^## Figure/p' "$T/one/index.md" >"$T/screen.md"
+[ "$(grep -c '^| [0-9.]* | C[DL]0 | ' "$T/screen.md")" = 6 ] && grep -q "^6 of the 6 (point, parameter) pairs agree" "$T/screen.md" ||
+    fail "index.md: no screened-calibration table: $(cat "$T/screen.md")"
 
 echo "study.sh: $tests checks, $failures failed"
 [ "$failures" = 0 ]

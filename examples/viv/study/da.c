@@ -26,7 +26,7 @@
 #include "study.h"
 
 #define UR 6.4
-/* The surrogate: screen.h's defaults (tolerance 1e-6, level 8, 1500 points; ~1200 at
+/* The surrogate: screen.h's defaults (tolerance 1e-6, level 8, 1500 points; 1473 at
  * 6.4, each point one 10 s likelihood run: under a second).  The exact stage then
  * keeps ~99 % of the screened moves; a 300-point surrogate kept 20 %, too few for
  * --quick's short chains to mix, so --quick builds the same one. */

@@ -11,7 +11,7 @@
 #include "study.h"
 
 /* The parts, in figure order. */
-static const viv_study_part *const parts[] = {
+static const viv_study_part *const all_parts[] = {
     &viv_study_fig2,
     &viv_study_fig3,
     &viv_study_fig4,
@@ -23,7 +23,13 @@ static const viv_study_part *const parts[] = {
     &viv_study_fig10,
     &viv_study_da,
 };
-#define NPARTS (sizeof parts / sizeof parts[0])
+#define NPARTS (sizeof all_parts / sizeof all_parts[0])
+/* With --screen, after them (and only then in index.md). */
+static const viv_study_part *const screen_parts[] = {
+    &viv_study_fig8s,
+};
+#define NSCREEN_PARTS (sizeof screen_parts / sizeof screen_parts[0])
+#define MAX_PARTS (NPARTS + NSCREEN_PARTS)
 
 #define CMD "study"
 
@@ -195,6 +201,8 @@ void viv_study_shared_free(viv_study_shared *sh)
     free(sh->sweep_out);
     for (size_t i = 0; i < sh->npoints; i++)
         viv_mcmc_free(sh->points[i].m);
+    for (size_t i = 0; i < sh->nscreened; i++)
+        viv_mcmc_free(sh->screened[i].m);
     free(sh->pred);
     memset(sh, 0, sizeof *sh);
 }
@@ -274,8 +282,8 @@ static void calibration_table(FILE *fp, const viv_study_shared *sh)
         }
 }
 
-static int write_index(const viv_study *st, const double *seconds, const double *cpu,
-                       double total, double total_cpu)
+static int write_index(const viv_study *st, const viv_study_part *const *parts, size_t nparts,
+                       const double *seconds, const double *cpu, double total, double total_cpu)
 {
     viv_cli_output o;
     int rc = open_file(st, "index", ".md", &o);
@@ -289,7 +297,7 @@ static int write_index(const viv_study *st, const double *seconds, const double 
           "clock grows, the CPU time hardly).\n\n",
           fp);
     fputs("| figure | files | what it shows | time [s] | CPU [s] |\n|---|---|---|---|---|\n", fp);
-    for (size_t i = 0; i < NPARTS; i++)
+    for (size_t i = 0; i < nparts; i++)
         fprintf(fp, "| %s | `%s.csv`%s | %s | %.2f | %.2f |\n", parts[i]->figure, parts[i]->file,
                 st->gnuplot ? ", `.png`" : "", parts[i]->title, seconds[i], cpu[i]);
     fprintf(fp, "\nTotal: %.2f s (CPU %.2f s).%s\n", total, total_cpu,
@@ -300,7 +308,9 @@ static int write_index(const viv_study *st, const double *seconds, const double 
         fprintf(fp, "- **%s** %s\n", verdict, text);
     }
     calibration_table(fp, st->shared);
-    for (size_t i = 0; st->gnuplot && i < NPARTS; i++)
+    if (st->shared->nscreened)
+        viv_study_screen_table(fp, st->shared);
+    for (size_t i = 0; st->gnuplot && i < nparts; i++)
         fprintf(fp, "\n## Figure %s\n\n![Figure %s](%s.png)\n", parts[i]->figure, parts[i]->figure,
                 parts[i]->file);
     return viv_cli_output_close(CMD, &o, VIV_CLI_OK);
@@ -320,12 +330,15 @@ static void print_checks(const viv_study_shared *sh)
 static int study(const viv_cli_command *cmd, int argc, char **argv)
 {
     viv_cli_output o;
-    viv_study st = {"out/study", 0, 0, &o, NULL};
+    viv_study st = {"out/study", 0, 0, &o, NULL, 0};
     const viv_cli_option own[] = {
         {"--out", VIV_CLI_STRING, &st.dir, "DIR", "output directory (default out/study)", NULL,
          NULL},
         {"--quick", VIV_CLI_FLAG, &st.quick, NULL, "a reduced version (coarser grids), for tests",
          NULL, NULL},
+        {"--screen", VIV_CLI_FLAG, &st.screen, NULL,
+         "also figure 8 with delayed acceptance, compared in index.md (fig8_screen.csv)", NULL,
+         NULL},
         {NULL, 0, NULL, NULL, NULL, NULL, NULL},
     };
     viv_cli_output_init(&o, NULL);
@@ -340,8 +353,14 @@ static int study(const viv_cli_command *cmd, int argc, char **argv)
     viv_study_shared shared;
     memset(&shared, 0, sizeof shared);
     st.shared = &shared;
-    double seconds[NPARTS], cpu[NPARTS], start = now(), start_cpu = cpu_now();
-    for (size_t i = 0; i < NPARTS && rc == VIV_CLI_OK; i++) {
+    const viv_study_part *parts[MAX_PARTS];
+    size_t nparts = 0;
+    for (size_t i = 0; i < NPARTS; i++)
+        parts[nparts++] = all_parts[i];
+    for (size_t i = 0; st.screen && i < NSCREEN_PARTS; i++)
+        parts[nparts++] = screen_parts[i];
+    double seconds[MAX_PARTS], cpu[MAX_PARTS], start = now(), start_cpu = cpu_now();
+    for (size_t i = 0; i < nparts && rc == VIV_CLI_OK; i++) {
         double t0 = now(), c0 = cpu_now();
         if ((rc = parts[i]->run(&st, parts[i]))) {
             rc = viv_cli_fail(CMD, "figure %s (%s) failed", parts[i]->figure, parts[i]->file);
@@ -355,7 +374,7 @@ static int study(const viv_cli_command *cmd, int argc, char **argv)
     }
     double total = now() - start, total_cpu = cpu_now() - start_cpu;
     if (rc == VIV_CLI_OK &&
-        (rc = write_index(&st, seconds, cpu, total, total_cpu)) == VIV_CLI_OK) {
+        (rc = write_index(&st, parts, nparts, seconds, cpu, total, total_cpu)) == VIV_CLI_OK) {
         print_checks(&shared);
         printf("total %33.2f s (CPU %.2f s); wrote %s/index.md%s\n", total, total_cpu, st.dir,
                st.gnuplot ? "" : " (gnuplot not found: plots skipped)");
@@ -366,4 +385,4 @@ static int study(const viv_cli_command *cmd, int argc, char **argv)
 
 const viv_cli_command viv_cmd_study = {
     "study", "the seed study: every figure's CSV (and PNG with gnuplot) and DIR/index.md",
-    "[--out DIR] [--quick]", study};
+    "[--out DIR] [--quick] [--screen]", study};

@@ -25,6 +25,7 @@ typedef struct viv_study {
     const viv_cli_output *out; /**< --quiet / --progress, for progress bars */
     /** What one part computes and later parts reuse (owned by `viv study`). */
     struct viv_study_shared *shared;
+    int screen; /**< --screen: figure 8 also with delayed acceptance (fig8s.c) */
 } viv_study;
 
 /** One part of the study. */
@@ -47,6 +48,7 @@ extern const viv_study_part viv_study_fig8;  /* fig8.c */
 extern const viv_study_part viv_study_fig9;  /* fig9.c */
 extern const viv_study_part viv_study_fig10; /* fig10.c */
 extern const viv_study_part viv_study_da;   /* da.c: delayed acceptance */
+extern const viv_study_part viv_study_fig8s; /* fig8s.c: figure 8 screened, with --screen only */
 
 /**
  * Open DIR/<file>.csv for writing (a temporary name, renamed on close).
@@ -276,6 +278,22 @@ void viv_study_check(const viv_study *st, int check, int pass, const char *fmt, 
 #endif
     ;
 
+/** Figure 8 with --screen (fig8s.c): one point's screened calibration against the exact one. */
+typedef struct viv_study_screened {
+    double ur;
+    const viv_study_point *exact;      /**< the exact calibration (in the shared points) */
+    viv_mcmc *m;                       /**< the screened one, samples kept */
+    double stats[2][VIV_MCMC_NSTATS];  /**< its pooled chains after the same burn-in */
+    viv_screen_counts counts;          /**< its delayed-acceptance counters */
+    long exact_runs;                   /**< exact model runs of the exact calibration */
+    size_t surrogate_points;           /**< exact runs the surrogate cost */
+    int surrogate_status;              /**< viv_screen's status */
+    double seconds, surrogate_seconds; /**< wall clock: the run on its thread, the build */
+} viv_study_screened;
+
+/** index.md's comparison of figure 8 with and without the screen (fig8s.c). */
+void viv_study_screen_table(FILE *fp, const struct viv_study_shared *sh);
+
 /** What parts leave for later parts; zeroed by `viv study`, freed with viv_study_shared_free(). */
 typedef struct viv_study_shared {
     /** Figure 2's nominal sweep: `nsweep` U_r values and their measures. */
@@ -284,6 +302,8 @@ typedef struct viv_study_shared {
     viv_study_point points[VIV_STUDY_MAX_POINTS]; /**< calibrations, in the order made */
     size_t npoints;
     viv_study_predictive *pred; /**< figures 9-10 */
+    viv_study_screened screened[VIV_STUDY_MAX_POINTS]; /**< --screen: figure 8 screened */
+    size_t nscreened;
     struct {
         int done, pass;
         char text[480];
