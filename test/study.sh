@@ -167,9 +167,9 @@ check "fig8_screen rows" 'NR == FNR { if (FNR > 1) mean[$1 "," $2] = $5; next }
     if (!($14 > 0 && $14 < $13 && $16 > 0 && $17 > 0 && $17 < 1)) { print "runs: " $0; exit 1 } }' \
     "$S/fig8_parameters.csv" "$T/one/fig8_screen.csv"
 tests=$((tests + 1))
-sed -n '/^## Screened calibration/,/^## Figure/p' "$T/one/index.md" >"$T/screen.md"
-[ "$(grep -c '^| [0-9.]* | C[DL]0 | ' "$T/screen.md")" = 6 ] && grep -q "^6 of the 6 (point, parameter) pairs agree" "$T/screen.md" ||
-    fail "index.md: no screened-calibration table: $(cat "$T/screen.md")"
+sed -n '/^## Screened calibration/,/^## Figure/p' "$T/one/index.md" >"$T/screen_section"
+[ "$(grep -c '^| [0-9.]* | C[DL]0 | ' "$T/screen_section")" = 6 ] && grep -q "^6 of the 6 (point, parameter) pairs agree" "$T/screen_section" ||
+    fail "index.md: no screened-calibration table: $(cat "$T/screen_section")"
 
 echo "study.sh: $tests checks, $failures failed"
 [ "$failures" = 0 ]
