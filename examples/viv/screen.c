@@ -104,7 +104,8 @@ int viv_screen_build(const char *cmd, viv_screen *s, int dim, const double *lo,
         rc = viv_cli_fail(cmd, "surrogate: %s", viv_sgc_errmsg(g));
     if (rc == VIV_CLI_OK)
         rc = build_values(cmd, g, dim, f, user);
-    if (rc == VIV_CLI_OK && (viv_sgc_grid_size(g, &s->points) || viv_sgc_grid_status(g, &s->status)))
+    if (rc == VIV_CLI_OK &&
+        (viv_sgc_grid_size(g, &s->points) || viv_sgc_grid_status(g, &s->status)))
         rc = viv_cli_fail(cmd, "surrogate: %s", viv_sgc_errmsg(g));
     if (rc == VIV_CLI_OK && viv_sgc_save(g, path))
         rc = viv_cli_fail(cmd, "surrogate: %s", viv_sgc_errmsg(g));
@@ -259,8 +260,8 @@ static int misfit_failed(const char *cmd, const viv_screen_data *d, const double
         len += (size_t)snprintf(at + len, sizeof at - len, "%s%s = %g", i ? ", " : "",
                                 d->names[i], theta[i]);
     return viv_cli_fail(cmd,
-                        "--screen: the model run at %s (a collocation point of the box) failed%s%s; "
-                        "the surrogate needs the model on the whole box, its faces included",
+                        "--screen: the model run at %s (a collocation point of the box) "
+                        "failed%s%s; the surrogate needs the model on the whole box, its faces included",
                         at, *why ? ": " : "", why);
 }
 
