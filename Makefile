@@ -11,6 +11,7 @@
 #                      (.ci/run runs check, check-slow, demo, demo-riser and docs)
 #   make fuzz          each libFuzzer harness of test/fuzz/ for FUZZ_SECONDS (60)
 #   make demo          the seed study into out/study/
+#   make demo-screen   the same with figure 8 screened too (--screen) into out/study-screen/
 #   make demo-riser    the Delta Flume riser's nine cases into out/riser/
 #   make bench         benchmarks: the integrator against GSL, the strips against one
 #                      integrator per strip
@@ -89,7 +90,7 @@ EXAMPLES := $(B)/bin/viv $(addprefix $(B)/bin/,$(EXAMPLE_PROGS))
         check-riser-slow demo-riser check-unit check-unit-slow check-fast \
         check-cli check-study check-abi check-install check-cxx check-readme check-examples \
         check-sanitize check-sanitize-slow check-sanitize-serial check-tsan check-tsan-slow \
-        check-valgrind check-valgrind-smoke check-clang demo \
+        check-valgrind check-valgrind-smoke check-clang demo demo-screen \
         bench docs install uninstall abi-baseline clean deps deps-demo
 
 all: deps-lib $(SHLIB) $(STLIB) $(EXAMPLES) $(B)/bin/riser
@@ -390,6 +391,11 @@ demo-riser: $(B)/bin/riser deps-demo
 # ------------------------------------------------------------- demo, bench
 demo: all deps-demo
 	$(B)/bin/viv study --out out/study
+
+# The study with figure 8 screened as well (viv study --screen, docs/study.md): about a minute
+# more on 2 cores, so not part of make demo.
+demo-screen: all deps-demo
+	$(B)/bin/viv study --screen --out out/study-screen
 
 bench: $(BENCH_BIN)
 	@for b in $(BENCH_BIN); do $$b || exit 1; done
