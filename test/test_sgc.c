@@ -1204,6 +1204,24 @@ static void test_adaptive_stop_at_budget_is_logged(void **state)
     viv_sgc_grid_free(s);
 }
 
+/* A dimension-adaptive run whose one refinement the budget refuses stops at
+ * the budget: the refused index leaves the active set unresolved, so an
+ * empty active set is no convergence (1-D, 5 points: level 2 of 9 points
+ * does not fit). */
+static void test_dimension_adaptive_budget_is_not_convergence(void **state)
+{
+    (void)state;
+    viv_sgc *s;
+    int status;
+    assert_int_equal(viv_sgc_grid_new(&s, 1, 1), VIV_OK);
+    assert_int_equal(viv_sgc_set_budget(s, 5), VIV_OK);
+    assert_int_equal(viv_sgc_grid_adapt_dimension(s, 1e-14, 10), VIV_OK);
+    assert_int_equal(viv_sgc_run(s, step_cb, NULL, 0), VIV_OK);
+    assert_int_equal(viv_sgc_grid_status(s, &status), VIV_OK);
+    assert_int_equal(status, VIV_SGC_BUDGET);
+    viv_sgc_grid_free(s);
+}
+
 /* Without a log callback the library prints nothing (stdout and stderr
  * are checked through a file while runs fail and stop at the budget). */
 static void test_without_log_callback_nothing_is_printed(void **state)
@@ -1390,6 +1408,7 @@ int main(void)
         cmocka_unit_test(test_failed_model_run_keeps_the_integrators_reason),
         cmocka_unit_test(test_failed_callback_without_message_adds_none),
         cmocka_unit_test(test_adaptive_stop_at_budget_is_logged),
+        cmocka_unit_test(test_dimension_adaptive_budget_is_not_convergence),
         cmocka_unit_test(test_without_log_callback_nothing_is_printed),
         cmocka_unit_test(test_results_need_all_values),
         cmocka_unit_test(test_viv_model_context_rejects_unknown_names),

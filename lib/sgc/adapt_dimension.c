@@ -103,13 +103,16 @@ static int expand(viv_sgc *s, size_t b)
 static int step(viv_sgc *s)
 {
     for (;;) {
+        /* The budget first: an index whose refinement it refused has left
+         * the active set without being resolved, so the active set's error
+         * (which may then even be empty) says nothing of the tolerance. */
+        if (s->hit_budget) {
+            s->status = VIV_SGC_BUDGET;
+            return VIV_OK;
+        }
         /* not before the root has been expanded: f(0) alone says nothing */
         if (s->nb > 1 && converged(s)) {
             s->status = VIV_SGC_CONVERGED;
-            return VIV_OK;
-        }
-        if (s->hit_budget) {
-            s->status = VIV_SGC_BUDGET;
             return VIV_OK;
         }
         size_t best = SGC_NONE;
