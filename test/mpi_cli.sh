@@ -4,10 +4,11 @@
 # Under mpirun -n 1, 2 and 3 (oversubscribed), each run under a timeout: the output of a
 # sweep, an adaptive collocation (with its surrogate file) and a 4-chain calibration
 # (chains, summary, diagnostics, checkpoint), and under 3 ranks (VIV_MPI_STUDY_RANKS="1 2 3"
-# for each) `viv study --quick` (every CSV, the surrogate, its report on stdout, and index.md but for
-# its times), byte for byte those of the serial viv; a calibration killed
-# (kill -9) under 2 ranks once its checkpoint exists, resumed under 3, gives the
-# uninterrupted serial run; ranks other than 0 print nothing (a message, a help text and a
+# for each) `viv study --quick --screen` (every CSV, the surrogate, its report on stdout,
+# and index.md and fig8_screen.csv but for their times), byte for byte those of the serial
+# viv, and so is `viv calibrate --screen` under 3 ranks; a calibration killed (kill -9)
+# under 2 ranks once its checkpoint exists, resumed under 3, gives the uninterrupted serial
+# run; ranks other than 0 print nothing (a message, a help text and a
 # progress bar appear once) and every rank exits with the same status.  Small problems:
 # short model runs (--t-end 20 --window 10, 2 s of data).
 set -u
@@ -91,18 +92,24 @@ grep -q "stopped at the budget" "$T/sgc.err" || fail "viv sgc: the budget did no
 CAL="--data $T/data.csv --ur 6.4 --param CD0:0.06:0.24 --param CL0:0.15:0.60 --rtol 1e-5 --atol 1e-8 --chains 4 --quiet"
 "$VIV" calibrate $CAL --samples 400 --out "$T/cal" --checkpoint "$T/cal.ckpt" ||
     fail "viv calibrate failed"
-"$VIV" study --quick --quiet --out "$T/study" >"$T/study.out" 2>"$T/study.err" ||
-    fail "viv study --quick failed: $(cat "$T/study.err")"
+# --screen too: figure 8 again with delayed acceptance (its runs over the ranks as well).
+"$VIV" study --quick --screen --quiet --out "$T/study" >"$T/study.out" 2>"$T/study.err" ||
+    fail "viv study --quick --screen failed: $(cat "$T/study.err")"
 # Its report on stdout but the times.
 grep -v -e '^figure ' -e '^total ' "$T/study.out" >"$T/study.report"
 
 # index.md without its times: the table's time and CPU columns, the total, the per-point
-# times (nan under viv-mpi when the points share one run).
+# times (nan under viv-mpi when the points share one run), the screened runs' three and
+# their sum.
 untimed() {
-    sed -e 's/| [0-9.]* | [0-9.]* |$/| t | t |/' -e 's/^Total: .*/Total: t/' \
-        -e 's/| [-0-9.naninf]* |$/| t |/' "$1"
+    sed -e 's/| [-0-9.nan]* | [-0-9.nan]* | [-0-9.nan]* |$/| t | t | t |/' \
+        -e 's/| [0-9.]* | [0-9.]* |$/| t | t |/' -e 's/^Total: .*/Total: t/' \
+        -e 's/| [-0-9.nan]* |$/| t |/' -e 's/Time: [-0-9.nan]* s against .*/Time: t/' "$1"
 }
+# fig8_screen.csv without its last three columns, the seconds of each run.
+untimed_csv() { cut -d, -f1-18 "$1"; }
 untimed "$T/study/index.md" >"$T/index.ref"
+untimed_csv "$T/study/fig8_screen.csv" >"$T/study/fig8_screen.csv.untimed"
 
 # ------------------------------------------------------------ 1, 2 and 3 ranks
 for n in 1 2 3; do
@@ -124,12 +131,14 @@ for n in 1 2 3; do
 
     cp "$T/study.err" "$T/want.err"
     case " $STUDY_RANKS " in *" $n "*) ;; *) continue ;; esac
-    expect_mpi "study --quick" 0 "$n" study --quick --quiet --out "$T/study$n"
+    expect_mpi "study --quick --screen" 0 "$n" study --quick --screen --quiet --out "$T/study$n"
     expect_eq "study --quick stdout, $n ranks: one line per figure" \
         "$(lines '^figure ' "$T/out")" "$(lines '^figure ' "$T/study.out")"
     grep -v -e '^figure ' -e '^total ' "$T/out" >"$T/report$n"
     same "study --quick report on stdout, $n ranks" "$T/report$n" "$T/study.report"
-    for f in "$T"/study/*.csv "$T/study/da_surrogate.sgc"; do
+    untimed_csv "$T/study$n/fig8_screen.csv" >"$T/study$n/fig8_screen.csv.untimed"
+    for f in "$T"/study/*.csv "$T/study/da_surrogate.sgc" "$T/study/fig8_screen.csv.untimed"; do
+        case $f in */fig8_screen.csv) continue ;; esac
         same "study --quick $(basename "$f"), $n ranks" "$T/study$n/$(basename "$f")" "$f"
     done
     untimed "$T/study$n/index.md" >"$T/index$n"
@@ -179,6 +188,17 @@ else
             "$T/killed/$f.csv" "$T/long/$f.csv"
     done
 fi
+
+# ------------------------------------------------------------ calibrate --screen
+# The surrogate's points over the ranks, saved by rank 0 and loaded by every rank; its
+# report (three lines on stderr) once.
+SCREEN="--screen --screen-points 200 --samples 400"
+"$VIV" calibrate $CAL $SCREEN --out "$T/screen" 2>"$T/want.err" ||
+    fail "viv calibrate --screen failed: $(cat "$T/want.err")"
+expect_mpi "calibrate --screen" 0 3 calibrate $CAL $SCREEN --out "$T/screen3"
+for f in chains.csv summary.csv diagnostics.csv screen.sgc; do
+    same "calibrate --screen $f, 3 ranks" "$T/screen3/$f" "$T/screen/$f"
+done
 
 # ------------------------------------------------------------ only rank 0 speaks
 expect_mpi "a bad option" 2 3 sweep --ur 6.4 --bogus
