@@ -66,7 +66,7 @@ abi-baseline-mpi: $(MPI_SHLIB)
 	abidw --no-corpus-path --headers-dir include --out-file abi/libviv_mpi.abi $(MPI_SHLIB)
 
 ifeq ($(HAVE_MPI),1)
-CHECK += check-mpi check-abi-mpi
+CHECK += check-mpi check-mpi-cli check-abi-mpi
 CHECK_SLOW += check-mpi-slow check-mpi-sanitize
 endif
 
