@@ -13,7 +13,9 @@
 #   make demo          the seed study into out/study/
 #   make demo-riser    the Delta Flume riser's nine cases into out/riser/
 #   make bench         benchmarks: the integrator against GSL, the strips against one
-#                      integrator per strip
+#                      integrator per strip; with MPI, libviv_mpi at 1 and 2 ranks (bench-mpi)
+#   make scaling       the scaling evidence of docs/scaling.md: measured task costs through
+#                      a schedule simulator at 1 ... 1024 ranks
 #   make docs          API reference (Doxygen) into build/docs/; fails on a warning
 #   make install PREFIX=/usr/local DESTDIR= [LIBDIR= BINDIR= INCDIR= MANDIR=]
 #   make uninstall
@@ -80,7 +82,8 @@ STLIB := $(B)/lib/libviv.a
 
 TEST_SRC := $(sort $(wildcard test/test_*.c))
 TEST_BIN := $(TEST_SRC:test/%.c=$(B)/test/%)
-BENCH_SRC := $(sort $(wildcard test/bench/bench_*.c))
+# bench_mpi.c needs MPI: mk/mpi.mk builds it (make bench-mpi).
+BENCH_SRC := $(sort $(filter-out test/bench/bench_mpi.c,$(wildcard test/bench/bench_*.c)))
 BENCH_BIN := $(BENCH_SRC:test/bench/%.c=$(B)/bench/%)
 # examples/<name>.c, each one program over the public API (run by make check-examples).
 EXAMPLE_PROGS := readme_example sweep forward_uq calibrate consumer
@@ -395,8 +398,10 @@ demo-riser: $(B)/bin/riser deps-demo
 demo: all deps-demo
 	$(B)/bin/viv study --out out/study
 
+# With MPI, bench-mpi (mk/mpi.mk) runs after the others, on a machine they leave idle.
 bench: $(BENCH_BIN)
 	@for b in $(BENCH_BIN); do $$b || exit 1; done
+	@$(if $(BENCH_MPI),$(MAKE) --no-print-directory $(BENCH_MPI))
 
 # Doxygen writes into build/docs (docs/Doxyfile); any warning fails the target.
 docs:

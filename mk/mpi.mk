@@ -6,6 +6,11 @@
 #   check-mpi                    its tests under mpirun -n 1, 2, 3 (test/mpi.sh), part of make
 #                                check when MPI is found; check-mpi-slow the heavier sizes
 #   check-abi-mpi                its ABI against abi/libviv_mpi.abi (abi-baseline-mpi)
+#   bench-mpi                    strong scaling at 1 and 2 ranks (test/bench/bench_mpi.c), part
+#                                of make bench when MPI is found (docs/scaling.md)
+#   scaling                      measured task costs through the schedule simulator
+#                                test/bench/sim_schedule.c at 1 ... 1024 ranks (docs/scaling.md;
+#                                STUDY=DIR reuses the index.md of a finished viv study)
 
 MPICC ?= mpicc
 HAVE_MPI := $(if $(shell command -v $(MPICC) 2>/dev/null),1)
@@ -66,4 +71,24 @@ CHECK += check-mpi check-abi-mpi
 CHECK_SLOW += check-mpi-slow
 endif
 
--include $(MPI_OBJ:.o=.d) $(B)/test/mpi/test_mpi.d
+# ------------------------------------------------- scaling evidence (docs/scaling.md)
+# bench_mpi links libviv_mpi and libviv (shared); sim_schedule and scaling_probe are plain
+# programs of the $(B)/bench/% rule (they need no MPI).
+$(B)/bench/bench_mpi: test/bench/bench_mpi.c $(MPI_SHLIB) $(SHLIB) $(FLAGS_STAMP)
+	@mkdir -p $(dir $@)
+	$(MPI_CC) $(VIV_CPPFLAGS) $(CPPFLAGS) $(VIV_CFLAGS) $(DEPFLAGS) -Itest/bench $(CFLAGS) \
+	    $(LDFLAGS) -o $@ $< -L$(B)/lib -lviv_mpi $(LINK_VIV) $(LDLIBS)
+
+.PHONY: bench-mpi scaling
+bench-mpi: $(B)/bench/bench_mpi $(B)/bench/sim_schedule
+	sh test/bench/bench_mpi.sh $(B)/bench/bench_mpi $(B)/bench/sim_schedule $(B)/bench/mpi
+
+STUDY ?=
+scaling: $(B)/bench/sim_schedule $(B)/bench/scaling_probe $(B)/bin/viv $(B)/bin/riser
+	sh test/bench/scaling.sh $(B) $(B)/scaling $(STUDY)
+
+ifeq ($(HAVE_MPI),1)
+BENCH_MPI := bench-mpi
+endif
+
+-include $(MPI_OBJ:.o=.d) $(B)/test/mpi/test_mpi.d $(B)/bench/bench_mpi.d
