@@ -3,7 +3,9 @@
  * in as they come.  While many tasks are left each rank also holds a
  * second one, queued, so that it never waits for rank 0 to finish a task
  * of its own; near the end each holds one, so that the last tasks go to
- * whichever rank is free first.
+ * whichever rank is free first.  In that last round, from 32 ranks on,
+ * rank 0 works only if its tasks poll for results (the MCMC ones do) or
+ * on the very last task, so that no rank waits for it with nothing queued.
  *
  * Messages are byte strings: a header (task, status, message length) then
  * the message and the task's input or result. */
@@ -216,13 +218,32 @@ static void run_here(vivp_mpi_farm *f, vivp_mpi_buf *out)
     }
 }
 
+/* From this many ranks on, rank 0 serves the last round of tasks that do
+ * not poll instead of working on one: its share of the work is small
+ * there, and a rank that waits for it is one of many.  Below, its share
+ * matters more (docs/scaling.md has the simulations either way). */
+enum { SERVE_FROM_RANKS = 32 };
+
+/* Whether rank 0 takes the next task itself: always when its tasks poll
+ * or below SERVE_FROM_RANKS; else while more are left than ranks, for the
+ * very last one (no rank can then wait for it to hand out another), or
+ * when nothing is out. */
+static int work_here(const vivp_mpi_farm *f)
+{
+    if (f->rc != VIV_OK || f->next >= f->ntasks)
+        return 0;
+    size_t left = f->ntasks - f->next;
+    return f->tasks->polls || f->size < SERVE_FROM_RANKS || left > (size_t)f->size ||
+           left == 1 || f->done == f->next;
+}
+
 static int master(vivp_mpi_farm *f)
 {
     vivp_mpi_buf out = {0};
     top_up(f);
     while (f->done < f->next || (f->rc == VIV_OK && f->next < f->ntasks)) {
         vivp_mpi_farm_poll(f);
-        if (f->rc == VIV_OK && f->next < f->ntasks) {
+        if (work_here(f)) {
             run_here(f, &out);
         } else if (f->done < f->next) {
             MPI_Status st;

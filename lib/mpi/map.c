@@ -65,7 +65,7 @@ int vivp_mpi_map(MPI_Comm comm, size_t n, size_t nout, viv_mpi_task_fn fn, void 
         out[i] = NAN; /* a row no rank delivered */
     for (size_t i = 0; rank == 0 && status && i < n; i++)
         status[i] = VIV_ENOMEM;
-    vivp_mpi_tasks tasks = {NULL, run_task, take_task, &j};
+    vivp_mpi_tasks tasks = {NULL, run_task, take_task, &j, 0};
     int rc = vivp_mpi_farm_run(comm, n, &tasks, msg);
     if (rank == 0 && rc == VIV_OK && j.first < n) {
         rc = j.first_status;

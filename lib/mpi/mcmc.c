@@ -98,7 +98,7 @@ static int run_block(viv_mcmc *m, long from, long to, void *user)
     j->to = to;
     int chains;
     viv_mcmc_get_chains(m, &chains);
-    vivp_mpi_tasks tasks = {block_input, block_run, block_take, j};
+    vivp_mpi_tasks tasks = {block_input, block_run, block_take, j, 1};
     char msg[VIVP_MPI_MSG];
     int rc = vivp_mpi_farm_run(j->comm, (size_t)chains, &tasks, msg);
     return rc ? viv_set_errmsg(rc, "%s", msg) : VIV_OK;
@@ -107,7 +107,7 @@ static int run_block(viv_mcmc *m, long from, long to, void *user)
 /* The other ranks: the blocks rank 0 hands out, until it ends the run. */
 static void serve_blocks(block_job *j)
 {
-    vivp_mpi_tasks tasks = {block_input, block_run, block_take, j};
+    vivp_mpi_tasks tasks = {block_input, block_run, block_take, j, 1};
     char msg[VIVP_MPI_MSG];
     for (;;) {
         long cmd[3];
@@ -232,15 +232,17 @@ static int many_run(size_t t, const void *in, size_t in_size, vivp_mpi_buf *out,
     task_chain(j, t, &i, &k);
     long samples;
     viv_mcmc_get_samples(j->m[i], &samples);
-    int rc = VIV_OK;
+    int rc = advance(j->m[i], k, samples, farm);
     long first, count;
-    if (viv_mcmc_get_chain_iterations(j->m[i], k, &first, &count) == VIV_OK && count < samples)
+    /* A chain its target stopped (VIV_EBUDGET) is short: that is this
+     * sampler's error, as in viv_mcmc_run, and run_chain repeats it. */
+    if (rc == VIV_OK && viv_mcmc_get_chain_iterations(j->m[i], k, &first, &count) == VIV_OK &&
+        count < samples)
         rc = viv_mcmc_run_chain(j->m[i], k, samples);
-    vivp_mpi_farm_poll(farm);
     if (rc == VIV_OK && !farm)
         rc = export_chain(j->m[i], k, 0, out);
     if (rc)
-        snprintf(msg, VIVP_MPI_MSG, "chain %d on rank %d: %.200s", k, j->rank, viv_last_errmsg());
+        snprintf(msg, VIVP_MPI_MSG, "rank %d: %.200s", j->rank, viv_last_errmsg());
     return rc;
 }
 
@@ -250,17 +252,16 @@ static int many_take(size_t t, int rank, int status, const char *msg, const void
     many_job *j = user;
     int i, k;
     task_chain(j, t, &i, &k);
-    if (status == VIV_OK && rank != 0) {
-        status = viv_mcmc_import_chain(j->m[i], k, data, size);
-        if (status)
-            snprintf(j->why[i], VIVP_MPI_MSG, "chain %d from rank %d: %.200s", k, rank,
-                     viv_last_errmsg());
-    } else if (status) {
-        snprintf(j->why[i], VIVP_MPI_MSG, "%s", msg);
-    }
+    char why[VIVP_MPI_MSG];
+    snprintf(why, sizeof why, "%s", msg);
+    if (status == VIV_OK && rank != 0 &&
+        (status = viv_mcmc_import_chain(j->m[i], k, data, size)) != VIV_OK)
+        snprintf(why, sizeof why, "chain %d from rank %d: %.200s", k, rank, viv_last_errmsg());
+    /* The sampler's error is that of its lowest failing chain, whatever the order of arrival. */
     if (status && (j->status[i] == VIV_OK || k < j->fail_chain[i])) {
         j->status[i] = status;
         j->fail_chain[i] = k;
+        snprintf(j->why[i], VIVP_MPI_MSG, "%s", why);
     }
     return VIV_OK;
 }
@@ -343,7 +344,7 @@ int viv_mpi_mcmc_run_many(viv_mcmc *const *m, int n, MPI_Comm comm)
             viv_mcmc_get_log(m[i], &log[i], &log_user[i]);
             viv_mcmc_set_log(m[i], NULL, NULL);
         }
-        vivp_mpi_tasks tasks = {NULL, many_run, many_take, &j};
+        vivp_mpi_tasks tasks = {NULL, many_run, many_take, &j, 1};
         rc = vivp_mpi_farm_run(c, (size_t)j.first_task[n], &tasks, msg);
         for (int i = 0; rank != 0 && i < n; i++)
             viv_mcmc_set_log(m[i], log[i], log_user[i]);

@@ -49,7 +49,7 @@ int vivp_mpi_bcast_buf(MPI_Comm comm, vivp_mpi_buf *b);
 
 /* farm.c: independent tasks handed out by rank 0, one at a time to each
  * rank that is free (a second one queued while many are left, so that no
- * rank waits for rank 0), rank 0 working too.  Results come back in any
+ * rank waits for rank 0), rank 0 working too (see `polls`).  Results come back in any
  * order and are identified by task number, so what is computed never
  * depends on the number of ranks. */
 typedef struct vivp_mpi_farm vivp_mpi_farm;
@@ -68,6 +68,12 @@ typedef struct {
     int (*deliver)(size_t t, int rank, int status, const char *msg, const void *out,
                    size_t size, void *user);
     void *user;
+    /* Whether rank 0's own tasks call vivp_mpi_farm_poll often (every few
+     * model runs).  On many ranks, tasks that do not are run by rank 0
+     * only while more are left than ranks, and the very last one: in the
+     * last round it serves the others, which would otherwise wait for it
+     * with nothing queued (farm.c, work_here). */
+    int polls;
 } vivp_mpi_tasks;
 /* Run tasks 0 ... ntasks-1 (ntasks significant on rank 0).  Collective
  * over comm; returns, on rank 0, 0 or the status that stopped the farm

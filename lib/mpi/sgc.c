@@ -175,7 +175,7 @@ static int one_batch(MPI_Comm comm, viv_sgc *s, viv_sgc_fn fn, void *user, const
     vivp_mpi_bcast_doubles(comm, param, b.n * b.d);
     for (size_t k = 0; rank == 0 && k < b.n; k++)
         b.status[k] = VIV_ENOMEM, b.rank[k] = 0, b.why[k][0] = '\0';
-    vivp_mpi_tasks tasks = {NULL, run_point, take_point, &b};
+    vivp_mpi_tasks tasks = {NULL, run_point, take_point, &b, 0};
     rc = vivp_mpi_farm_run(comm, b.n, &tasks, msg);
     if (rank == 0) {
         viv_log_fn log;

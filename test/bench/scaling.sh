@@ -56,12 +56,12 @@ awk -v T="$T" -F'|' '
         for (i = 1; i <= n; i++) for (j = i + 1; j <= n; j++) if (c[j] > c[i]) {
             x = c[i]; c[i] = c[j]; c[j] = x; x = u[i]; u[i] = u[j]; u[j] = x; x = p[i]; p[i] = p[j]; p[j] = x }
         printf "# figure 8: per-point wall seconds from the study index.md (threads %d); chain = point x threads / 4\n", T
-        printf "case,A_fig8_many,task,figure 8 under viv_mpi_mcmc_run_many: %d points x 4 whole chains (10000 iterations), costliest first\n", n
+        printf "case,A_fig8_many,often,figure 8 under viv_mpi_mcmc_run_many: %d points x 4 whole chains (10000 iterations), costliest first\n", n
         for (i = 1; i <= n; i++) printf "task,0,%.4f,4,%.2f,U_r %g\n", c[i], p[i], u[i]
         printf "case,A_fig8_blocks,often,figure 8 as %d viv_mpi_mcmc_run calls in turn: 4 chains x 100 blocks of 100 iterations each, every block a barrier\n", n
         b = 0
         for (i = 1; i <= n; i++) for (k = 0; k < 100; k++) printf "task,%d,%.6f,4\n", b++, c[i] / 100
-        printf "case,A_fig8_many_16chains,task,figure 8 with 16 chains per point and the same samples kept (5000 burn-in + 1250 kept per chain: 2.5 times the work), 208 whole chains\n"
+        printf "case,A_fig8_many_16chains,often,figure 8 with 16 chains per point and the same samples kept (5000 burn-in + 1250 kept per chain: 2.5 times the work), 208 whole chains\n"
         for (i = 1; i <= n; i++) printf "task,0,%.4f,16\n", c[i] * 0.625
     }' "$STUDY/index.md" > "$OUT/fig8.txt"
 grep '^#' "$OUT/fig8.txt"

@@ -19,7 +19,9 @@
  *  - farm: lib/mpi/farm.c's dynamic schedule, event by event: rank 0 first
  *    gives every other rank (in rank order) two tasks while more tasks are
  *    left than ranks, else one; then runs the next task itself whenever it
- *    is free; each result it takes in (at once when it waits, when it
+ *    is free, but from 32 ranks on, in the last round (no more tasks left
+ *    than ranks), only when its tasks poll `often` or for the very last
+ *    task, serving the others otherwise; each result it takes in (at once when it waits, when it
  *    polls otherwise) tops the ranks up again in rank order; a rank runs
  *    its tasks in the order received, back to back;
  *  - bound: max(work / P, longest task) per batch, no schedule does better.
@@ -150,7 +152,11 @@ static double farm_span(const double *c, size_t n, int p, int often, int *held, 
     while (f.done < f.next || f.next < f.n) {
         while ((r = earliest(&f)) >= 0 && f.fin[r][0] <= now)
             take(&f, r, now);
-        if (f.next < f.n) {
+        /* farm.c's work_here: rank 0 runs the next task itself when its
+         * tasks poll, below 32 ranks, while more are left than ranks, when
+         * it is the last one, or when none is out. */
+        if (f.next < f.n && (often || p < 32 || f.n - f.next > (size_t)p || f.n - f.next == 1 ||
+                            f.done == f.next)) {
             double end = now + c[f.next++];
             while (often && (r = earliest(&f)) >= 0 && f.fin[r][0] <= end)
                 take(&f, r, f.fin[r][0] > now ? f.fin[r][0] : now);

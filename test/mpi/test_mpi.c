@@ -444,6 +444,17 @@ static void test_mcmc_many(void)
     check_everywhere(viv_mpi_mcmc_run_many(m, N, MPI_COMM_WORLD), VIV_OK, "run_many");
     for (int i = 0; i < N; i++)
         same_chains(serial[i], m[i], "run_many");
+    /* A target that cannot be evaluated stops its sampler, as viv_mcmc_run does. */
+    viv_mcmc *budget = sampler(gauss_budget, 3, 0, NULL, NULL);
+    int want = viv_mcmc_run(budget);
+    viv_mcmc_free(budget);
+    viv_mcmc *mixed[2] = {m[0], sampler(gauss_budget, 3, 0, NULL, NULL)};
+    check_everywhere(viv_mpi_mcmc_run_many(mixed, 2, MPI_COMM_WORLD), want, "run_many, budget");
+    if (rank == 0)
+        CHECK(strstr(viv_last_errmsg(), "sampler 1: chain") &&
+                  strstr(viv_last_errmsg(), "past the budget"),
+              "message '%s'", viv_last_errmsg());
+    viv_mcmc_free(mixed[1]);
     /* An output file is refused, on every rank. */
     if (rank == 0)
         viv_mcmc_set_output(m[2], "many.csv");
