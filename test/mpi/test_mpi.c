@@ -451,7 +451,7 @@ static void test_mcmc_many(void)
     viv_mcmc *mixed[2] = {m[0], sampler(gauss_budget, 3, 0, NULL, NULL)};
     check_everywhere(viv_mpi_mcmc_run_many(mixed, 2, MPI_COMM_WORLD), want, "run_many, budget");
     if (rank == 0)
-        CHECK(strstr(viv_last_errmsg(), "sampler 1: chain") &&
+        CHECK(strstr(viv_last_errmsg(), "sampler 1: ") && strstr(viv_last_errmsg(), "chain ") &&
                   strstr(viv_last_errmsg(), "past the budget"),
               "message '%s'", viv_last_errmsg());
     viv_mcmc_free(mixed[1]);
