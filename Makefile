@@ -391,6 +391,52 @@ check-riser-slow: $(B)/bin/riser
 demo-riser: $(B)/bin/riser deps-demo
 	sh examples/riser/demo.sh $(B)/bin/riser out/riser
 
+# ------------------------------------------------------- riser calibration
+# examples/riser/calibration/ (docs/riser-calibration.md): the seed's method on the Delta Flume
+# riser -- screening, calibration on the five measured cases, prediction of all nine -- over
+# the riser host's march in-process (fe.c, eigen.c, march.c, measure.c) and libviv, with the
+# library's atomic writer compiled in (as the viv tool does).  build/bin/riser-calibrate runs
+# over OpenMP threads; build/bin/riser-calibrate-mpi (when mpicc exists) is the same source
+# built with -DRCAL_MPI over libviv_mpi.  demo-riser-calibration writes out/riser-calibration/
+# (RCAL_NP=2: through mpirun -n 2 and the MPI binary); check-riser-calibration runs --quick.
+RCAL_SRC := $(sort $(wildcard examples/riser/calibration/*.c))
+RCAL_OBJ := $(RCAL_SRC:%.c=$(B)/obj/%.o)
+RCAL_MPI_OBJ := $(RCAL_SRC:examples/riser/calibration/%.c=$(B)/obj/examples/riser/calibration-mpi/%.o)
+RCAL_HOST_OBJ := $(filter-out $(B)/obj/examples/riser/main.o,$(RISER_OBJ)) \
+    $(B)/obj/lib/common/atomic_write.o
+RCAL_DATA := --cases examples/riser/data/delta_flume_cases.csv \
+    --data examples/riser/data/delta_flume_training.csv
+RCAL_NP ?=
+
+all: $(B)/bin/riser-calibrate
+
+$(B)/obj/examples/riser/calibration/%.o: examples/riser/calibration/%.c $(FLAGS_STAMP) | deps-lib
+	@mkdir -p $(dir $@)
+	$(COMPILE) -Iexamples/riser $(CFLAGS) -c $< -o $@
+
+$(B)/bin/riser-calibrate: $(RCAL_OBJ) $(RCAL_HOST_OBJ) $(SHLIB)
+	@mkdir -p $(dir $@)
+	$(LINK) -o $@ $(RCAL_OBJ) $(RCAL_HOST_OBJ) $(LINK_VIV) $(LDLIBS)
+
+$(B)/obj/examples/riser/calibration-mpi/%.o: examples/riser/calibration/%.c $(FLAGS_STAMP) \
+    | deps-lib
+	@mkdir -p $(dir $@)
+	$(MPI_CC) $(VIV_CPPFLAGS) $(CPPFLAGS) $(VIV_CFLAGS) $(DEPFLAGS) -DRCAL_MPI -Iexamples/riser \
+	    $(CFLAGS) -c $< -o $@
+
+$(B)/bin/riser-calibrate-mpi: $(RCAL_MPI_OBJ) $(RCAL_HOST_OBJ) $(MPI_SHLIB) $(SHLIB)
+	@mkdir -p $(dir $@)
+	$(MPI_LINK) $(OMPFLAGS) -o $@ $(RCAL_MPI_OBJ) $(RCAL_HOST_OBJ) -L$(B)/lib \
+	    -Wl,-rpath,$(abspath $(B)/lib) -lviv_mpi -lviv $(LDLIBS_LIB) $(LDLIBS)
+
+.PHONY: demo-riser-calibration check-riser-calibration
+demo-riser-calibration: $(B)/bin/riser-calibrate $(if $(RCAL_NP),$(B)/bin/riser-calibrate-mpi) \
+    deps-demo
+	sh examples/riser/calibration/demo.sh "$(RCAL_NP)" $(B)/bin out/riser-calibration
+
+check-riser-calibration: $(B)/bin/riser-calibrate $(if $(HAVE_MPI),$(B)/bin/riser-calibrate-mpi)
+	sh test/riser-calibration.sh $(B)/bin
+
 # ------------------------------------------------------------- demo, bench
 demo: all deps-demo
 	$(B)/bin/viv study --out out/study
@@ -478,5 +524,6 @@ clean:
 
 # The header dependencies -MMD wrote (none before the first build).
 -include $(LIB_OBJ:.o=.d) $(VIV_OBJ:.o=.d) $(RISER_OBJ:.o=.d) $(B)/test/riser_fe.d $(TEST_BIN:=.d) \
+    $(RCAL_OBJ:.o=.d) $(RCAL_MPI_OBJ:.o=.d) \
     $(BENCH_BIN:=.d) \
     $(addsuffix .d,$(addprefix $(B)/bin/,$(EXAMPLE_PROGS)))

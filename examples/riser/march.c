@@ -190,7 +190,8 @@ static int setup(struct march *w, char *err, size_t errsz)
     if (viv_strips_fill_param(w->s, "D", p->diameter) != 0 ||
         viv_strips_fill_param(w->s, "rho", p->rho) != 0 ||
         viv_strips_set_geometry(w->s, (size_t)n, NULL, w->trib) != 0 ||
-        viv_strips_set_ramp(w->s, c->ramp) != 0) {
+        viv_strips_set_ramp(w->s, c->ramp) != 0 ||
+        (c->threads > 0 && viv_strips_set_threads(w->s, c->threads) != 0)) {
         snprintf(err, errsz, "%s", viv_strips_errmsg(w->s));
         return RISER_EFAIL;
     }

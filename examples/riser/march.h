@@ -31,6 +31,7 @@ struct riser_case {
     const struct riser_set *sets;
     int nsets;
     double space_time;  /* length of the space-time record at the end [s] (0: none) */
+    int threads;        /* threads of the strips (viv_strips_set_threads; 0: OpenMP's default) */
 };
 
 /** Numbers about the run itself. */

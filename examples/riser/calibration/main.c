@@ -1,0 +1,229 @@
+/* riser-calibrate: options and the order of the stages (rcal.h,
+ * docs/riser-calibration.md). */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include <gsl/gsl_errno.h>
+
+#include "rcal.h"
+
+static const char usage_text[] =
+    "usage: riser-calibrate --cases FILE --data FILE [--out DIR] [--quick]\n"
+    "                       [--params NAME,NAME...] [--sigma-rel S] [--stage screening]\n"
+    "\n"
+    "The seed's method on the Delta Flume riser (docs/riser-calibration.md): screening of the\n"
+    "nine wake parameters, Bayesian calibration of a few of them on the measured training\n"
+    "cases (surrogate DRAM, then delayed acceptance against exact riser runs), and the\n"
+    "posterior-predictive runs of every case beside the blind prediction.\n"
+    "\n"
+    "  --cases FILE     case,current,top_tension of every case\n"
+    "  --data FILE      case,current,top_tension,mode_cf,max_cf_d,max_mean_il_d of the\n"
+    "                   training cases (the measured ones; the others are validation)\n"
+    "  --out DIR        output directory (default out/riser-calibration)\n"
+    "  --quick          coarse riser runs, small surrogates, short chains (make check)\n"
+    "  --params LIST    the calibrated parameters (default CL0,CD0,K)\n"
+    "  --sigma-rel S    measurement sd over the measured value (default 0.12)\n"
+    "  --stage screening  stop after the screening\n";
+
+static int usage(const char *msg, const char *arg)
+{
+    fprintf(stderr, "riser-calibrate: %s%s%s (see riser-calibrate --help)\n", msg,
+            arg ? ": " : "", arg ? arg : "");
+    return 2;
+}
+
+int rcal_param_index(const rcal *c, const char *name)
+{
+    for (int i = 0; i < RCAL_NPAR; i++)
+        if (strcmp(c->pname[i], name) == 0)
+            return i;
+    return -1;
+}
+
+/* The nine wake parameters, their seed defaults, and the box: x0.5 ... x2 of the default,
+ * except St, x0.85 ... x1.15 (docs/riser-calibration.md says why). */
+static int set_box(rcal *c)
+{
+    static const char *const names[RCAL_NPAR] = {"St", "CL0", "CD0", "CDfl", "Ax",
+                                                 "Ay", "ex",  "ey",  "K"};
+    viv_model *m = NULL;
+    if (viv_model_new(&m) != 0)
+        return -1;
+    for (int i = 0; i < RCAL_NPAR; i++) {
+        c->pname[i] = names[i];
+        if (viv_model_get(m, names[i], &c->pdef[i]) != 0) {
+            viv_model_free(m);
+            return -1;
+        }
+        double lo = strcmp(names[i], "St") == 0 ? 0.85 : 0.5;
+        double hi = strcmp(names[i], "St") == 0 ? 1.15 : 2.0;
+        c->plo[i] = lo * c->pdef[i];
+        c->phi[i] = hi * c->pdef[i];
+    }
+    viv_model_free(m);
+    return 0;
+}
+
+static int fill_times(FILE *fp, const void *data)
+{
+    const rcal *c = data;
+    double w = 0, cpu = 0;
+    long runs = 0;
+    fprintf(fp, "stage,wall_s,cpu_s,riser_runs\n");
+    for (int i = 0; i < c->ntimes; i++) {
+        const rcal_time *t = &c->times[i];
+        fprintf(fp, "%s,%.1f,%.1f,%ld\n", t->name, t->wall, t->cpu, t->runs);
+        w += t->wall;
+        cpu += t->cpu;
+        runs += t->runs;
+    }
+    fprintf(fp, "total,%.1f,%.1f,%ld\n", w, cpu, runs);
+    return ferror(fp);
+}
+
+static int fill_run(FILE *fp, const void *data)
+{
+    const rcal *c = data;
+    const rcal_setting *s[3] = {&c->screen, &c->calib, &c->full};
+    fprintf(fp, "key,value\nmode,%s\nparallel,%s\nworkers,%d\ncalibrated,", c->quick ? "quick"
+            : "full", c->par, c->workers);
+    for (int i = 0; i < c->ncal; i++)
+        fprintf(fp, "%s%s", i ? " " : "", c->pname[c->cal[i]]);
+    fprintf(fp, "\nsigma_rel,%g\n", c->sigma_rel);
+    for (int i = 0; i < 3; i++)
+        fprintf(fp, "setting_%s,%d elements dt %g s %g s window %g s\n", s[i]->name,
+                s[i]->elements, s[i]->dt, s[i]->t_end, s[i]->window);
+    for (int i = 0; i < RCAL_NPAR; i++)
+        fprintf(fp, "box_%s,%.6g %.6g %.6g\n", c->pname[i], c->plo[i], c->pdef[i], c->phi[i]);
+    fprintf(fp, "screening_cases,");
+    for (int s2 = 0; s2 < c->nscreen; s2++)
+        fprintf(fp, "%s%d", s2 ? " " : "", c->cases[c->screen_case[s2]].id);
+    fprintf(fp, "\nscreening_budget,%zu\nscreening_tol,%g\n", c->screen_budget, c->screen_tol);
+    return ferror(fp);
+}
+
+int main(int argc, char **argv)
+{
+    static rcal c;
+    const char *cases = NULL, *data = NULL, *params = "CL0,CD0,K", *stage = NULL;
+    c.out = "out/riser-calibration";
+    c.sigma_rel = 0.12;
+    gsl_set_error_handler_off();
+    if (rcal_par_init(&c, &argc, &argv) != 0)
+        return 1;
+    int rc = 0;
+    for (int i = 1; i < argc && rc == 0; i++) {
+        const char *a = argv[i];
+        int has = i + 1 < argc;
+        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+            if (c.rank0)
+                fputs(usage_text, stdout);
+            rcal_par_finalize();
+            return 0;
+        } else if (strcmp(a, "--quick") == 0) {
+            c.quick = 1;
+        } else if (strcmp(a, "--cases") == 0 && has) {
+            cases = argv[++i];
+        } else if (strcmp(a, "--data") == 0 && has) {
+            data = argv[++i];
+        } else if (strcmp(a, "--out") == 0 && has) {
+            c.out = argv[++i];
+        } else if (strcmp(a, "--params") == 0 && has) {
+            params = argv[++i];
+        } else if (strcmp(a, "--stage") == 0 && has) {
+            stage = argv[++i];
+            if (strcmp(stage, "screening") != 0)
+                rc = usage("--stage: only 'screening'", stage);
+        } else if (strcmp(a, "--sigma-rel") == 0 && has) {
+            char *end;
+            c.sigma_rel = strtod(argv[++i], &end);
+            if (*end || !(c.sigma_rel > 0))
+                rc = usage("--sigma-rel must be a positive number", argv[i]);
+        } else {
+            rc = usage("unknown option or missing value", a);
+        }
+    }
+    if (rc == 0 && (!cases || !data))
+        rc = usage("--cases and --data are required", NULL);
+    if (rc == 0 && set_box(&c) != 0) {
+        fprintf(stderr, "riser-calibrate: the model's defaults: %s\n", viv_last_errmsg());
+        rc = 1;
+    }
+    /* the calibrated parameters */
+    if (rc == 0) {
+        char buf[256];
+        snprintf(buf, sizeof buf, "%s", params);
+        for (char *tok = strtok(buf, ","); tok && rc == 0; tok = strtok(NULL, ",")) {
+            int k = rcal_param_index(&c, tok);
+            if (k < 0 || c.ncal == RCAL_NCAL_MAX)
+                rc = usage("--params: not one of the nine wake parameters, or more than 4", tok);
+            else
+                c.cal[c.ncal++] = k;
+        }
+        if (rc == 0 && c.ncal == 0)
+            rc = usage("--params: none given", NULL);
+    }
+    if (rc == 0 && rcal_read_data(&c, cases, data) != 0)
+        rc = 1;
+    if (rc == 0 && mkdir(c.out, 0777) != 0 && errno != EEXIST) {
+        fprintf(stderr, "riser-calibrate: cannot create %s: %s\n", c.out, strerror(errno));
+        rc = 1;
+    }
+    if (rc != 0) {
+        rcal_par_finalize();
+        return rc;
+    }
+    c.gnuplot = system("command -v gnuplot >/dev/null 2>&1") == 0;
+    /* The run settings of each stage (docs/riser-calibration.md, "Run settings"). */
+    if (c.quick) {
+        c.screen = (rcal_setting){"screening", 20, 0.005, 20.0, 10.0};
+        c.calib = (rcal_setting){"calibration", 20, 0.005, 20.0, 10.0};
+        c.full = (rcal_setting){"full", 30, 0.005, 20.0, 10.0};
+        c.screen_tol = 1e-2;
+        c.screen_budget = 19;
+    } else {
+        c.screen = (rcal_setting){"screening", 30, 0.005, 30.0, 15.0};
+        c.calib = (rcal_setting){"calibration", 40, 0.004, 30.0, 15.0};
+        c.full = (rcal_setting){"full", 80, 0.002, 120.0, 60.0};
+        c.screen_tol = 1e-2;
+        c.screen_budget = 150;
+    }
+    /* the screening cases: the lowest, middle and highest current of the training set */
+    static const int full_screen[3] = {1, 5, 9}, quick_screen[1] = {5};
+    const int *want = c.quick ? quick_screen : full_screen;
+    int nwant = c.quick ? 1 : 3;
+    for (int s = 0; s < nwant; s++)
+        for (int t = 0; t < c.ntrain; t++)
+            if (c.cases[c.train[t]].id == want[s])
+                c.screen_case[c.nscreen++] = c.train[t];
+    if (c.nscreen == 0)
+        c.screen_case[c.nscreen++] = c.train[0];
+    if (c.rank0) {
+        printf("riser-calibrate: %s, %d %s, %d cases (%d training), calibrating", c.quick ?
+               "--quick" : "full", c.workers, c.par, c.ncase, c.ntrain);
+        for (int i = 0; i < c.ncal; i++)
+            printf(" %s", c.pname[c.cal[i]]);
+        printf(" into %s\n", c.out);
+        fflush(stdout);
+    }
+    double w0 = rcal_wall();
+    rc = rcal_write(&c, "run.csv", fill_run, &c);
+    if (rc == 0)
+        rc = rcal_screening(&c);
+    rcal_posterior post = {0, NULL, {0}, 0};
+    if (rc == 0 && !stage)
+        rc = rcal_calibration(&c, &post);
+    if (rc == 0 && !stage)
+        rc = rcal_prediction(&c, &post);
+    free(post.draws);
+    if (rc == 0)
+        rc = rcal_write(&c, "times.csv", fill_times, &c);
+    if (c.rank0)
+        printf("riser-calibrate: %s in %.1f s\n", rc == 0 ? "done" : "FAILED", rcal_wall() - w0);
+    rcal_par_finalize();
+    return rc == 0 ? 0 : 1;
+}

@@ -1,0 +1,157 @@
+/*
+ * riser-calibrate: the seed's method (screening, surrogate-driven and
+ * delayed-acceptance calibration, posterior-predictive runs) on the Delta
+ * Flume riser of examples/riser/ (docs/riser-calibration.md).
+ *
+ * One program, two builds: the plain one (build/bin/riser-calibrate) runs its
+ * independent riser runs over OpenMP threads; the MPI one
+ * (build/bin/riser-calibrate-mpi, compiled with -DRCAL_MPI by mpicc) runs
+ * the same steps over MPI ranks through libviv_mpi (viv_mpi_map,
+ * viv_mpi_sgc_run, viv_mpi_mcmc_run).  The program is SPMD: every rank
+ * makes every step, the parallel ones share the work, and every rank ends
+ * each step with the same numbers (bit for bit those of the plain build);
+ * rank 0 alone writes files and prints.
+ */
+#ifndef RCAL_H
+#define RCAL_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include <viv.h>
+
+#define RCAL_NCASE_MAX 16
+#define RCAL_NPAR 9      /* the wake parameters screened */
+#define RCAL_NCAL_MAX 4  /* calibrated parameters at most */
+#define RCAL_NOUT 4      /* dominant_mode_cf, max_cf_d, max_mean_il_d, f_cf_hz */
+#define RCAL_MAX_CHAINS 8
+
+/* Outputs of one riser run. */
+enum { RCAL_MODE = 0, RCAL_CF = 1, RCAL_IL = 2, RCAL_FREQ = 3 };
+
+/* Mesh, step and run length of one kind of riser run. */
+typedef struct {
+    const char *name;
+    int elements;
+    double dt, t_end, window;
+} rcal_setting;
+
+/* One Delta Flume case; measured values NaN where not measured (validation). */
+typedef struct {
+    int id;
+    double current, top_tension;
+    int training;
+    double mode, cf, il;
+} rcal_case;
+
+/* Wall and CPU time of one stage. */
+typedef struct {
+    const char *name;
+    double wall, cpu;
+    long runs; /* riser runs */
+} rcal_time;
+
+typedef struct {
+    const char *out;    /* output directory */
+    int quick;
+    int rank0;          /* this process writes and prints */
+    int workers;        /* threads or ranks */
+    const char *par;    /* "OpenMP threads" or "MPI ranks" */
+    int gnuplot;
+    rcal_setting screen, calib, full;
+    rcal_case cases[RCAL_NCASE_MAX];
+    int ncase, ntrain;
+    int train[RCAL_NCASE_MAX];  /* indices of the training cases in cases[] */
+    /* the nine wake parameters: names, seed defaults, the box */
+    const char *pname[RCAL_NPAR];
+    double pdef[RCAL_NPAR], plo[RCAL_NPAR], phi[RCAL_NPAR];
+    /* the screening */
+    int nscreen;
+    int screen_case[3];
+    double screen_tol;
+    size_t screen_budget;
+    /* the calibrated parameters: indices into pname */
+    int ncal;
+    int cal[RCAL_NCAL_MAX];
+    double sigma_rel;   /* measurement sd over the measured value */
+    /* stage times */
+    rcal_time times[12];
+    int ntimes;
+    long runs;          /* riser runs so far (this rank's count of all ranks' runs) */
+} rcal;
+
+/* ---------------------------------------------------------------- run.c */
+
+/* One riser run of case (current, t_top) at setting s with `n` wake parameters
+ * set by name, into out[RCAL_NOUT].  0, or -1 with viv_set_errmsg() set. */
+int rcal_run(const rcal_setting *s, double current, double t_top, int n,
+             const char *const *names, const double *values, double out[RCAL_NOUT]);
+
+/* Runs retried at half the step (the equilibrium iterations failed at the first). */
+extern long rcal_retries;
+
+/* Read the cases and the training measurements (CSV); 0 or -1 with a message on stderr. */
+int rcal_read_data(rcal *c, const char *cases_path, const char *meas_path);
+
+/* Write `fill(fp, data)` to DIR/name through the atomic writer (rank 0 only; other ranks
+ * return 0 without writing).  0 or -1 with a message on stderr. */
+int rcal_write(const rcal *c, const char *name, int (*fill)(FILE *, const void *),
+               const void *data);
+
+/* Draw DIR/png with the gnuplot `script` through the atomic writer (rank 0 only, and only
+ * when gnuplot is on the PATH).  The script sees `dir` (DIR/). */
+int rcal_plot(const rcal *c, const char *png, const char *script);
+
+/* A CSV number (%.17g; nan for NaN). */
+void rcal_num(FILE *fp, double v, int first);
+
+/* Monotonic wall clock and process CPU time, in seconds. */
+double rcal_wall(void);
+double rcal_cpu(void);
+/* Close a stage started at (wall0, cpu0): record it in c->times and print a line. */
+void rcal_stage_done(rcal *c, const char *name, double wall0, double cpu0, long runs);
+
+/* The i-th point of the Halton sequence (bases 2, 3, 5, 7) in [0, 1)^d. */
+void rcal_halton(size_t i, int d, double *u);
+
+/* ---------------------------------------------------------------- par.c */
+
+/* Set up the parallel environment (MPI_Init in the MPI build); fills rank0, workers, par. */
+int rcal_par_init(rcal *c, int *argc, char ***argv);
+void rcal_par_finalize(void);
+/* Every rank waits here (no-op in the plain build). */
+void rcal_barrier(void);
+/* The sum of a value over the ranks (identity in the plain build). */
+double rcal_sum_all(double v);
+
+/* A task: row i (nout values) into out; 0 or an error (viv_set_errmsg). */
+typedef int (*rcal_task_fn)(size_t i, double *out, void *user);
+/* Tasks 0 ... n-1 over threads or ranks; every rank's out[n * nout] gets every row (a failed
+ * task's row NaN).  Returns 0 or the first failed task's status. */
+int rcal_map(size_t n, size_t nout, rcal_task_fn fn, void *user, double *out);
+/* viv_sgc_run (thread-safe) or viv_mpi_sgc_run. */
+int rcal_sgc_run(viv_sgc *g, viv_sgc_fn fn, void *user);
+/* viv_mcmc_run or viv_mpi_mcmc_run. */
+int rcal_mcmc_run(viv_mcmc *m);
+/* Threads for a sampler or grid in this build (0: OpenMP's default; 1 under MPI). */
+int rcal_threads(void);
+
+/* ---------------------------------------------------------------- stages */
+
+/* The box and the default of parameter `name`; -1 when it is not one of the nine. */
+int rcal_param_index(const rcal *c, const char *name);
+
+int rcal_screening(rcal *c);
+
+/* The calibration's results, for the prediction. */
+typedef struct {
+    size_t ndraw;
+    double *draws;        /* ndraw * ncal posterior draws */
+    double mean[RCAL_NCAL_MAX];
+    int da_used;          /* the draws are those of the delayed-acceptance chains */
+} rcal_posterior;
+
+int rcal_calibration(rcal *c, rcal_posterior *post);
+int rcal_prediction(rcal *c, const rcal_posterior *post);
+
+#endif /* RCAL_H */
