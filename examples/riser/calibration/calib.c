@@ -37,6 +37,7 @@ typedef struct {
     double var_sur[RCAL_NCASE_MAX][NM];    /* + the surrogate's mean squared error */
     viv_sgc *g[RCAL_MAX_CHAINS][RCAL_NCASE_MAX]; /* one copy per chain */
     int chains;
+    int use[NM];  /* the measures in the likelihood (both, but for the one-measure fits) */
 } like_ctx;
 
 /* ------------------------------------------------------------ surrogates */
@@ -95,7 +96,8 @@ static int loglik_sur(const double *theta, double *logl, int chain, void *user)
         if (sur_eval(L, chain, t, theta, f) != 0)
             return 1;
         for (int m = 0; m < NM; m++)
-            s += gauss(L->obs[t][m], f[m], L->var_sur[t][m]);
+            if (L->use[m])
+                s += gauss(L->obs[t][m], f[m], L->var_sur[t][m]);
     }
     *logl = s;
     return 0;
@@ -442,9 +444,9 @@ static long sum_screen(const viv_mcmc *m, int which)
 {
     long n = 0;
     for (int k = 0; k < viv_mcmc_chains(m); k++) {
-        long sc[VIV_MCMC_NSCREEN], cn[VIV_MCMC_NCOUNTS];
-        viv_mcmc_get_screen_counts(m, k, sc);
-        viv_mcmc_get_counts(m, k, cn);
+        long sc[VIV_MCMC_NSCREEN] = {0}, cn[VIV_MCMC_NCOUNTS] = {0};
+        if (viv_mcmc_get_screen_counts(m, k, sc) || viv_mcmc_get_counts(m, k, cn))
+            continue;
         n += which < 0 ? cn[VIV_MCMC_ACCEPTED1] + cn[VIV_MCMC_ACCEPTED2]
                        : which == 100 ? cn[VIV_MCMC_PROPOSED] : sc[which];
     }
@@ -474,6 +476,53 @@ static int fill_counts(FILE *fp, const void *data)
     return ferror(fp);
 }
 
+/* fit_compare.csv: the surrogate fits on both measures, on max_cf_d alone and on
+ * max_mean_il_d alone; at each fit's posterior mean the surrogates' prediction of every
+ * training case and its residual in measurement sds. */
+typedef struct {
+    const like_ctx *L;
+    const viv_mcmc *m[3];
+    long burn;
+} fit_ctx;
+
+static int fill_fit(FILE *fp, const void *data)
+{
+    const fit_ctx *f = data;
+    const like_ctx *L = f->L;
+    const rcal *c = L->c;
+    static const char *const fit[3] = {"both", "cf_only", "il_only"};
+    fputs("fit", fp);
+    for (int i = 0; i < c->ncal; i++)
+        fprintf(fp, ",%s", L->names[i]);
+    fputs(",case,max_cf_d_meas,max_cf_d_pred,z_cf,max_mean_il_d_meas,max_mean_il_d_pred,z_il\n",
+          fp);
+    for (int k = 0; k < 3; k++) {
+        double theta[RCAL_NCAL_MAX];
+        for (int i = 0; i < c->ncal; i++) {
+            double st[VIV_MCMC_NSTATS];
+            if (viv_mcmc_summary(f->m[k], f->burn, -1, i, st))
+                return -1;
+            theta[i] = st[VIV_MCMC_MEAN];
+        }
+        for (int t = 0; t < c->ntrain; t++) {
+            double pr[NM];
+            if (sur_eval(L, 0, t, theta, pr))
+                return -1;
+            fputs(fit[k], fp);
+            for (int i = 0; i < c->ncal; i++)
+                rcal_num(fp, theta[i], 0);
+            fprintf(fp, ",%d", c->cases[c->train[t]].id);
+            for (int m = 0; m < NM; m++) {
+                rcal_num(fp, L->obs[t][m], 0);
+                rcal_num(fp, pr[m], 0);
+                rcal_num(fp, (pr[m] - L->obs[t][m]) / sqrt(L->var_meas[t][m]), 0);
+            }
+            fputc('\n', fp);
+        }
+    }
+    return ferror(fp);
+}
+
 /* The proposal covariance for the DA chains: 2.38^2 / d times the surrogate posterior's. */
 static int surrogate_cov(const viv_mcmc *m, long burn, int d, double *cov)
 {
@@ -487,8 +536,9 @@ static int surrogate_cov(const viv_mcmc *m, long burn, int d, double *cov)
         sd[i] = st[VIV_MCMC_SD];
     }
     for (int i = 0; i < d; i++)
-        for (int j = 0; j < d; j++)
-            cov[i * d + j] = 2.38 * 2.38 / d * corr[i * d + j] * sd[i] * sd[j];
+        for (int j = i; j < d; j++) /* exactly symmetric */
+            cov[i * d + j] = cov[j * d + i] =
+                2.38 * 2.38 / d * 0.5 * (corr[i * d + j] + corr[j * d + i]) * sd[i] * sd[j];
     for (int i = 0; i < d; i++)
         cov[i * d + i] *= 1.0 + 1e-6;
     return 0;
@@ -561,12 +611,11 @@ static void make_plot(const rcal *c, const like_ctx *L, int da)
             n += (size_t)snprintf(plot + n, sizeof plot - n,
                                   "set title '%s against %s (%s posterior samples)'\n"
                                   "set xlabel '%s'\nset ylabel '%s'\n"
-                                  "set xrange [%.17g:%.17g]\nset yrange [%.17g:%.17g]\n"
+                                  "set autoscale xy\n"
                                   "plot dir.'posterior_samples.csv' every ::1 using %d:%d "
-                                  "with points pt 7 ps 0.4 notitle\nset yrange [*:*]\n",
-                                  L->names[j], L->names[i], da ? "final" : "surrogate",
-                                  L->names[i], L->names[j], L->lo[i], L->hi[i], L->lo[j],
-                                  L->hi[j], 3 + i, 3 + j);
+                                  "with points pt 7 ps 0.4 notitle\n",
+                                  L->names[j], L->names[i], da ? "delayed-acceptance" :
+                                  "surrogate", L->names[i], L->names[j], 3 + i, 3 + j);
     if (n < sizeof plot)
         snprintf(plot + n, sizeof plot - n, "unset multiplot\n");
 }
@@ -639,6 +688,7 @@ int rcal_calibration(rcal *c, rcal_posterior *post)
         return -1;
     L->c = c;
     L->chains = P.chains;
+    L->use[0] = L->use[1] = 1;
     info->L = L;
     for (int i = 0; i < c->ncal; i++) {
         L->names[i] = c->pname[c->cal[i]];
@@ -675,6 +725,32 @@ int rcal_calibration(rcal *c, rcal_posterior *post)
     summary_ctx ss = {ms, burn_s};
     if (rc == 0)
         rc = rcal_write(c, "posterior_surrogate.csv", fill_summary, &ss);
+    /* the same on one measure at a time: can one parameter set fit both? */
+    viv_mcmc *m1[2] = {NULL, NULL};
+    like_ctx *L1[2] = {NULL, NULL};
+    for (int k = 0; k < 2 && rc == 0; k++) {
+        L1[k] = malloc(sizeof *L1[k]);
+        if (!L1[k]) {
+            rc = -1;
+            break;
+        }
+        *L1[k] = *L; /* the same surrogate copies: the samplers run one after the other */
+        L1[k]->use[1 - k] = 0;
+        rc = new_sampler(L1[k], P.chains, P.sur_samples, 2007 + (unsigned long)k, &m1[k]);
+        if (rc == 0 && (viv_mcmc_set_loglik(m1[k], loglik_sur, L1[k]) || rcal_mcmc_run(m1[k])))
+            rc = -1;
+    }
+    if (rc == 0) {
+        fit_ctx fc = {L, {ms, m1[0], m1[1]}, burn_s};
+        summary_ctx s1 = {m1[0], burn_s}, s2 = {m1[1], burn_s};
+        rc = rcal_write(c, "posterior_cf_only.csv", fill_summary, &s1) ||
+             rcal_write(c, "posterior_il_only.csv", fill_summary, &s2) ||
+             rcal_write(c, "fit_compare.csv", fill_fit, &fc);
+    }
+    for (int k = 0; k < 2; k++) {
+        viv_mcmc_free(m1[k]);
+        free(L1[k]);
+    }
     rcal_stage_done(c, "surrogate DRAM", w0, c0, 0);
     /* 4. delayed acceptance against exact riser runs */
     w0 = rcal_wall(), c0 = rcal_cpu();
@@ -715,7 +791,7 @@ int rcal_calibration(rcal *c, rcal_posterior *post)
             rc = -1;
     }
     long da_runs = 0;
-    if (md)
+    if (md && rc == 0)
         da_runs = (sum_screen(md, VIV_MCMC_TARGET_RUNS) + P.chains) * c->ntrain;
     rcal_stage_done(c, "delayed acceptance", w0, c0, da_runs);
     /* the final posterior: the exact (delayed-acceptance) one when it ran */

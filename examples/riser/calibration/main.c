@@ -25,7 +25,7 @@ static const char usage_text[] =
     "                   training cases (the measured ones; the others are validation)\n"
     "  --out DIR        output directory (default out/riser-calibration)\n"
     "  --quick          coarse riser runs, small surrogates, short chains (make check)\n"
-    "  --params LIST    the calibrated parameters (default CL0,CD0,K)\n"
+    "  --params LIST    the calibrated parameters (default CL0,CD0,K,Ay)\n"
     "  --sigma-rel S    measurement sd over the measured value (default 0.12)\n"
     "  --stage screening  stop after the screening\n";
 
@@ -109,7 +109,7 @@ static int fill_run(FILE *fp, const void *data)
 int main(int argc, char **argv)
 {
     static rcal c;
-    const char *cases = NULL, *data = NULL, *params = "CL0,CD0,K", *stage = NULL;
+    const char *cases = NULL, *data = NULL, *params = "CL0,CD0,K,Ay", *stage = NULL;
     c.out = "out/riser-calibration";
     c.sigma_rel = 0.12;
     gsl_set_error_handler_off();
