@@ -338,7 +338,7 @@ fuzz-seeds: $(STLIB)
 # build on their own, beside the main build).
 CHECK := all tests check-sanitize check-clang check-tsan check-unit check-cli check-study \
     check-readme check-install check-examples check-cxx check-abi check-docrefs check-fortran \
-    check-riser docs check-valgrind-smoke check-fuzz
+    check-riser check-riser-calibration docs check-valgrind-smoke check-fuzz
 CHECK_SLOW := all tests check-sanitize-slow check-sanitize-serial check-tsan-slow check-unit-slow \
     check-valgrind check-riser-slow
 
