@@ -36,7 +36,7 @@ O=$T/omp
 for f in run.csv times.csv screening.csv screening_bars.csv surrogate_check.csv \
     surrogate_check_points.csv posterior.csv posterior_surrogate.csv posterior_da.csv \
     posterior_correlation.csv posterior_density.csv posterior_samples.csv posterior_cf_only.csv \
-    posterior_il_only.csv fit_compare.csv mcmc_counts.csv chains_da.csv prediction.csv \
+    posterior_il_only.csv fit_compare.csv mcmc_counts.csv da_compare.csv chains_da.csv prediction.csv \
     prediction_modes.csv prediction_draws.csv settings.csv cases.csv index.md \
     surrogate_case1.sgc surrogate_case9.sgc; do
     [ -s "$O/$f" ] || bad "no $f"

@@ -26,6 +26,8 @@
 
 #define NM 2
 #define NKDE 161
+#define RHAT_MAX 1.1
+#define RHAT_STR "1.1"
 
 /* What a likelihood evaluation needs. */
 typedef struct {
@@ -523,6 +525,29 @@ static int fill_fit(FILE *fp, const void *data)
     return ferror(fp);
 }
 
+/* da_compare.csv: the delayed-acceptance posterior against the surrogate one, the difference
+ * of the means in surrogate posterior sds. */
+static int fill_compare(FILE *fp, const void *data)
+{
+    const post_pair *p = data;
+    fputs("param,mean_surrogate,sd_surrogate,rhat_surrogate,mean_da,sd_da,ess_da,rhat_da,"
+          "z_mean\n", fp);
+    for (int i = 0; i < p->L->c->ncal; i++) {
+        double a[VIV_MCMC_NSTATS], b[VIV_MCMC_NSTATS];
+        if (viv_mcmc_summary(p->m[0], p->burn[0], -1, i, a) ||
+            viv_mcmc_summary(p->m[1], p->burn[1], -1, i, b))
+            return -1;
+        fputs(p->L->names[i], fp);
+        double row[8] = {a[VIV_MCMC_MEAN], a[VIV_MCMC_SD], a[VIV_MCMC_RHAT], b[VIV_MCMC_MEAN],
+                         b[VIV_MCMC_SD], b[VIV_MCMC_ESS], b[VIV_MCMC_RHAT],
+                         (b[VIV_MCMC_MEAN] - a[VIV_MCMC_MEAN]) / a[VIV_MCMC_SD]};
+        for (int k = 0; k < 8; k++)
+            rcal_num(fp, row[k], 0);
+        fputc('\n', fp);
+    }
+    return ferror(fp);
+}
+
 /* The proposal covariance for the DA chains: 2.38^2 / d times the surrogate posterior's. */
 static int surrogate_cov(const viv_mcmc *m, long burn, int d, double *cov)
 {
@@ -579,7 +604,7 @@ static int take_draws(const viv_mcmc *m, long burn, int d, rcal_posterior *post,
 
 static char plot[8192];
 
-static void make_plot(const rcal *c, const like_ctx *L, int da)
+static void make_plot(const rcal *c, const like_ctx *L, int da, int da_final)
 {
     int d = c->ncal;
     size_t n = (size_t)snprintf(plot, sizeof plot,
@@ -614,7 +639,7 @@ static void make_plot(const rcal *c, const like_ctx *L, int da)
                                   "set autoscale xy\n"
                                   "plot dir.'posterior_samples.csv' every ::1 using %d:%d "
                                   "with points pt 7 ps 0.4 notitle\n",
-                                  L->names[j], L->names[i], da ? "delayed-acceptance" :
+                                  L->names[j], L->names[i], da_final ? "delayed-acceptance" :
                                   "surrogate", L->names[i], L->names[j], 3 + i, 3 + j);
     if (n < sizeof plot)
         snprintf(plot + n, sizeof plot - n, "unset multiplot\n");
@@ -672,7 +697,7 @@ static void plan_of(const rcal *c, calib_plan *p)
     if (c->quick) {
         *p = (calib_plan){1e-2, 2, 9, 2, 2, 2000, 12, 3};
     } else {
-        *p = (calib_plan){1e-3, 6, 70, 12, 4, 20000, 150, 40};
+        *p = (calib_plan){1e-3, 6, 100, 12, 4, 20000, 500, 40};
     }
 }
 
@@ -794,9 +819,19 @@ int rcal_calibration(rcal *c, rcal_posterior *post)
     if (md && rc == 0)
         da_runs = (sum_screen(md, VIV_MCMC_TARGET_RUNS) + P.chains) * c->ntrain;
     rcal_stage_done(c, "delayed acceptance", w0, c0, da_runs);
-    /* the final posterior: the exact (delayed-acceptance) one when it ran */
-    const viv_mcmc *fin = md ? md : ms;
-    long burn = md ? burn_d : burn_s;
+    /* The final posterior: the exact (delayed-acceptance) one when it ran and converged (every
+     * split-R-hat below RHAT_MAX), else the surrogate one, whose error is in its sigma. */
+    int da_ok = md != NULL && rc == 0;
+    for (int i = 0; da_ok && i < c->ncal; i++) {
+        double st[VIV_MCMC_NSTATS];
+        da_ok = viv_mcmc_summary(md, burn_d, -1, i, st) == 0 && st[VIV_MCMC_RHAT] < RHAT_MAX;
+    }
+    const viv_mcmc *fin = da_ok ? md : ms;
+    long burn = da_ok ? burn_d : burn_s;
+    if (c->rank0 && md)
+        printf("riser-calibrate: the final posterior is the %s one\n",
+               da_ok ? "delayed-acceptance" : "surrogate (the delayed-acceptance chains have a "
+                                              "split-R-hat above " RHAT_STR ")");
     post_pair pp = {{ms, md}, {burn_s, burn_d}, L};
     summary_ctx sf = {fin, burn};
     samples_ctx sm = {fin, burn, c->ncal};
@@ -805,14 +840,16 @@ int rcal_calibration(rcal *c, rcal_posterior *post)
              rcal_write(c, "posterior_correlation.csv", fill_corr, &pp) ||
              rcal_write(c, "posterior_density.csv", fill_density, &pp) ||
              rcal_write(c, "posterior_samples.csv", fill_samples, &sm) ||
-             rcal_write(c, "mcmc_counts.csv", fill_counts, &pp);
+             rcal_write(c, "mcmc_counts.csv", fill_counts, &pp) ||
+             (md && rcal_write(c, "da_compare.csv", fill_compare, &pp));
     if (rc == 0) {
-        make_plot(c, L, md != NULL);
+        make_plot(c, L, md != NULL, da_ok);
         rc = rcal_plot(c, "posterior.png", plot);
     }
     if (rc == 0) {
         rc = take_draws(fin, burn, c->ncal, post, P.ndraw);
-        post->da_used = md != NULL;
+        post->da_used = da_ok;
+        c->final_posterior = da_ok ? "delayed_acceptance" : "surrogate";
     }
     if (rc == 0 && c->rank0) {
         for (int i = 0; i < c->ncal; i++) {

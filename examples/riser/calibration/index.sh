@@ -29,7 +29,8 @@ validation: no measurement of them is in the repository, none enters any step.
 Run: $(val mode), $(val workers) $(val parallel). Run settings (mesh, host step, run length,
 measuring window): screening $(val setting_screening); calibration (surrogates, their check,
 delayed acceptance, posterior-predictive runs) $(val setting_calibration); full (the blind
-prediction and the check of the settings) $(val setting_full).
+prediction and the check of the settings) $(val setting_full). Runs repeated at half the step
+because the equilibrium iterations failed: $(val retried_runs).
 
 ## Time of each stage (times.csv)
 
@@ -62,15 +63,21 @@ the box that are not grid points; \`rmse\` (in units of the measure) is added in
 
 $(table "$OUT/surrogate_check.csv")
 
-**Posterior** (posterior.csv, the summary format of \`viv calibrate\`: the final posterior, the
-delayed-acceptance one when it ran; posterior_surrogate.csv: the surrogate DRAM's;
-posterior_da.csv; chains_da.csv):
+**Posterior** (posterior.csv, the summary format of \`viv calibrate\`): the final posterior is
+the **$(val final_posterior)** one (the delayed-acceptance posterior when every split-R-hat of its
+chains is below 1.1, else the surrogate DRAM's; posterior_surrogate.csv, posterior_da.csv,
+chains_da.csv):
 
 $(table "$OUT/posterior.csv")
 
 Surrogate DRAM:
 
 $(table "$OUT/posterior_surrogate.csv")
+
+Delayed acceptance (exact riser runs) against the surrogate DRAM (da_compare.csv; \`z_mean\`:
+the difference of the means in surrogate posterior sds):
+
+$(table "$OUT/da_compare.csv")
 
 Samplers (mcmc_counts.csv): \`target_runs\` are likelihood evaluations (for delayed acceptance:
 exact ones, each a riser run of every training case: \`riser_runs\`), \`screened_out\` the

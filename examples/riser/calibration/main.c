@@ -103,6 +103,10 @@ static int fill_run(FILE *fp, const void *data)
     for (int s2 = 0; s2 < c->nscreen; s2++)
         fprintf(fp, "%s%d", s2 ? " " : "", c->cases[c->screen_case[s2]].id);
     fprintf(fp, "\nscreening_budget,%zu\nscreening_tol,%g\n", c->screen_budget, c->screen_tol);
+    if (c->ntimes > 0) /* at the end: the runs repeated at half the step (rcal_run) */
+        fprintf(fp, "retried_runs,%.0f\n", c->retried);
+    if (c->final_posterior)
+        fprintf(fp, "final_posterior,%s\n", c->final_posterior);
     return ferror(fp);
 }
 
@@ -220,8 +224,9 @@ int main(int argc, char **argv)
     if (rc == 0 && !stage)
         rc = rcal_prediction(&c, &post);
     free(post.draws);
+    c.retried = rcal_sum_all((double)rcal_retries);
     if (rc == 0)
-        rc = rcal_write(&c, "times.csv", fill_times, &c);
+        rc = rcal_write(&c, "times.csv", fill_times, &c) || rcal_write(&c, "run.csv", fill_run, &c);
     if (c.rank0)
         printf("riser-calibrate: %s in %.1f s\n", rc == 0 ? "done" : "FAILED", rcal_wall() - w0);
     rcal_par_finalize();

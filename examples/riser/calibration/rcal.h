@@ -78,6 +78,8 @@ typedef struct {
     rcal_time times[12];
     int ntimes;
     long runs;          /* riser runs so far (this rank's count of all ranks' runs) */
+    double retried;     /* runs repeated at half the step, all ranks */
+    const char *final_posterior; /* "surrogate" or "delayed_acceptance" (after the calibration) */
 } rcal;
 
 /* ---------------------------------------------------------------- run.c */
