@@ -270,7 +270,7 @@ static void make_plot(const rcal *c)
                  "defaults)', "
                  "m every ::1 using 1:7:9 with yerrorbars pt 9 ps 1.5 lw 2 "
                  "title 'measured +- 12 %% (training)'\n"
-                 "set ylabel 'dominant CF mode'\nset yrange [0:*]\n"
+                 "set ylabel 'dominant CF mode'\nset yrange [0:10]\n"
                  "plot md every ::1 using ($1-0.1):2:(0.4+2*$3) with points pt 7 ps variable "
                  "title 'calibrated (size: probability)', "
                  "p every ::1 using ($1+0.1):12 with points pt 4 ps 1.5 lw 2 title 'blind', "

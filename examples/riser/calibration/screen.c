@@ -86,7 +86,7 @@ static int fill_bars(FILE *fp, const void *data)
     fputs("param", fp);
     for (int m = 0; m < NM; m++)
         for (int s = 0; s < c->nscreen; s++)
-            fprintf(fp, ",%s_case%d", m ? "il" : "cf", c->cases[c->screen_case[s]].id);
+            fprintf(fp, ",%s case %d", m ? "il" : "cf", c->cases[c->screen_case[s]].id);
     fputc('\n', fp);
     for (int i = 0; i < RCAL_NPAR; i++) {
         fputs(c->pname[i], fp);
@@ -102,14 +102,7 @@ static char plot[2048];
 
 static void make_plot(const rcal *c)
 {
-    char cols[512] = "", titles[256] = "";
     int n = c->nscreen;
-    for (int s = 0; s < n; s++) {
-        char t[64];
-        snprintf(t, sizeof t, "%s'case %d'", s ? " " : "", c->cases[c->screen_case[s]].id);
-        strncat(titles, t, sizeof titles - strlen(titles) - 1);
-    }
-    (void)cols;
     snprintf(plot, sizeof plot,
              "set multiplot layout 1,2 title 'Screening on the riser: total Sobol indices over "
              "the wide box (dimension-adaptive collocation, 9-D)'\n"
