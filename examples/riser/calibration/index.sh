@@ -128,8 +128,8 @@ difference from the full setting over the nine cases:
 $(awk -F, 'NR > 1 && $3 != "full" { k = $2 " / " $3; a = $12 < 0 ? -$12 : $12; b = $13 < 0 ? -$13 : $13
            if (a > cf[k]) cf[k] = a; if (b > il[k]) il[k] = b; if ($8 != md[$1 "," $2]) {} }
            NR > 1 && $3 == "full" { md[$1 "," $2] = $8 }
-           END { print "| point / setting | max_cf_d | max_mean_il_d |"; print "|---|---|---|"
-                 for (k in cf) printf "| %s | %.2f %% | %.2f %% |\n", k, 100 * cf[k], 100 * il[k] }' "$OUT/settings.csv" | sort -r)
+           END { for (k in cf) printf "| %s | %.2f %% | %.2f %% |\n", k, 100 * cf[k], 100 * il[k] }' \
+  "$OUT/settings.csv" | sort -r | sed '1i | point / setting | max_cf_d | max_mean_il_d |\n|---|---|---|')
 
 Dominant mode different from the full setting's: $(awk -F, 'NR > 1 && $3 == "full" { m[$1 "," $2] = $8 } NR > 1 { r[NR] = $0 }
   END { n = 0; for (i in r) { split(r[i], f, ","); if (f[3] != "full" && f[8] != m[f[1] "," f[2]]) { printf "case %s %s %s (%s against %s); ", f[1], f[2], f[3], f[8], m[f[1] "," f[2]]; n++ } } if (!n) print "none." }' "$OUT/settings.csv")
