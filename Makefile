@@ -12,6 +12,8 @@
 #   make fuzz          each libFuzzer harness of test/fuzz/ for FUZZ_SECONDS (60)
 #   make demo          the seed study into out/study/
 #   make demo-riser    the Delta Flume riser's nine cases into out/riser/
+#   make demo-riser-calibration   the wake model calibrated on five Delta Flume cases, all nine
+#                      predicted, into out/riser-calibration/ (RCAL_NP=2: under mpirun)
 #   make bench         benchmarks: the integrator against GSL, the strips against one
 #                      integrator per strip
 #   make docs          API reference (Doxygen) into build/docs/; fails on a warning
