@@ -274,7 +274,9 @@ static int write_table(const char *cmd, const char *dir, const char *name, const
         rc = viv_cli_output_open(cmd, &o);
     if (rc == VIV_CLI_OK && writer(m, burn, o.fp))
         rc = viv_cli_fail(cmd, "%s: %s", name, viv_last_errmsg()); /* const calls */
-    return rc == VIV_CLI_OK ? viv_cli_output_close(cmd, &o, rc) : rc;
+    /* Closed whatever happened: a failed table's temporary file is removed (a
+     * table never opened is nothing to close, and close says so). */
+    return viv_cli_output_close(cmd, &o, rc);
 }
 
 static int diagnostics_writer(const viv_mcmc *m, long burn, FILE *fp)
