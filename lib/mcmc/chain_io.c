@@ -31,6 +31,15 @@ static size_t blob_size(const viv_mcmc *m, long from, long count)
            sizeof(double) * ((size_t)m->d + 1) * (size_t)(count - from) + sizeof(uint64_t);
 }
 
+/* A message field: the text, then zeros (what follows a message's end in
+ * its buffer was never written, and must not reach the blob). */
+static void put_message(vivp_sink *s, const char msg[VIV_ERRMSG_SIZE])
+{
+    char padded[VIV_ERRMSG_SIZE] = "";
+    memcpy(padded, msg, strnlen(msg, sizeof padded - 1));
+    vivp_put(s, padded, sizeof padded);
+}
+
 int viv_mcmc_export_chain(const viv_mcmc *m, int chain, long from, void *buf, size_t size,
                           size_t *needed)
 {
@@ -64,8 +73,8 @@ int viv_mcmc_export_chain(const viv_mcmc *m, int chain, long from, void *buf, si
     vivp_put(&s, head, sizeof head);
     vivp_state_put(&s, m, c);
     vivp_put(&s, &fatal, sizeof fatal);
-    vivp_put(&s, c->fatal_msg, sizeof c->fatal_msg);
-    vivp_put(&s, c->why, sizeof c->why);
+    put_message(&s, c->fatal_msg);
+    put_message(&s, c->why);
     vivp_put(&s, c->samples + (size_t)from * (d + 1),
              sizeof(double) * (d + 1) * (size_t)(c->count - from));
     uint64_t sum = s.h;

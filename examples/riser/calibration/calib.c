@@ -692,12 +692,16 @@ typedef struct {
     size_t ndraw;
 } calib_plan;
 
+/* The delayed-acceptance chains start where the surrogate chains ended (inside the
+ * posterior); the first quarter of each is burnt, adaptation starts there, every 10.  With
+ * 500 iterations per chain CD0's split-R-hat was 1.13, above the rule's 1.1; hence 1200
+ * (docs/riser-calibration.md). */
 static void plan_of(const rcal *c, calib_plan *p)
 {
     if (c->quick) {
         *p = (calib_plan){1e-2, 2, 9, 2, 2, 2000, 12, 3};
     } else {
-        *p = (calib_plan){1e-3, 6, 100, 12, 4, 20000, 500, 40};
+        *p = (calib_plan){1e-3, 6, 100, 12, 4, 20000, 1200, 40};
     }
 }
 
