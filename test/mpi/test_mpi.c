@@ -329,21 +329,22 @@ static viv_mcmc *sampler(viv_mcmc_loglik_fn f, unsigned long seed, int screen, c
 static void same_chains(const viv_mcmc *a, const viv_mcmc *b, const char *what)
 {
     long na = 0, nb = 0;
-    int chains;
+    int chains, d;
     viv_mcmc_get_iterations(a, &na);
     viv_mcmc_get_iterations(b, &nb);
     viv_mcmc_get_chains(a, &chains);
+    viv_mcmc_get_dim(a, &d);
     CHECK(na == nb && na > 0, "%s: %ld iterations, serial %ld", what, nb, na);
     if (na != nb || na == 0)
         return;
-    double *ta = malloc(sizeof *ta * 2 * na), *tb = malloc(sizeof *tb * 2 * na);
+    double *ta = malloc(sizeof *ta * d * na), *tb = malloc(sizeof *tb * d * na);
     double *la = malloc(sizeof *la * na), *lb = malloc(sizeof *lb * na);
     for (int k = 0; k < chains; k++) {
         long ca[VIV_MCMC_NCOUNTS], cb[VIV_MCMC_NCOUNTS];
         int ok = viv_mcmc_get_chain(a, k, ta, la) == VIV_OK &&
                  viv_mcmc_get_chain(b, k, tb, lb) == VIV_OK &&
                  viv_mcmc_get_counts(a, k, ca) == VIV_OK && viv_mcmc_get_counts(b, k, cb) == VIV_OK;
-        CHECK(ok && memcmp(ta, tb, sizeof *ta * 2 * na) == 0 &&
+        CHECK(ok && memcmp(ta, tb, sizeof *ta * d * na) == 0 &&
                   memcmp(la, lb, sizeof *la * na) == 0 && memcmp(ca, cb, sizeof ca) == 0,
               "%s: chain %d differs from the serial run's", what, k);
     }
