@@ -256,6 +256,11 @@ void viv_cli_progress_add(viv_cli_progress *p, size_t done);
 /** Finish the bar (clears the line). */
 void viv_cli_progress_end(viv_cli_progress *p);
 
+/** Wall-clock seconds (monotonic), for the run times the tool reports. */
+double viv_cli_seconds(void);
+/** OpenMP's default number of threads (1 without OpenMP). */
+int viv_cli_max_threads(void);
+
 /**
  * viv_response_sweep() over `ur[0..n-1]` in chunks, moving `bar` after
  * each (every chunk is itself a parallel sweep; the rows do not depend on

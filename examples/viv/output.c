@@ -1,11 +1,17 @@
-/* CSV output to standard output or -o FILE, the progress bar, and the shared sweep runner (cli.h). */
+/* CSV output to standard output or -o FILE, the progress bar, the shared sweep runner and
+ * the clock (cli.h). */
 #include "cli.h"
 
 #include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 /* ----------------------------------------------------------------- output */
 
@@ -176,4 +182,22 @@ int viv_cli_sweep(const char *cmd, viv_response *r, const viv_model *model, cons
         viv_cli_progress_add(bar, k);
     }
     return VIV_CLI_OK;
+}
+
+/* ------------------------------------------------------------------ clock */
+
+double viv_cli_seconds(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+int viv_cli_max_threads(void)
+{
+#ifdef _OPENMP
+    return omp_get_max_threads();
+#else
+    return 1;
+#endif
 }

@@ -5,11 +5,6 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
-
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 #include "screen.h"
 
@@ -18,13 +13,6 @@ void viv_screen_opts_default(viv_screen_opts *o)
     o->tol = VIV_SCREEN_TOL_DEFAULT;
     o->level = VIV_SCREEN_LEVEL_DEFAULT;
     o->points = VIV_SCREEN_POINTS_DEFAULT;
-}
-
-static double wall_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 int viv_screen_check_prior(const char *cmd, const viv_mcmc *m, int dim, const double *lo,
@@ -87,7 +75,7 @@ int viv_screen_build(const char *cmd, viv_screen *s, int dim, const double *lo,
                      const double *hi, const viv_screen_opts *o, viv_screen_misfit_fn f,
                      void *user, const char *path, int keep, int chains)
 {
-    double t0 = wall_now();
+    double t0 = viv_cli_seconds();
     memset(s, 0, sizeof *s);
     if (dim < 1 || dim > VIV_SGC_MAX_DIM || chains < 1)
         return viv_cli_fail(cmd, "surrogate: %d parameters, %d chains", dim, chains);
@@ -126,7 +114,7 @@ int viv_screen_build(const char *cmd, viv_screen *s, int dim, const double *lo,
         remove(path);
     if (rc != VIV_CLI_OK)
         viv_screen_free(s);
-    s->seconds = wall_now() - t0;
+    s->seconds = viv_cli_seconds() - t0;
     return rc;
 }
 

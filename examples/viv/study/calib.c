@@ -3,11 +3,6 @@
  * calibration of CD0, CL0 at one U_r, shared by the figure parts. */
 #include <math.h>
 #include <stdlib.h>
-#include <time.h>
-
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 #include "study.h"
 
@@ -193,22 +188,6 @@ static int job_init(job *j, const viv_study_calib *c, viv_cli_progress *bar)
     return rc;
 }
 
-static double seconds_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int max_threads(void)
-{
-#ifdef _OPENMP
-    return omp_get_max_threads();
-#else
-    return 1;
-#endif
-}
-
 /* docs/study.md's report of a finished run. */
 static void summarize(viv_study_point *p)
 {
@@ -260,11 +239,11 @@ static int calibrate_spread(job *jobs, const double *ur, const size_t *order, si
     viv_mcmc *m[VIV_STUDY_MAX_POINTS];
     for (size_t k = 0; k < n; k++)
         m[k] = jobs[order[k]].m;
-    double t0 = seconds_now();
+    double t0 = viv_cli_seconds();
     int st = n == 1 ? viv_cli_dist_mcmc_run(m[0]) : viv_cli_dist_mcmc_run_many(m, (int)n);
     for (size_t i = 0; i < n; i++) {
         status[i] = st;
-        secs[i] = n == 1 ? seconds_now() - t0 : NAN;
+        secs[i] = n == 1 ? viv_cli_seconds() - t0 : NAN;
     }
     if (st != VIV_OK && n == 1)
         return viv_cli_fail("study", "calibration at U_r = %g: %s", ur[0],
@@ -293,7 +272,7 @@ static int calibrate_batch(const viv_study *st, const double *ur, size_t n)
         snprintf(label, sizeof label, "calibration U_r = %g", ur[0]);
     else
         snprintf(label, sizeof label, "calibration at %zu points", n);
-    int rc = VIV_CLI_OK, outer = (int)n >= max_threads() && n > 1 && !viv_cli_dist_active();
+    int rc = VIV_CLI_OK, outer = (int)n >= viv_cli_max_threads() && n > 1 && !viv_cli_dist_active();
     size_t made = 0;
     for (; made < n && rc == VIV_CLI_OK; made++) {
         viv_study_calib_default(&c, st, ur[made]);
@@ -318,9 +297,9 @@ static int calibrate_batch(const viv_study *st, const double *ur, size_t n)
 #pragma omp parallel for schedule(dynamic, 1) if (outer)
         for (long k = 0; k < nn; k++) {
             size_t i = order[k];
-            double t0 = seconds_now();
+            double t0 = viv_cli_seconds();
             status[i] = viv_mcmc_run(jobs[i].m);
-            secs[i] = seconds_now() - t0;
+            secs[i] = viv_cli_seconds() - t0;
         }
     }
     viv_cli_progress_end(&bar);

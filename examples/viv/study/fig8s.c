@@ -19,11 +19,6 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
-#include <time.h>
-
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 #include "study.h"
 
@@ -52,22 +47,6 @@ static const char plot[] =
 
 /* The seed of the screened chains at ur: fixed, not the exact run's. */
 static unsigned long screen_seed(double ur) { return 4026 + (unsigned long)(10 * ur + 0.5); }
-
-static double seconds_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int max_threads(void)
-{
-#ifdef _OPENMP
-    return omp_get_max_threads();
-#else
-    return 1;
-#endif
-}
 
 /* One point while it runs. */
 typedef struct {
@@ -271,7 +250,7 @@ static int run(const viv_study *st, const viv_study_part *part)
     if (rc == VIV_CLI_OK &&
         snprintf(path, sizeof path, "%s/fig8_screen.tmp.sgc", st->dir) >= (int)sizeof path)
         rc = viv_cli_fail("study", "output path too long");
-    int outer = (int)n >= max_threads() && n > 1 && !viv_cli_dist_active();
+    int outer = (int)n >= viv_cli_max_threads() && n > 1 && !viv_cli_dist_active();
     for (; rc == VIV_CLI_OK && made < n; made++) {
         viv_study_calib c;
         viv_study_calib_default(&c, st, ur[made]);
@@ -301,9 +280,9 @@ static int run(const viv_study *st, const viv_study_part *part)
 #pragma omp parallel for schedule(dynamic, 1) if (outer)
         for (long k = 0; k < nn; k++) {
             job *j = &jobs[order[k]];
-            double t0 = seconds_now();
+            double t0 = viv_cli_seconds();
             j->status = viv_mcmc_run(j->run.m);
-            j->seconds = seconds_now() - t0;
+            j->seconds = viv_cli_seconds() - t0;
         }
     }
     viv_cli_progress_end(&bar);
