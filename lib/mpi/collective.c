@@ -6,9 +6,11 @@
 
 #include "mpi_impl.h"
 
-int vivp_mpi_open(MPI_Comm comm, MPI_Comm *own, const char *fn)
+int vivp_mpi_open(MPI_Comm comm, MPI_Comm *own, int *rank, int *size, const char *fn)
 {
     *own = MPI_COMM_NULL;
+    *rank = 0;
+    *size = 1;
     int up = 0, down = 0;
     MPI_Initialized(&up);
     MPI_Finalized(&down);
@@ -20,6 +22,8 @@ int vivp_mpi_open(MPI_Comm comm, MPI_Comm *own, const char *fn)
     if (MPI_Comm_dup(comm, own) != MPI_SUCCESS)
         return viv_set_errmsg(VIV_EINVAL, "%s: cannot duplicate the communicator", fn);
     MPI_Comm_set_errhandler(*own, MPI_ERRORS_RETURN);
+    MPI_Comm_rank(*own, rank);
+    MPI_Comm_size(*own, size);
     return VIV_OK;
 }
 

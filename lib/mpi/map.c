@@ -80,10 +80,9 @@ int viv_mpi_map(size_t n, size_t nout, viv_mpi_task_fn fn, void *user, double *o
                 MPI_Comm comm)
 {
     MPI_Comm c;
-    int rc = vivp_mpi_open(comm, &c, __func__), rank;
+    int rank, size, rc = vivp_mpi_open(comm, &c, &rank, &size, __func__);
     if (rc)
         return rc;
-    MPI_Comm_rank(c, &rank);
     char msg[VIVP_MPI_MSG];
     if (!fn || (n && nout && !out))
         rc = viv_set_errmsg(VIV_EINVAL, "viv_mpi_map: %s is NULL on rank %d", !fn ? "fn" : "out",

@@ -148,11 +148,9 @@ static int run_distributed(viv_mcmc *m, int resume, const char *path, MPI_Comm c
                            const char *fn)
 {
     MPI_Comm c;
-    int rc = vivp_mpi_open(comm, &c, fn), rank, size;
+    int rank, size, rc = vivp_mpi_open(comm, &c, &rank, &size, fn);
     if (rc)
         return rc;
-    MPI_Comm_rank(c, &rank);
-    MPI_Comm_size(c, &size);
     char msg[VIVP_MPI_MSG] = "";
     if (!m)
         rc = viv_set_errmsg(VIV_EINVAL, "%s: m is NULL on rank %d", fn, rank);
@@ -300,11 +298,9 @@ static int check_many(MPI_Comm comm, viv_mcmc *const *m, int n, char *msg)
 int viv_mpi_mcmc_run_many(viv_mcmc *const *m, int n, MPI_Comm comm)
 {
     MPI_Comm c;
-    int rc = vivp_mpi_open(comm, &c, __func__), rank, size;
+    int rank, size, rc = vivp_mpi_open(comm, &c, &rank, &size, __func__);
     if (rc)
         return rc;
-    MPI_Comm_rank(c, &rank);
-    MPI_Comm_size(c, &size);
     char msg[VIVP_MPI_MSG] = "";
     if ((rc = check_many(c, m, n, msg)) != VIV_OK || n == 0) {
         vivp_mpi_close(&c);

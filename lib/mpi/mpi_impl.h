@@ -30,8 +30,9 @@ void vivp_mpi_buf_free(vivp_mpi_buf *b);
 
 /* collective.c */
 /* The call's private communicator: a duplicate of comm whose errors are
- * returned, not fatal.  VIV_EINVAL (message set) when comm is not usable. */
-int vivp_mpi_open(MPI_Comm comm, MPI_Comm *own, const char *fn);
+ * returned, not fatal, with this rank and the size.  VIV_EINVAL (message
+ * set) when comm is not usable, VIV_ESTATE when MPI is not running. */
+int vivp_mpi_open(MPI_Comm comm, MPI_Comm *own, int *rank, int *size, const char *fn);
 void vivp_mpi_close(MPI_Comm *own);
 /* Collective: every rank brings its own status and message; every rank
  * gets the status of the lowest failing rank (0 when none failed) and that

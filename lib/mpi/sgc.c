@@ -220,10 +220,9 @@ static int one_batch(MPI_Comm comm, viv_sgc *s, viv_sgc_fn fn, void *user, const
 int viv_mpi_sgc_run(viv_sgc *s, viv_sgc_fn fn, void *user, int flags, MPI_Comm comm)
 {
     MPI_Comm c;
-    int rc = vivp_mpi_open(comm, &c, __func__), size;
+    int rank, size, rc = vivp_mpi_open(comm, &c, &rank, &size, __func__);
     if (rc)
         return rc;
-    MPI_Comm_size(c, &size);
     char msg[VIVP_MPI_MSG];
     uint64_t dm[2];
     if ((rc = check_args(c, s, fn, flags, dm, msg)) == VIV_OK) {

@@ -67,11 +67,9 @@ int viv_mpi_response_sweep(viv_response *r, const viv_model *model, const double
                            double *out, MPI_Comm comm)
 {
     MPI_Comm c;
-    int rc = vivp_mpi_open(comm, &c, __func__), rank, size;
+    int rank, size, rc = vivp_mpi_open(comm, &c, &rank, &size, __func__);
     if (rc)
         return rc;
-    MPI_Comm_rank(c, &rank);
-    MPI_Comm_size(c, &size);
     char msg[VIVP_MPI_MSG];
     if ((rc = check_args(c, r, model, ur, n, out, msg)) != VIV_OK || n == 0) {
         vivp_mpi_close(&c);
