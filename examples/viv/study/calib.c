@@ -63,20 +63,8 @@ typedef struct {
     viv_study_series s;
     viv_mcmc_obs *obs;
     viv_mcmc *m;
-    viv_cli_progress *bar; /* shared by the points of one batch */
-    long last;             /* iterations of this point already on the bar */
+    viv_study_bar_share share; /* of the bar the points of one batch share */
 } job;
-
-/* The sampler's progress (called in the thread running the point). */
-static int progress_cb(long done, long total, void *user)
-{
-    (void)total;
-    job *j = user;
-#pragma omp critical(viv_study_bar)
-    viv_cli_progress_add(j->bar, (size_t)(done - j->last));
-    j->last = done;
-    return 0;
-}
 
 /* The uniform priors of CD0 and CL0 (docs/study.md). */
 static const double prior[2][2] = {{0.06, 0.24}, {0.15, 0.60}};
@@ -171,14 +159,13 @@ static int job_init(job *j, const viv_study_calib *c, viv_cli_progress *bar)
 {
     j->obs = NULL;
     j->m = NULL;
-    j->bar = bar;
-    j->last = 0;
+    j->share = (viv_study_bar_share){bar, 0};
     int rc = viv_study_data(c->ur, VIV_STUDY_SIGMA, &j->s);
     if (rc != VIV_CLI_OK)
         return rc;
     rc = truth_obs(c->ur, &j->obs);
     if (rc == VIV_CLI_OK && (viv_mcmc_new(&j->m, 2) || configure(j->m, c, j->obs, &j->s) ||
-                             viv_mcmc_set_progress(j->m, progress_cb, j)))
+                             viv_mcmc_set_progress(j->m, viv_study_bar_progress, &j->share)))
         rc = viv_cli_fail("study", "calibration set-up at U_r = %g: %s %s", c->ur,
                           j->m ? viv_mcmc_errmsg(j->m) : "", viv_mcmc_obs_errmsg(j->obs));
     if (rc == VIV_CLI_OK)

@@ -52,21 +52,10 @@ static unsigned long screen_seed(double ur) { return 4026 + (unsigned long)(10 *
 typedef struct {
     viv_screen screen;
     viv_study_screened_run run;
-    viv_cli_progress *bar; /* shared by the points */
-    long last;             /* iterations of this point already on the bar */
+    viv_study_bar_share share; /* of the bar the points share */
     int status;
     double seconds;
 } job;
-
-static int progress_cb(long done, long total, void *user)
-{
-    (void)total;
-    job *j = user;
-#pragma omp critical(viv_study_bar)
-    viv_cli_progress_add(j->bar, (size_t)(done - j->last));
-    j->last = done;
-    return 0;
-}
 
 static double z_mean(const viv_study_screened *r, int i)
 {
@@ -255,13 +244,13 @@ static int run(const viv_study *st, const viv_study_part *part)
         viv_study_calib c;
         viv_study_calib_default(&c, st, ur[made]);
         job *j = &jobs[made];
-        j->bar = &bar;
+        j->share = (viv_study_bar_share){&bar, 0};
         rc = viv_screen_build("study", &j->screen, 2, lo, hi, &o, viv_study_misfit, &ur[made],
                               path, 0, c.chains);
         if (rc == VIV_CLI_OK)
             rc = viv_study_screened_new(&c, p[made]->m, screen_seed(ur[made]), &j->screen,
                                         &j->run);
-        if (rc == VIV_CLI_OK && (viv_mcmc_set_progress(j->run.m, progress_cb, j) ||
+        if (rc == VIV_CLI_OK && (viv_mcmc_set_progress(j->run.m, viv_study_bar_progress, &j->share) ||
                                  (outer && viv_mcmc_set_threads(j->run.m, 1))))
             rc = viv_cli_fail("study", "%s", viv_mcmc_errmsg(j->run.m));
     }

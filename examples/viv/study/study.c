@@ -112,6 +112,16 @@ int viv_study_open(const viv_study *st, const char *file, viv_cli_output *o)
     return open_file(st, file, ".csv", o);
 }
 
+int viv_study_bar_progress(long done, long total, void *share)
+{
+    (void)total;
+    viv_study_bar_share *s = share;
+#pragma omp critical(viv_study_bar)
+    viv_cli_progress_add(s->bar, (size_t)(done - s->last));
+    s->last = done;
+    return 0;
+}
+
 int viv_study_close(viv_cli_output *o, int status)
 {
     return viv_cli_output_close(CMD, o, status);

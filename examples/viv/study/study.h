@@ -58,6 +58,14 @@ int viv_study_open(const viv_study *st, const char *file, viv_cli_output *o);
 /** Close what viv_study_open() opened; see viv_cli_output_close(). */
 int viv_study_close(viv_cli_output *o, int status);
 
+/** One point's share of a progress bar that the points of a batch run in threads share. */
+typedef struct {
+    viv_cli_progress *bar;
+    long last; /**< iterations of this point already on the bar */
+} viv_study_bar_share;
+/** A sampler's progress callback (viv_mcmc_progress_fn) moving a viv_study_bar_share. */
+int viv_study_bar_progress(long done, long total, void *share);
+
 /**
  * The usual end of a part: DIR/<part->file>.csv with the `header` line
  * and what `rows(fp, data)` writes, then its PNG from `plot` (gnuplot
