@@ -270,6 +270,20 @@ PY_ENV = PYTHONPATH=$(abspath lib/python) VIV_LIBRARY=$(abspath $(B)/lib/$(SONAM
 check-python: all deps-test
 	$(PY_ENV) $(PYTHON) -m pytest -q -p no:cacheprovider test/python
 
+# examples/line/calibration/ (docs/line-calibration.md): the Delta Flume calibration carried to
+# the NDP riser, the calibration with a model-error term, one wake or two, the prediction of
+# every NDP speed and of the catenary -- Python over the binding, the line host and the riser.
+# demo-line-calibration writes out/line-calibration/ (LCAL_NP=2: the line host's runs under
+# mpirun -n 2 line-mpi --batch); check-line-calibration runs --quick (a synthetic truth).
+LCAL_NP ?=
+.PHONY: demo-line-calibration check-line-calibration
+demo-line-calibration: all deps-test deps-demo $(if $(LCAL_NP),$(B)/bin/line-mpi)
+	$(PY_ENV) $(PYTHON) examples/line/calibration/lcal.py --bin $(B)/bin \
+	    --out out/line-calibration $(if $(LCAL_NP),--np $(LCAL_NP))
+
+check-line-calibration: all deps-test
+	$(PY_ENV) sh test/line-calibration.sh $(B)/bin $(PYTHON)
+
 check-readme: all
 	sh test/readme.sh README.md examples/readme_example.c $(B)/bin/readme_example docs/tutorial.md $(B)
 
@@ -400,7 +414,7 @@ fuzz-seeds: $(STLIB)
 CHECK := all tests check-sanitize check-clang check-tsan check-unit check-cli check-study \
     check-readme check-install check-examples check-cxx check-abi check-docrefs check-fortran \
     check-fortran-module check-riser check-riser-calibration docs check-valgrind-smoke check-fuzz \
-    check-python check-line
+    check-python check-line check-line-calibration
 CHECK_SLOW := all tests check-sanitize-slow check-sanitize-serial check-tsan-slow check-unit-slow \
     check-valgrind check-riser-slow check-line-slow
 
