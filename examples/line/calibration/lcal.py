@@ -26,6 +26,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import experiments as E  # noqa: E402
 import likelihood as L  # noqa: E402
 import posterior as P  # noqa: E402
+import report  # noqa: E402
 import surrogate as S  # noqa: E402
 from runs import Runner, RunError  # noqa: E402
 
@@ -39,8 +40,8 @@ class Plan:
         self.__dict__.update(kw)
 
 
-FULL = Plan(level=2, screen_speeds=[0.5, 1.3, 2.1], screen_budget=100, n_transfer=16,
-            chains=4, iters=20000, da_chains=2, da_iters=500, da_cap=30, n_pred=16,
+FULL = Plan(level=2, screen_speeds=[0.5, 1.3, 2.1], screen_budget=80, n_transfer=12,
+            chains=4, iters=20000, da_chains=2, da_iters=500, da_cap=20, n_pred=12,
             loo_samples=4000, check_speeds=[0.5, 1.3, 2.1])
 QUICK = Plan(level=2, screen_speeds=[0.5], screen_budget=25, n_transfer=3,
              chains=2, iters=3000, da_chains=1, da_iters=40, da_cap=3, n_pred=3,
@@ -94,14 +95,17 @@ class Study:
         return np.log(np.array([E.df_outputs(r) for r in self.run.riser(jobs)]))
 
     def stage(self, name, fn):
-        t0, n0 = time.time(), dict(self.run.count)
+        t0, u0, n0 = time.time(), len(self.run.used), sum(self.run.count.values())
         print(f"line-calibration: {name} ...", flush=True)
         fn()
         dt = time.time() - t0
-        n = {k: self.run.count[k] - n0[k] for k in n0}
-        self.times.append((name, dt, n["line"], n["riser"]))
-        print(f"line-calibration: {name}: {dt:.0f} s, {n['line']} line runs, "
-              f"{n['riser']} riser runs", flush=True)
+        c = self.run.cost(u0)
+        made = sum(self.run.count.values()) - n0
+        self.times.append((name, dt, c["line"][0], c["riser"][0],
+                           c["line"][1] + c["riser"][1], made))
+        print(f"line-calibration: {name}: {dt:.0f} s wall, {c['line'][0]} line-host and "
+              f"{c['riser'][0]} riser runs ({made} made now), "
+              f"{c['line'][1] + c['riser'][1]:.0f} CPU-s of runs", flush=True)
 
     # ------------------------------------------------------------------ data
     def data(self):
@@ -151,6 +155,9 @@ class Study:
     def transfer(self):
         """The Delta Flume posterior's draws (St at the seed's) through NDP at every speed."""
         post = E.read_csv(E.DF_POSTERIOR)
+        if len(post) < self.plan.n_transfer:
+            raise RunError(f"{E.DF_POSTERIOR}: {len(post)} draws, the transfer takes "
+                           f"{self.plan.n_transfer}")
         pick = np.linspace(0, len(post) - 1, self.plan.n_transfer).round().astype(int)
         draws = [{k: post[i][k] for k in ("CL0", "CD0", "K", "Ay")} for i in pick]
         y = np.exp(self.ndp_log([(U, d) for U in self.set.speeds for d in draws]))
@@ -514,16 +521,15 @@ def main(argv):
     try:
         st.stage("data", st.data)
         st.stage("settings check and blind prediction", st.settings)
-        st.stage("transfer", st.transfer)
         st.stage("screening", st.screening)
         st.stage("surrogates", st.surrogates)
+        st.stage("transfer", st.transfer)
         st.stage("calibration (surrogate DRAM, leave-one-out)", st.calibration)
         st.stage("delayed acceptance", st.delayed_acceptance)
         st.stage("prediction", st.prediction)
     except (RunError, viv.VivError, OSError) as e:
         print(f"line-calibration: {e}", file=sys.stderr)
         return 1
-    import report
     report.write(st, time.time() - t0)
     if st.quick:
         return report.check_truth(st, TRUTH)

@@ -44,9 +44,17 @@ def split(z, ntheta):
     return z[:ntheta], np.exp(z[ntheta:])
 
 
+def _erf(x):
+    """erf on arrays, Abramowitz & Stegun 7.1.26 (absolute error below 1.5e-7: enough for
+    a quantile)."""
+    t = 1.0 / (1.0 + 0.3275911 * np.abs(x))
+    y = 1.0 - t * (0.254829592 + t * (-0.284496736 + t * (1.421413741 + t * (
+        -1.453152027 + t * 1.061405429)))) * np.exp(-x * x)
+    return np.sign(x) * y
+
+
 def _cdf(x, mu, sd, w):
-    return float(np.sum(w * np.array([0.5 * (1 + math.erf((x - m) / (s * math.sqrt(2))))
-                                      for m, s in zip(mu, sd)])))
+    return float(np.sum(w * 0.5 * (1 + _erf((x - mu) / (sd * math.sqrt(2))))))
 
 
 def mixture_quantiles(mu, var, w=None, q=(0.025, 0.975)):

@@ -140,8 +140,14 @@ def write(st, total):
         "",
         "## Stages",
         "",
-        _table(["stage", "wall s", "line-host runs", "riser runs"],
-               [[n, round(t), a, b] for n, t, a, b in st.times]),
+        _table(["stage", "wall s (this invocation)", "line-host runs", "riser runs",
+                "CPU-s of the runs", "runs made now"],
+               [[n, round(t), a, b, round(c), m] for n, t, a, b, c, m in st.times]),
+        "",
+        "Every run is kept in runs/ with its own CPU time, so a stage's cost is its runs' "
+        "CPU seconds whether this invocation made them or found them; on 2 idle cores a "
+        "stage takes about half its CPU-s of runs, plus the samplers' own time (the wall "
+        "time of the stages without runs).",
         "",
         f"Total {total:.0f} s wall on {os.cpu_count()} cores (load "
         f"{' '.join(open('/proc/loadavg').read().split()[:3])} at the end); "

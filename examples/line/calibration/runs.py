@@ -54,6 +54,7 @@ class Runner:
         self.count = {"line": 0, "riser": 0}   # runs made (not found on disk)
         self.seconds = {"line": 0.0, "riser": 0.0}
         self.retried = 0
+        self.used = []  # (host, path) of every run asked for, in order (cost())
 
     def _path(self, host, args):
         h = hashlib.sha1("\t".join([host] + args).encode()).hexdigest()[:16]
@@ -76,7 +77,7 @@ class Runner:
             with open(tasks, "w") as f:
                 for p, a in todo:
                     extra = ["--profile", p + ".profile"] if profile else []
-                    f.write("\t".join(a + extra + ["-o", p]) + "\n")
+                    f.write("\t".join(a + extra + ["--run-info", p + ".info", "-o", p]) + "\n")
             if self.np > 0 and os.access(os.path.join(self.bindir, "line-mpi"), os.X_OK):
                 env = dict(os.environ)
                 if os.geteuid() == 0:
@@ -92,6 +93,7 @@ class Runner:
             failed = [(p, a) for p, a in todo if not os.path.exists(p)]
             if failed:
                 self._retry(failed, r.stderr or r.stdout, profile)
+        self.used += [("line", p) for p in paths]
         if profile:
             return [(_read_row(p), _read_columns(p + ".profile")) for p in paths]
         return [_read_row(p) for p in paths]
@@ -103,7 +105,8 @@ class Runner:
             j = next(j for j, x in enumerate(a) if x.startswith("dt=") and a[j - 1] == "--set")
             b = a[:j] + [f"dt={float(a[j][3:]) / 2!r}"] + a[j + 1:]
             extra = ["--profile", p + ".profile"] if profile else []
-            r = subprocess.run([os.path.join(self.bindir, "line")] + b + extra + ["-o", p],
+            r = subprocess.run([os.path.join(self.bindir, "line")] + b + extra +
+                               ["--run-info", p + ".info", "-o", p],
                                capture_output=True, text=True)
             self.retried += 1
             if r.returncode != 0:
@@ -126,13 +129,17 @@ class Runner:
 
         def one(item):
             p, a = item
-            r = subprocess.run([os.path.join(self.bindir, "riser")] + a,
-                               capture_output=True, text=True)
-            if r.returncode != 0:
-                raise RunError(f"riser {' '.join(a)}: {r.stderr.strip()[-400:]}")
             tmp = p + ".tmp"
-            with open(tmp, "w") as f:
-                f.write(r.stdout)
+            with open(tmp, "w") as fo, open(p + ".err", "w") as fe:
+                child = subprocess.Popen([os.path.join(self.bindir, "riser")] + a,
+                                         stdout=fo, stderr=fe)
+                _, status, use = os.wait4(child.pid, 0)  # the run's own CPU time
+                child.returncode = os.waitstatus_to_exitcode(status)
+            if child.returncode != 0:
+                with open(p + ".err") as fe:
+                    raise RunError(f"riser {' '.join(a)}: {fe.read().strip()[-400:]}")
+            with open(p + ".info", "w") as f:
+                f.write(f"cpu_total_s\n{use.ru_utime + use.ru_stime!r}\n")
             os.replace(tmp, p)
 
         if todo:
@@ -141,4 +148,14 @@ class Runner:
                 list(pool.map(one, todo))
             self.seconds["riser"] += time.time() - t0
             self.count["riser"] += len(todo)
+        self.used += [("riser", p) for p in paths]
         return [_read_row(p) for p in paths]
+
+    def cost(self, since=0):
+        """(distinct runs, their CPU seconds) per host over self.used[since:], each run's
+        own cost whether it ran now or was found on disk."""
+        out = {"line": [0, 0.0], "riser": [0, 0.0]}
+        for host, p in dict.fromkeys(self.used[since:]):
+            out[host][0] += 1
+            out[host][1] += _read_row(p + ".info")["cpu_total_s"]
+        return out
