@@ -302,7 +302,6 @@ class Study:
     def calibration(self):
         self.cal = {w: self.calibrate_one(w) for w in ("ndp", "delta_flume", "joint")}
         # leave one unit out, from each posterior's samples (thinned)
-        self.elpd = {}
         for w, ch in self.cal.items():
             zs = ch.samples[np.linspace(0, len(ch.samples) - 1,
                                         min(self.plan.loo_samples, len(ch.samples))).astype(int)]

@@ -2,8 +2,6 @@
 cap on the exact evaluations, and the summaries of their chains (libviv's viv_mcmc through
 the Python binding)."""
 
-import numpy as np
-
 import viv
 
 

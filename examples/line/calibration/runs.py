@@ -13,7 +13,6 @@ import csv
 import hashlib
 import os
 import subprocess
-import time
 
 
 class RunError(RuntimeError):
@@ -52,7 +51,6 @@ class Runner:
         os.makedirs(self.dir, exist_ok=True)
         self.np = np
         self.count = {"line": 0, "riser": 0}   # runs made (not found on disk)
-        self.seconds = {"line": 0.0, "riser": 0.0}
         self.retried = 0
         self.used = []  # (host, path) of every run asked for, in order (cost())
 
@@ -86,9 +84,7 @@ class Runner:
                        os.path.join(self.bindir, "line-mpi"), "--batch", tasks]
             else:
                 env, cmd = None, [os.path.join(self.bindir, "line"), "--batch", tasks]
-            t0 = time.time()
             r = subprocess.run(cmd, env=env, capture_output=True, text=True)
-            self.seconds["line"] += time.time() - t0
             self.count["line"] += len(todo)
             failed = [(p, a) for p, a in todo if not os.path.exists(p)]
             if failed:
@@ -143,10 +139,8 @@ class Runner:
             os.replace(tmp, p)
 
         if todo:
-            t0 = time.time()
             with concurrent.futures.ThreadPoolExecutor(max(self.np, 2)) as pool:
                 list(pool.map(one, todo))
-            self.seconds["riser"] += time.time() - t0
             self.count["riser"] += len(todo)
         self.used += [("riser", p) for p in paths]
         return [_read_row(p) for p in paths]
