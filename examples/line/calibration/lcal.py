@@ -438,10 +438,25 @@ class Study:
             hdr += [f"{n}_mean", f"{n}_q025", f"{n}_q975"]
         hdr += [f"transfer_{n}" for n in tcol] + [f"blind_{n}" for n in tcol]
         write_csv(os.path.join(self.out, "prediction.csv"), hdr, rows)
+        self.check_setting(self.final)
         self.scr(th)
         jz, _ = self.draws(self.cal["joint"], self.plan.n_pred)
         self.df_prediction([dict(zip(self.names, z[:p])) for z in jz])
         self.joint_ndp = self.surrogate_bands(self.cal["joint"])
+
+    def check_setting(self, ch):
+        """The final posterior's mean at the check speeds, at the calibration setting and at
+        the validation's (the case file's own: 200 elements, 1 ms, 40 s, window 15-40 s)."""
+        if not self.plan.check_speeds:
+            return
+        mean = dict(zip(self.names, np.mean(ch.samples[:, :len(self.names)], axis=0)))
+        us = self.plan.check_speeds
+        cal = self.ndp([(U, mean) for U in us])
+        full = self.run.line([(E.NDP_CASE, dict(mean, current=U, dt=0.001)) for U in us])
+        rows = [[U, n, a[n], b[n], (a[n] - b[n]) / b[n]]
+                for U, a, b in zip(us, cal, full) for n in E.NDP_OUT + ["dominant_mode_cf"]]
+        write_csv(os.path.join(self.out, "settings_posterior.csv"),
+                  ["U", "output", "calibration_setting", "full_setting", "relative"], rows)
 
     def surrogate_bands(self, ch):
         """The predictive bands of the NDP training speeds from a posterior's samples through
