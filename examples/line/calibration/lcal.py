@@ -541,7 +541,7 @@ def main(argv):
         st.stage("calibration (surrogate DRAM, leave-one-out)", st.calibration)
         st.stage("delayed acceptance", st.delayed_acceptance)
         st.stage("prediction", st.prediction)
-    except (RunError, viv.VivError, OSError) as e:
+    except (RunError, viv.VivError, OSError, ValueError, KeyError) as e:
         print(f"line-calibration: {e}", file=sys.stderr)
         return 1
     report.write(st, time.time() - t0)
