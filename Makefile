@@ -18,6 +18,9 @@
 #                      predicted, into out/riser-calibration/ (RCAL_NP=2: under mpirun)
 #   make demo-validation  the line host's blind runs (NDP, SJTU catenary, Delta Flume) into
 #                      out/validation/ (VALIDATION_NP=2: under mpirun, line-mpi --batch)
+#   make demo-line-calibration  the Delta Flume calibration carried to the NDP riser, NDP
+#                      calibrated with a model-error term, one wake or two, every speed and
+#                      the catenary predicted, into out/line-calibration/ (LCAL_NP=2: mpirun)
 #   make bench         benchmarks: the integrator against GSL, the strips against one
 #                      integrator per strip, the Python binding against C callers
 #                      (bench-python); with MPI, libviv_mpi at 1 and 2 ranks (bench-mpi)
