@@ -363,6 +363,12 @@ class Study:
         write_csv(os.path.join(self.out, "posterior.csv"),
                   ["calibration", "param", "mean", "sd", "q025", "q975", "ess", "rhat",
                    "recommended"], rows)
+        # each chain's mean (after burn-in): where R-hat is large, where the chains settled
+        rows = [[w, k, n, float(math.exp(x) if n.startswith("sm_") else x)]
+                for w, ch in self.cal.items() for k, m in enumerate(ch.chain_means)
+                for n, x in zip(ch.names, m)]
+        write_csv(os.path.join(self.out, "posterior_chains.csv"),
+                  ["calibration", "chain", "param", "mean"], rows)
 
     # ------------------------------------------------------------------ 5. delayed acceptance
     def delayed_acceptance(self):
@@ -402,6 +408,10 @@ class Study:
                  ["cap_bound", int(self.da.stopped)], ["final", "delayed_acceptance" if
                                                        self.da_final else "surrogate"]]
         write_csv(os.path.join(self.out, "delayed_acceptance.csv"), ["item", "value"], rows)
+        p = len(self.names)
+        write_csv(os.path.join(self.out, "posterior_samples.csv"), self.final.names,
+                  [[float(x) for x in z[:p]] + [float(math.exp(x)) for x in z[p:]]
+                   for z in self.final.samples])
 
     # ------------------------------------------------------------------ 6. prediction
     def draws(self, ch, n):

@@ -15,6 +15,7 @@ class Chains:
         self.iterations = theta.shape[1]
         self.burn = min(burn, self.iterations // 2)
         self.samples = theta[:, self.burn:, :].reshape(-1, theta.shape[2])
+        self.chain_means = theta[:, self.burn:, :].mean(axis=1)  # (chains, dim)
         try:
             self.summary = [m.summary(self.burn, i) for i in range(len(names))]
         except viv.VivError:  # a run the cap stopped within its first iterations
