@@ -403,6 +403,8 @@ class Study:
         self.final = self.da if self.da_final else ch
         sc = self.da.screen or [{}]
         rows = [[k, sum(s.get(k, 0) for s in sc)] for k in sc[0]]
+        # the exact stage's verdict on the moves the surrogate let through
+        rows += [[k, sum(c[k] for c in self.da.counts)] for k in ("accepted1", "accepted2")]
         rows += [["exact_calls", self.da.exact_calls], ["cap", self.plan.da_cap],
                  ["iterations_per_chain", self.da.iterations],
                  ["cap_bound", int(self.da.stopped)], ["final", "delayed_acceptance" if
