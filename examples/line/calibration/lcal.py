@@ -214,18 +214,15 @@ class Study:
         self.df_sur = S.Surrogates(cases, self.names, lo, hi, len(E.DF_OUT), self.plan.level)
         pts = self.sur.points()
         th = [dict(zip(self.names, p)) for p in pts]
+
+        def by_site(sites, y):  # the runs' rows, site-major, as the surrogates' values
+            return {(s, S._key(p)): y[i * len(pts) + j]
+                    for i, s in enumerate(sites) for j, p in enumerate(pts)}
+
         y = self.ndp_log([(U, t) for U in self.set.training for t in th])
-        vals = {}
-        for i, U in enumerate(self.set.training):
-            for j, p in enumerate(pts):
-                vals[U, S._key(p)] = y[i * len(pts) + j]
-        self.sur.load(vals)
-        yd = self.df_log([(c, t) for c in self.df_cases for t in th])
-        dvals = {}
-        for i, c in enumerate(cases):
-            for j, p in enumerate(pts):
-                dvals[c, S._key(p)] = yd[i * len(pts) + j]
-        self.df_sur.load(dvals)
+        self.sur.load(by_site(self.set.training, y))
+        y = self.df_log([(c, t) for c in self.df_cases for t in th])
+        self.df_sur.load(by_site(cases, y))
         rows = []
         for exp, sur, outs in (("ndp", self.sur, E.NDP_OUT), ("delta_flume", self.df_sur,
                                                               E.DF_OUT)):
