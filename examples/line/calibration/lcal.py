@@ -409,8 +409,8 @@ class Study:
         write_csv(os.path.join(self.out, "delayed_acceptance.csv"), ["item", "value"], rows)
         p = len(self.names)
         write_csv(os.path.join(self.out, "posterior_samples.csv"), self.final.names,
-                  [[float(x) for x in z[:p]] + [float(math.exp(x)) for x in z[p:]]
-                   for z in self.final.samples])
+                  [[f"{x:.17g}" for x in z[:p]] + [f"{math.exp(x):.17g}" for x in z[p:]]
+                   for z in self.final.samples])  # every digit: a draw can be re-run
 
     # ------------------------------------------------------------------ 6. prediction
     def draws(self, ch, n):
