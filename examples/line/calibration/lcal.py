@@ -426,7 +426,7 @@ class Study:
         y = y.reshape(len(self.set.speeds), len(th), len(E.NDP_OUT))
         rows, self.pred = [], {}
         outs = ["strain_cf_fund_max", "sigma_cf_d", "sigma_il_d", "f_cf_hz"]
-        tcol = {"strain_cf_fund_max": 0, "sigma_cf_d": 1, "f_cf_hz": 3}
+        tcol = ["strain_cf_fund_max", "sigma_cf_d", "f_cf_hz"]  # the transfer and blind columns
         for i, U in enumerate(self.set.speeds):
             r = [U, "training" if U in self.set.training else "validation"]
             for n in outs:
