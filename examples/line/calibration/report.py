@@ -135,8 +135,9 @@ def write(st, total):
     lines = [
         "# One wake for two risers: the line-calibration demo",
         "",
-        f"Written by `make demo-line-calibration` ({'--quick, synthetic truth' if st.quick else 'full'});"
-        " docs/line-calibration.md gives the method and the choices.",
+        "Written by `make demo-line-calibration` ("
+        + ("--quick, synthetic truth" if st.quick else "full")
+        + "); docs/line-calibration.md gives the method and the choices.",
         "",
         "## Stages",
         "",
@@ -164,8 +165,10 @@ def write(st, total):
         f"- One set or two: {'joint' if st.joint_ok else 'separate'}; recommended: "
         f"{st.recommended}.",
         f"- Delayed acceptance: {st.da.exact_calls} exact evaluations (cap "
-        f"{st.plan.da_cap}), {'the cap bound: the final posterior is the surrogate one' if st.da.stopped else 'ran to its end'};"
-        f" final: {'delayed acceptance' if st.da_final else 'surrogate DRAM'}.",
+        f"{st.plan.da_cap}), "
+        + ("the cap bound: the final posterior is the surrogate one" if st.da.stopped
+           else "ran to its end")
+        + f"; final: {'delayed acceptance' if st.da_final else 'surrogate DRAM'}.",
         "",
         f"## The final posterior ({st.recommended})",
         "",
