@@ -18,6 +18,7 @@ NDP_CASE = os.path.join(ROOT, "examples", "line", "cases", "ndp.case")
 SCR_CASE = os.path.join(ROOT, "examples", "line", "cases", "scr.case")
 NDP_DATA = os.path.join(ROOT, "examples", "line", "data", "ndp_training.csv")
 DF_DATA = os.path.join(ROOT, "examples", "riser", "data", "delta_flume_training.csv")
+DF_CASES = os.path.join(ROOT, "examples", "riser", "data", "delta_flume_cases.csv")
 DF_POSTERIOR = os.path.join(ROOT, "examples", "riser", "data", "delta_flume_posterior.csv")
 VALIDATION = os.path.join(ROOT, "docs", "validation", "ndp_uniform.csv")
 

@@ -18,6 +18,7 @@ import os
 import sys
 import time
 import warnings
+from types import SimpleNamespace as Plan
 
 import numpy as np
 
@@ -33,13 +34,7 @@ from runs import Runner, RunError  # noqa: E402
 import viv  # noqa: E402
 
 
-class Plan:
-    """The sizes of each stage (full: the demo; quick: make check)."""
-
-    def __init__(self, **kw):
-        self.__dict__.update(kw)
-
-
+# The sizes of each stage (full: the demo; quick: make check).
 FULL = Plan(level=2, screen_speeds=[0.5, 1.3, 2.1], screen_budget=80, n_transfer=12,
             chains=4, iters=20000, da_chains=2, da_iters=500, da_cap=20, n_pred=12,
             loo_samples=4000, check_speeds=[0.5, 1.3, 2.1])
@@ -507,15 +502,12 @@ class Study:
 
     def df_prediction(self, th):
         """Every Delta Flume case under the joint posterior's draws (parameter uncertainty)."""
-        cases = E.df_data() if not self.quick else self.df_cases
-        all_cases = E.read_csv(os.path.join(E.ROOT, "examples", "riser", "data",
-                                            "delta_flume_cases.csv")) if not self.quick else cases
+        all_cases = self.df_cases if self.quick else E.read_csv(E.DF_CASES)
         y = np.exp(self.df_log([(c, t) for c in all_cases for t in th]))
         y = y.reshape(len(all_cases), len(th), len(E.DF_OUT))
-        train = {int(c["case"]): c for c in cases}
         rows = []
         for i, c in enumerate(all_cases):
-            r = [int(c["case"]), "training" if int(c["case"]) in train else "validation"]
+            r = [int(c["case"]), "training" if int(c["case"]) in self.df_meas else "validation"]
             for k, n in enumerate(E.DF_OUT):
                 v = y[i, :, k]
                 r += [float(np.mean(v)), float(np.quantile(v, 0.025)),
