@@ -193,8 +193,10 @@ def write(st, total):
            " (no plots: matplotlib is not installed)") + "; runs/ holds every run.",
         "",
     ]
-    with open(os.path.join(st.out, "index.md"), "w") as f:
+    path = os.path.join(st.out, "index.md")
+    with open(path + ".tmp", "w") as f:  # replaced whole, as every file of the demo
         f.write("\n".join(lines))
+    os.replace(path + ".tmp", path)
 
 
 def check_truth(st, truth):
